@@ -92,6 +92,7 @@ class RotorResult:
     n_iterations: int
     residual: float
     trim: TrimInfo | None = None
+    incoming_swirl: np.ndarray | None = None  # tangential velocity arriving (Omega R units; lower rotor)
 
     @property
     def CP(self) -> float:
@@ -217,6 +218,42 @@ class CoaxialResult:
     @property
     def normalisation(self) -> Normalisation:
         return self.upper.normalisation
+
+    @property
+    def efficiency(self) -> float:
+        """Propulsive efficiency of the pair, CT lambda_inf / CP (Eq. 31); NaN at zero power."""
+        return self.CT * self.climb_ratio / self.CP if self.CP != 0 else math.nan
+
+    # swirl in the slipstream (Omega R units, positive in the upper rotor's sense of rotation)
+    @property
+    def upper_outgoing_swirl(self) -> np.ndarray:
+        """Swirl left just behind the upper rotor, 2 u_t,u (twice its value at the disk)."""
+        return 2.0 * self.upper.swirl_factor * self.upper.r
+
+    @property
+    def lower_incoming_swirl(self) -> np.ndarray:
+        """Upper-rotor swirl arriving at the lower rotor's stations (0 without swirl transport)."""
+        return self.lower.incoming_swirl if self.lower.incoming_swirl is not None else np.zeros_like(self.lower.r)
+
+    @property
+    def lower_outgoing_swirl(self) -> np.ndarray:
+        """Swirl left behind the pair: the arriving swirl minus the lower rotor's own 2 u_t,l."""
+        return self.lower_incoming_swirl - 2.0 * self.lower.swirl_factor * self.lower.r
+
+    @staticmethod
+    def _swirl_loss(rotor: "RotorResult", swirl: np.ndarray) -> float:
+        # kinetic energy flux of the swirl, per rho pi R^2 (Omega R)^3: mass flux rho lambda 2 pi r dr
+        return float(np.sum(rotor.inflow_ratio * swirl**2 * rotor.r * rotor.dr))
+
+    @property
+    def CP_swirl(self) -> float:
+        """Swirl kinetic-energy loss left behind the pair, int lambda_l w^2 r dr."""
+        return self._swirl_loss(self.lower, self.lower_outgoing_swirl)
+
+    @property
+    def CP_swirl_upper(self) -> float:
+        """Swirl loss the upper rotor alone leaves behind it (what the lower rotor can recover)."""
+        return self._swirl_loss(self.upper, self.upper_outgoing_swirl)
 
     def totals(self) -> dict[str, Any]:
         return {

@@ -24,7 +24,8 @@ def _coaxial_batch_kernel(
     tip_speed, climb_ratio, coll_u, coll_l,
     ru, dru, sigu, twu, chu, kindu, paru, nbu, rootu,
     rl, drl, sigl, twl, chl, kindl, parl, nbl, rootl,
-    blob, density, viscosity, sound, rc, variant, form, tip, root, swirl, tol, max_iter, totals,
+    blob, density, viscosity, sound, rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation,
+    tol, max_iter, totals,
 ):
     npts = tip_speed.size
     nu = ru.size
@@ -34,17 +35,20 @@ def _coaxial_batch_kernel(
         outl = np.empty((K.N_OUT, nl))
         li = climb_ratio[p]
         for j in range(nu):
-            K.solve_station(ru[j], sigu[j], coll_u[p] + twu[j], li, chu[j], nbu, rootu, tip, root, form, swirl,
-                            kindu[j], paru[j], blob, tip_speed[p], density, viscosity, sound, K.NO_GUESS, tol,
-                            max_iter, outu, j)
+            K.solve_station(ru[j], sigu[j], coll_u[p] + twu[j], li, 0.0, chu[j], nbu, rootu, tip, root, form, swirl,
+                            high_thrust, kindu[j], paru[j], blob, tip_speed[p], density, viscosity, sound,
+                            K.NO_GUESS, tol, max_iter, outu, j)
         lam_iu = np.empty(nu)
+        ut_u = np.empty(nu)
         for j in range(nu):
             lam_iu[j] = outu[K.O_LAM, j] - li
-        lam_in_l, _, _, _ = K.lower_incoming(rl, li, ru, lam_iu, dru, rootu, rc, variant)
+            ut_u[j] = outu[K.O_SWIRL, j] * ru[j]
+        lam_in_l, vt_in_l, _, _, _, _, _ = K.lower_incoming(rl, li, ru, lam_iu, ut_u, dru, rootu, rc, variant,
+                                                            separation, carry_swirl)
         for j in range(nl):
-            K.solve_station(rl[j], sigl[j], coll_l[p] + twl[j], lam_in_l[j], chl[j], nbl, rootl, tip, root, form,
-                            swirl, kindl[j], parl[j], blob, tip_speed[p], density, viscosity, sound, K.NO_GUESS,
-                            tol, max_iter, outl, j)
+            K.solve_station(rl[j], sigl[j], coll_l[p] + twl[j], lam_in_l[j], vt_in_l[j], chl[j], nbl, rootl, tip,
+                            root, form, swirl, high_thrust, kindl[j], parl[j], blob, tip_speed[p], density,
+                            viscosity, sound, K.NO_GUESS, tol, max_iter, outl, j)
         # totals and station counts of each rotor (the same midpoint sums as the single solves)
         ctu, cqu, cp0u, _, _, _, brake_u, bad_u, _ = K.summarize_rotor(outu, dru)
         ctl, cql, cp0l, _, _, _, brake_l, bad_l, _ = K.summarize_rotor(outl, drl)
@@ -124,14 +128,15 @@ def batch_coaxial(coaxial, tip_speed, climb_ratio, collective_upper, collective_
     blob = np.concatenate([up.blob, lo.blob])
     parl = lo.params.copy()
     parl[lo.kinds == KIND_TABLE, P_TAB_OFFSET] += up.blob.size
-    form, tip, root, swirl, variant = settings._codes
+    form, tip, root, swirl, variant, high_thrust, carry_swirl = settings._codes
     totals = np.zeros((ts.size, 8))
     _coaxial_batch_kernel(
         ts, cr, cu, cl,
         up.r, up.dr, up.sigma, up.twist, up.chord, up.kinds, up.params, float(up.n_blades), up.root_cutout,
         lo.r, lo.dr, lo.sigma, lo.twist, lo.chord, lo.kinds, parl, float(lo.n_blades), lo.root_cutout,
         blob, atmosphere.density, atmosphere.viscosity, atmosphere.speed_of_sound, prep.coaxial.wake_contraction,
-        variant, form, tip, root, swirl, settings.tolerance, settings.max_iterations, totals,
+        variant, form, tip, root, swirl, high_thrust, carry_swirl, prep.coaxial.separation / prep.coaxial.radius,
+        settings.tolerance, settings.max_iterations, totals,
     )
     ok = totals[:, 6] == 0
     n_bad = int(np.sum(~ok))

@@ -94,6 +94,7 @@ class _CoaxialEval:
         self.prep = prep
         self.air = air
         self.settings = settings
+        self.rc_override = wake_contraction
         self.rc = prep.coaxial.wake_contraction if wake_contraction is None else wake_contraction
         self.upper = _RotorEval(prep.upper, air, settings)
         self.lower = _RotorEval(prep.lower, air, settings)
@@ -103,12 +104,12 @@ class _CoaxialEval:
     def run(self, cu, cl):
         """Totals (CTu, CQu, CTl, CQl) and derivative blocks w.r.t. (cu, cl)."""
         guesses = (self.upper.guess, self.lower.guess)
-        out_u, lam_in_u, out_l, lam_in_l, chain, _, resid = coaxial_stations(
-            self.prep, self.air, cu, cl, self.settings, self.rc, guesses)
-        self.coupling_residual = resid
-        CTu, CQu, dCTu, dCQu = self.upper.load(cu, lam_in_u, out_u)
-        CTl, CQl, dCTl_l, dCQl_l = self.lower.load(cl, lam_in_l, out_l)
-        self._chain = chain
+        cs = coaxial_stations(self.prep, self.air, cu, cl, self.settings, self.rc_override, guesses)
+        self.coupling_residual = cs.coupling_residual
+        self.rc = cs.wake_contraction
+        CTu, CQu, dCTu, dCQu = self.upper.load(cu, cs.lam_in_u, cs.out_u)
+        CTl, CQl, dCTl_l, dCQl_l = self.lower.load(cl, cs.lam_in_l, cs.out_l)
+        self._chain = cs.chain
         dCTl_u, dCQl_u = self._lower_wrt_upper()
         return (CTu, CQu, CTl, CQl), (dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l)
 
@@ -116,8 +117,10 @@ class _CoaxialEval:
         """d(CTl, CQl)/d(collective_upper) through the slipstream lambda_iu (chain rule)."""
         idx, w, inside = self._chain
         pu, pl = self.prep.upper, self.prep.lower
-        return K.lower_wrt_upper_collective(self.upper.out, pu.r, pu.dr, self.lower.out, pl.dr, idx, w, inside,
-                                            self.rc, self.settings._codes[4])
+        codes = self.settings._codes
+        return K.lower_wrt_upper_collective(self.upper.out, pu.r, pu.dr, self.lower.out, pl.r, pl.dr, idx, w, inside,
+                                            self.rc, codes[4], self.prep.coaxial.separation / self.prep.coaxial.radius,
+                                            codes[6])
 
     def stations_ok(self):
         return self.upper.stations_ok() and self.lower.stations_ok() and self.coupling_residual <= 1e-10

@@ -6,10 +6,9 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 
 from coaxrotor import AnalyticSection, Blade, OperatingPoint, Rotor
-from coaxrotor.bemt import solve_rotor
-from coaxrotor.propeller.contra import ContraSettings, solve_contra, solve_single
+from coaxrotor.bemt import solve_coaxial, solve_rotor
 from coaxrotor.propeller.conventions import PropellerCoefficients
-from coaxrotor.propeller.models import PropellerPhysics, contra_rotating_pair
+from coaxrotor.propeller.models import PAIR_OPTIONS, PropellerPhysics, contra_rotating_pair
 
 PH = PropellerPhysics(n_stations=20)
 
@@ -41,11 +40,11 @@ def test_conversion_round_trip(ct, cp, lam):
 @settings(max_examples=25, deadline=None)
 @given(rotors, st.floats(0.05, 0.6), st.floats(-0.05, 0.3))
 def test_efficiency_below_froude(rot, lam, collective_offset):
-    """A propeller making thrust is less efficient than the ideal actuator disk at its thrust, in
-    the core's general form and in the propeller kernel; both finite and converged."""
+    """A propeller making thrust is less efficient than the ideal actuator disk at its thrust, with
+    and without the high-thrust correction; finite."""
     op = OperatingPoint(tip_speed=120.0, climb_speed=lam * 120.0)
     c = 0.1 + collective_offset
-    for res in (solve_rotor(rot, op, c, PH.bemt_settings()), solve_single(rot, op, c, ContraSettings(physics=PH))):
+    for res in (solve_rotor(rot, op, c, PH.bemt_settings()), solve_rotor(rot, op, c, PH.bemt_settings(high_thrust="none"))):
         assert np.isfinite(res.CT) and np.isfinite(res.CP)
         if res.CT > 1e-6 and res.CP > 0:
             assert res.CT * lam / res.CP < ideal_efficiency(res.CT, lam)
@@ -58,8 +57,8 @@ def test_contra_pair_below_froude_and_finite(rot, lam, cf, dc, z):
     total thrust; the coupled solution is finite."""
     p = contra_rotating_pair(rot, separation=z)
     op = OperatingPoint(tip_speed=120.0, climb_speed=lam * 120.0)
-    r = solve_contra(p, op, cf, cf + dc, ContraSettings(physics=PH))
+    r = solve_coaxial(p, op, cf, cf + dc, PH.bemt_settings(**PAIR_OPTIONS))
     assert np.isfinite(r.CT) and np.isfinite(r.CP)
-    assert np.all(np.isfinite(r.rear_incoming_swirl))
-    if r.CT > 1e-6 and r.CP > 0 and r.front.CT > 0 and r.rear.CT > 0:
+    assert np.all(np.isfinite(r.lower_incoming_swirl))
+    if r.CT > 1e-6 and r.CP > 0 and r.upper.CT > 0 and r.lower.CT > 0:
         assert r.efficiency < ideal_efficiency(r.CT, lam)

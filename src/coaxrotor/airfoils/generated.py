@@ -20,18 +20,23 @@ a few 1e-4 only). Points whose NeuralFoil ``analysis_confidence`` falls below ``
 polar, so the post-stall model takes over there.
 
 Compressibility (:func:`compressible_polar`), applied to the cached M = 0 polars at each Mach
-number of the table, by similarity scaling of the trusted incompressible polar:
-cl(alpha, M) = r cl0(alpha g / r), cd = cd0(alpha g / r) + cd_wave, cm = cm0(alpha g / r), where
+number of the table, by similarity scaling of the trusted incompressible polar about its zero-lift
+angle alpha_0 (:func:`zero_lift_angle_deg`): with the mapped angle
+alpha' = alpha_0 + (alpha - alpha_0) g / r,
+cl(alpha, M) = r cl0(alpha'), cd = cd0(alpha') + cd_wave, cm = cm0(alpha'), where
 
 1. g = 1/beta, beta = sqrt(1 - M^2) (Prandtl-Glauert; Mach number capped at ``mach_cap``), so the
-   lift slope at zero lift follows Prandtl-Glauert;
+   lift slope at zero lift follows Prandtl-Glauert and the zero-lift angle does not move with the
+   Mach number (Prandtl-Glauert similarity: the lift of a thin cambered section at a given
+   incidence scales by 1/beta). For the symmetric NACA 00xx sections alpha_0 = 0 and the map is
+   alpha' = alpha g / r;
 2. r = r(M) = Cn1(M) / Cn1(0.3), Cn1 the critical (stall-onset) normal-force coefficient of the
    NACA 0012 in the Leishman-Beddoes model (Leishman & Beddoes, "A semi-empirical model for dynamic
    stall", J. AHS 34(3), 1989: Cn1 = 1.45, 1.2, 1.05, 0.92 at M = 0.3, 0.4, 0.5, 0.6); r = 1 below
    M = 0.3, held at r(0.6) = 0.634 above M = 0.6, where Cn1 marks shock-induced separation onset
    rather than maximum lift. So Cl_max(M) = r Cl_max,0 and the stall keeps its incompressible
-   shape, moving to alpha_s,0 r / g. The same ratio is used for every thickness (an assumption:
-   the model's data are for the NACA 0012). ``stall_mach="none"``: r = 1;
+   shape, moving to alpha_0 + (alpha_s,0 - alpha_0) r / g. The same ratio is used for every
+   thickness (an assumption: the model's data are for the NACA 0012). ``stall_mach="none"``: r = 1;
 3. cd_wave: Korn's relation with Lock's law at the compressible cl (``kernels.korn_drag_rise``,
    kappa_a = 0.87 for conventional sections: M_dd = 0.75 at zero lift for the NACA 0012);
 4. beyond the scaled polar: the Viterna extension of :class:`TabulatedSection`.
@@ -252,32 +257,68 @@ def trusted_range(conf: np.ndarray, min_confidence: float, i0: int) -> tuple[int
     return lo, hi
 
 
+def zero_lift_angle_deg(alpha_deg, cl, *, upward: bool = True) -> float:
+    """Zero of cl(alpha) nearest alpha = 0 (linear between grid points) [deg].
+
+    ``upward=True``: only crossings where cl increases with alpha (the zero-lift angle of a polar
+    with a positive lift slope); ``upward=False``: crossings either way, as the similarity map of
+    :func:`compressible_polar` needs (thick sections at low Reynolds numbers can have a negative
+    lift slope at zero lift: NeuralFoil's tripped NACA 0033 at Re <= 1e6, whose zero-lift angle is
+    0 but whose nearest upward crossings are at -+1.5 to 3 deg). A zero on a grid point is returned
+    exactly (so 0 for a symmetrised symmetric section)."""
+    a = np.asarray(alpha_deg, dtype=float)
+    c = np.asarray(cl, dtype=float)
+    best = None
+    for k in range(a.size - 1):
+        c1, c2 = c[k], c[k + 1]
+        if c1 == c2 or not (min(c1, c2) <= 0.0 <= max(c1, c2)) or (upward and c2 < c1):
+            continue
+        z = a[k] + (a[k + 1] - a[k]) * (c1 / (c1 - c2))
+        if best is None or abs(z) < abs(best):
+            best = z
+    if best is None:
+        raise InputError("cl", "no upward zero crossing" if upward else "no zero crossing", "a polar through zero lift")
+    return float(best)
+
+
 def compressible_polar(
     alpha_deg, cl0, cd0, cm0, confidence, thickness: float, mach: float, *,
     compressibility: str = "prandtl-glauert", stall_mach: str = "leishman-beddoes",
     korn_kappa: float = 0.87, mach_cap: float = 0.95, min_confidence: float = 0.5,
 ):
     """One incompressible polar at Mach number M (see module docstring): (cl, cd, cm) on the
-    alpha grid, NaN outside the kept range.
+    alpha grid [deg], NaN outside the kept range.
 
-    Similarity scaling of the trusted incompressible polar: with g = 1/beta (Prandtl-Glauert,
-    M capped at ``mach_cap``; 1 for ``compressibility="none"``) and r = r(M) the Cl_max ratio,
-    cl(alpha) = r cl0(alpha g / r), cd(alpha) = cd0(alpha g / r) + cd_wave(cl, M),
-    cm(alpha) = cm0(alpha g / r), each incompressible curve read by PCHIP. The lift slope at zero
-    lift is g times the incompressible one, Cl_max is r times it, and the stall keeps its shape
-    (the drag bucket and the moment break move with the stall angle)."""
+    Similarity scaling of the trusted incompressible polar about its zero-lift angle alpha_0: with
+    g = 1/beta (Prandtl-Glauert, M capped at ``mach_cap``; 1 for ``compressibility="none"``),
+    r = r(M) the Cl_max ratio (1 for ``stall_mach="none"``) and the mapped angle
+    alpha' = alpha_0 + (alpha - alpha_0) g / r,
+    cl(alpha) = r cl0(alpha'), cd(alpha) = cd0(alpha') + cd_wave(cl, M), cm(alpha) = cm0(alpha'),
+    each incompressible curve read by PCHIP. The zero-lift angle is the same at every Mach number,
+    the lift slope at zero lift is g times the incompressible one, Cl_max is r times it, and the
+    stall keeps its shape (the drag bucket and the moment break move with the stall angle).
+
+    The trusted range is the index range about alpha = 0 where ``confidence`` >= ``min_confidence``
+    (:func:`trusted_range`), widened to at least one grid point either side of alpha = 0; alpha_0
+    is the zero of cl0 there nearest alpha = 0 (:func:`zero_lift_angle_deg`, crossings either way:
+    0 for a symmetric section), and cl0 must cross zero in that range (else InputError). Outside
+    the range the result is NaN (the post-stall model of :class:`TabulatedSection` takes over)."""
     from scipy.interpolate import PchipInterpolator
 
     a = np.asarray(alpha_deg, dtype=float)
+    cl0 = np.asarray(cl0, dtype=float)
+    cd0 = np.asarray(cd0, dtype=float)
+    cm0 = np.asarray(cm0, dtype=float)
     i0 = int(np.argmin(np.abs(a)))
     lo, hi = trusted_range(np.asarray(confidence), min_confidence, i0)
     lo = min(lo, i0 - 1)
     hi = max(hi, i0 + 1)
     sl = slice(lo, hi + 1)
+    a0 = zero_lift_angle_deg(a[sl], cl0[sl], upward=False)
     g = 1.0 if compressibility == "none" else compressibility_factor(1, mach, mach_cap)
     r = float(clmax_mach_ratio(mach)) if stall_mach == "leishman-beddoes" else 1.0
     k = g / r
-    ap = a * k
+    ap = a0 + (a - a0) * k
     keep = (ap >= a[lo] - 1e-9) & (ap <= a[hi] + 1e-9)
     cl = np.full(a.size, np.nan)
     cd = np.full(a.size, np.nan)

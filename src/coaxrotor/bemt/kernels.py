@@ -1,30 +1,70 @@
-"""Compiled per-station BEMT kernels (Leishman & Ananthan 2006, Eqs. 4-19; THEORY.md).
+"""Compiled per-station BEMT kernel (Leishman & Ananthan 2006, Eqs. 4-19; THEORY.md): the one
+station solve behind every door (single rotor, both rotors of a coaxial, propellers and
+contra-rotating pairs, the design kernels, the batched sweeps, the free-wake coupling).
 
-Notation inside the kernels (maps to the paper):
+Per annulus the kernel takes the velocity ARRIVING at it, in Omega R units:
 
-``lam``     total inflow ratio through the disk, lambda (positive down), Eq. 7
-``lam_in``  the axial velocity arriving at the annulus, in Omega R units: lambda_inf for the upper
-            rotor and the lower rotor outside r_c (Eqs. 15, 19); lambda_inf + lambda_iu(r/r_c)/r_c^2
-            inside r_c on the lower rotor (Eq. 18 as THEORY.md fixes it)
+``lam_in``  axial: lambda_inf for the upper rotor and the lower rotor outside the slipstream
+            (Eqs. 15, 19); lambda_inf + the upper rotor's developed induced velocity inside it
+            (Eq. 18 as THEORY.md fixes it, or a mass-conserving developed slipstream)
+``vt_in``   tangential, positive against the blade's motion: 0 for an isolated rotor, the upper
+            rotor's swirl for the lower rotor of a contra-rotating pair; the air's velocity
+            relative to the blade is then vy = r + vt_in
+
+so the upper rotor, the lower rotor in the upper slipstream (axial plus counter-swirl), a propeller
+in cruise and a windmilling proprotor are the same call. Notation (paper symbols):
+
+``lam``     total axial inflow ratio at the disk, lambda (positive down), Eq. 7
 ``F``       Prandtl tip (and optional root) loss factor, Eqs. 9-10
-``phi``     inflow angle: lam/r in the paper's small-angle form, atan2(lam, r(1 - a')) in the
-            general form
-``a_t``     tangential (swirl) induction a' of the general form (0 when swirl is off)
+``phi``     inflow angle: lam/r in the paper's small-angle form, atan(lam / Ut) in the general form
+``a_t``     own tangential induction a' = u_t / r (u_t the swirl at the disk, half its far-wake value)
 
-Each annulus satisfies  blade element thrust (Eq. 12)  =  momentum thrust (Eq. 11 generalised):
+Each annulus satisfies  blade-element thrust (Eq. 12)  =  momentum thrust (Eq. 11 generalised):
 
     (sigma/2) W^2 (cl cos(phi) - cd sin(phi))  =  4 F |lam| (lam - lam_in) r
 
-where W^2 = r^2 and the bracket is cl in the small-angle form. With a linear lift curve and the
-small-angle form this is the paper's quadratic, whose root is Eq. 15 (Eq. 18 with lam_in);
-:func:`eq15_inflow` gives it in closed form and the tests check the two agree. The root is found
-by a safeguarded Newton iteration on lam (bracketed, bisection fallback) with F evaluated at the
-current lam, i.e. the tip-loss iteration of the paper converged fully.
+and, with swirl, blade-element torque = angular momentum, (sigma/2) W^2 ct r = 4 F |lam| u_t r^2.
 
-The flow states: ``lam >= lam_in`` normal working state (thrust >= 0); ``lam_in/2 <= lam < lam_in``
-windmill state (negative thrust, momentum still valid); if no root exists above lam_in/2 the
-annulus is in the turbulent-wake/brake state, where momentum theory fails: lam is held at
-lam_in/2 and the station is flagged (``STATE_BRAKE``), never returned as NaN.
+Two forms of ONE kernel (``form``):
+
+* small-angle (the paper's Eqs. 12-19, paper-faithful): phi = lam/r, W = r, thrust from cl.
+  With a linear lift curve the balance is the paper's quadratic, whose root is Eq. 15 (Eq. 18 with
+  lam_in); :func:`eq15_inflow` gives it in closed form and the tests check the two agree. The root
+  is found by a safeguarded Newton iteration on lam (bracketed, bisection fallback) with F(lam)
+  inside, i.e. the paper's tip-loss iteration converged fully. No swirl (``vt_in`` is ignored).
+  The turbulent-wake/brake state (no momentum root above lam_in/2) holds lam at lam_in/2 and
+  flags the station, as the paper's momentum theory has no answer there.
+* general: lift and drag resolved through phi, swirl optional, solved in phi with the single
+  residual of Ning (2014, "A simple solution method for the blade element momentum equations with
+  guaranteed convergence", Wind Energy 17) in its propeller form. With sigma' = sigma/(2 r),
+  k = sigma' cn / (4 F sin^2 phi), k' = sigma' ct / (4 F |sin phi| cos phi) (0 without swirl),
+  the momentum equations give lam = lam_in / G(k) and Ut = vy / (1 + k') with G = 1 - k
+  (flow through the disk in the thrust direction), and the residual
+
+      R(phi) = sin(phi) G - (lam_in / vy) cos(phi) (1 + k')
+
+  vanishes where tan(phi) = lam / Ut. Both balances are closed exactly at the root (no inner
+  swirl iteration, no clamp on a'); hover (lam_in = 0) needs no special case. The root is found
+  by a safeguarded Newton iteration in phi (analytic dR/dphi) inside a sign-change bracket on
+  (0, pi/2), or (-pi/2, 0) for flow up through the disk; a scan finds the bracket where the
+  endpoints do not give one. The physical root is the one where R increases through zero.
+  Turbulent-wake / high-thrust windmill state: where the annulus slows the arriving flow by more
+  than 40% (axial induction a = 1 - lam/lam_in > 0.4, G > 5/3) momentum theory fails; Buhl's
+  (2005, NREL/TP-500-36834) empirical thrust with tip loss, CT = 8/9 + (4F - 40/9) a +
+  (50/9 - 4F) a^2, replaces it (``high_thrust=HT_BUHL``), continuous in value and slope at 0.4.
+  Such stations are reported as STATE_BRAKE (converged, with the empirical correction).
+  The section is evaluated at the Reynolds and Mach numbers of W = Ut / cos(phi), lagged by one
+  Newton step and converged with it (no section dependence on W: exact at once).
+
+Implicit-differentiation outputs: each station writes the TOTAL derivatives of lam, dCT/dr,
+dCQ/dr and the own swirl u_t with respect to the local pitch theta, the incoming axial velocity
+lam_in and the incoming swirl vt_in (rows ``O_D*``), so trims have exact Jacobians and the
+optimiser exact gradients (the section's Reynolds/Mach dependence on W is left out of them).
+
+Flow states: ``STATE_NORMAL``; ``STATE_WINDMILL`` (0 < lam < lam_in: negative thrust, momentum
+valid); ``STATE_BRAKE`` (turbulent wake: the general form's Buhl correction, or the small-angle
+form's held lam_in/2); ``STATE_REVERSE`` (negative thrust with no climb: flow up through the
+annulus); ``STATE_NOT_CONVERGED``. A station never returns NaN for a physical impossibility.
 """
 
 from __future__ import annotations
@@ -32,9 +72,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from ..airfoils.kernels import NO_BLEND, NO_BRACKET, section_bracket, section_eval_blended
+from ..airfoils.kernels import NO_BLEND, NO_BRACKET, section_bracket, section_eval, section_eval_blended
 
 # forms and options (strings at the API, small ints only inside the kernels)
 FORM_SMALL_ANGLE = 0
@@ -42,6 +82,9 @@ FORM_GENERAL = 1
 LOSS_NONE = 0
 LOSS_PRANDTL = 1  # the paper's Eq. 10: f = (Nb/2)(1 - r)/(r phi)
 LOSS_PRANDTL_SINE = 2  # propeller form (Glauert): f = (Nb/2)(1 - r)/(r sin phi)
+LOSS_PRANDTL_TAN = 3  # wake advance ratio form (XROTOR/QPROP): f = (Nb/2)(1 - r)/(r tan phi)
+HT_NONE = 0  # momentum theory everywhere (turbulent-wake stations flagged only)
+HT_BUHL = 1  # Buhl's (2005) empirical thrust above axial induction 0.4 (general form)
 
 # station states
 STATE_NORMAL = 0
@@ -57,53 +100,78 @@ O_ALPHA = 2
 O_CL = 3
 O_CD = 4
 O_F = 5
-O_SWIRL = 6
+O_SWIRL = 6  # own tangential induction a' = u_t / r
 O_RE = 7
 O_MACH = 8
 O_DCT = 9  # dCT/dr
 O_DCQ = 10  # dCQ/dr (= dCP/dr)
 O_DCP0 = 11  # profile part of dCP/dr
-O_DLAM_DTHETA = 12  # d lam / d theta at this station (implicit differentiation)
-O_DLAM_DLAMIN = 13  # d lam / d lam_in
-O_DCT_DLAM = 14  # total derivative d(dCT/dr)/d lam along the root (momentum side)
-O_DCQ_DLAM = 15
-O_DCT_DTHETA_PART = 16  # partial d(dCT/dr)/d theta at fixed lam
-O_DCQ_DTHETA_PART = 17
-O_STATE = 18
-O_ITER = 19
-O_RESIDUAL = 20
-O_DR_DLAM = 21  # d residual / d lam at the solution (for sensitivities: d lam = -(dR/dx) dx / O_DR_DLAM)
-O_DBE_DALPHA = 22  # d(dCT/dr)/d alpha at fixed lam (blade-element side)
-N_OUT = 23
+O_DLAM_DTHETA = 12  # total d lam / d theta at this station (implicit differentiation)
+O_DLAM_DLAMIN = 13  # total d lam / d lam_in
+O_DLAM_DVT = 14  # total d lam / d vt_in
+O_DCT_DTHETA = 15  # total d(dCT/dr)/d theta
+O_DCT_DLAMIN = 16
+O_DCT_DVT = 17
+O_DCQ_DTHETA = 18
+O_DCQ_DLAMIN = 19
+O_DCQ_DVT = 20
+O_DUT_DTHETA = 21  # total d u_t / d theta (u_t = a' r, the own swirl at the disk)
+O_DUT_DLAMIN = 22
+O_DUT_DVT = 23
+O_STATE = 24
+O_ITER = 25
+O_RESIDUAL = 26  # final residual: thrust imbalance (small-angle) or R(phi) (general)
+O_VT_IN = 27  # incoming tangential velocity (record)
+N_OUT = 28
 
 TWO_OVER_PI = 2.0 / math.pi
 HALF_PI = 0.5 * math.pi
 
 
 @njit(cache=True, inline="always", fastmath=True)
-def _prandtl_sine(k, phi):
-    """F with f = k / |sin phi| (Glauert's propeller form); returns F, dF/dphi."""
-    F, dF = _prandtl(k, math.sin(phi))
-    return F, dF * math.cos(phi)
-
-
-@njit(cache=True, inline="always", fastmath=True)
-def _prandtl(k, phi):
-    """F = (2/pi) arccos(exp(-f)), f = k / phi (Eq. 9-10 with k = Nb/2 (1-r)/r); returns F, dF/dphi."""
-    aphi = abs(phi)
+def loss_factor(k, phi, form):
+    """One Prandtl loss factor (Eqs. 9-10): F = (2/pi) arccos(exp(-f)), f = k / |d(phi)| with
+    d = phi (the paper's LOSS_PRANDTL), sin(phi) (LOSS_PRANDTL_SINE) or tan(phi)
+    (LOSS_PRANDTL_TAN) and k = (Nb/2)(1 - r)/r (tip) or (Nb/2)(r - r_0)/r_0 (root); a huge k gives
+    F = 1. Returns (F, dF/dphi)."""
+    if form == LOSS_NONE or k >= 1e299:
+        return 1.0, 0.0
     if k <= 0.0:
         return 0.0, 0.0
-    if aphi < 1e-12:
+    if form == LOSS_PRANDTL:
+        d = phi
+        dd = 1.0
+    elif form == LOSS_PRANDTL_SINE:
+        d = math.sin(phi)
+        dd = math.cos(phi)
+    else:
+        c = math.cos(phi)
+        d = math.sin(phi) / c
+        dd = 1.0 / (c * c)
+    ad = abs(d)
+    if ad < 1e-12:
         return 1.0, 0.0
-    f = k / aphi
+    f = k / ad
     if f > 40.0:
         return 1.0, 0.0
     e = math.exp(-f)
     F = TWO_OVER_PI * math.acos(e)
-    # dF/df = (2/pi) e / sqrt(1 - e^2); df/dphi = -f/phi
+    # dF/df = (2/pi) e / sqrt(1 - e^2); df/dphi = -(f/|d|) sign(d) d'(phi)
     dFdf = TWO_OVER_PI * e / math.sqrt(max(1.0 - e * e, 1e-300))
-    s = 1.0 if phi >= 0.0 else -1.0
-    return F, dFdf * (-f / aphi) * s
+    s = 1.0 if d >= 0.0 else -1.0
+    return F, dFdf * (-f / ad) * s * dd
+
+
+@njit(cache=True, inline="always", fastmath=True)
+def _losses(k_tip, k_root, phi, tip_form, root_form):
+    """F = F_tip F_root and dF/dphi."""
+    Ft, dFt = loss_factor(k_tip, phi, tip_form)
+    if k_root > 0.0:
+        Fr, dFr = loss_factor(k_root, phi, root_form)
+    else:
+        Fr = 1.0
+        dFr = 0.0
+    return Ft * Fr, dFt * Fr + Ft * dFr
 
 
 @njit(cache=True)
@@ -117,82 +185,42 @@ def eq15_inflow(sigma, lift_slope, theta, r, climb_ratio, F):
 
 @njit(cache=True, fastmath=True)
 def station_residual(
-    lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, swirl,
-    kind, params, blob, tip_speed, density, viscosity, sound, a_t_in, loss_sine, has_bracket, brk, blend,
+    lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, tip_form, root_form,
+    kind, params, blob, tip_speed, density, viscosity, sound, has_bracket, brk, blend,
 ):
-    """Residual R(lam) = blade-element thrust - momentum thrust, its derivative, and the state.
+    """The annulus' thrust balance as an explicit function of lam (no swirl): Eq. 12 (small-angle:
+    cl only, W = r, phi = lam/r; general: cn through phi = atan(lam/r), W^2 = lam^2 + r^2) minus
+    the momentum thrust 4 F |lam| (lam - lam_in) r (Eq. 11 generalised, F of Eqs. 9-10).
 
-    Returns (R, dR/dlam, dR/dtheta, be_thrust, F, dF/dlam, phi, alpha, cl, cd, dcl, dcd, W2, a_t,
+    The small-angle form's Newton iteration runs on it; the design sensitivities differentiate it.
+    Returns (R, dR/dlam, dR/dtheta, be_thrust, F, dF/dlam, phi, alpha, cl, cd, dcl, dcd, W2,
     Re, M, dphi/dlam, blend). ``has_bracket``/``brk``: a table's (Re, M) brackets fixed for the
     station (small-angle form); ``blend``: the table's blended alpha interval from the previous
     evaluation, reused when alpha stays inside it (the returned ``blend`` is the current one)."""
-    a_t = a_t_in
-    # inner swirl fixed point (general form with swirl only)
-    # (fixed point on a', converged to 1e-14 so the returned state is consistent with a')
-    n_swirl = 1 if (form == FORM_SMALL_ANGLE or swirl == 0) else 80
-    F = 1.0
-    dF = 0.0
-    phi = 0.0
-    dphi = 0.0
-    alpha = 0.0
-    cl = 0.0
-    cd = 0.0
-    dcl = 0.0
-    dcd = 0.0
-    W2 = 0.0
-    Re = 0.0
-    M = 0.0
-    for _ in range(n_swirl):
-        if form == FORM_SMALL_ANGLE:
-            phi = lam / r
-            dphi = 1.0 / r
-            W2 = r * r
-            W = r
-            # the small-angle form has no meaning beyond |phi| = pi/2 (it occurs only at the axis in
-            # strong climb); limiting phi there keeps alpha in the section's domain and R continuous
-            if phi > HALF_PI:
-                phi = HALF_PI
-                dphi = 0.0
-            elif phi < -HALF_PI:
-                phi = -HALF_PI
-                dphi = 0.0
-        else:
-            ut = r * (1.0 - a_t)
-            phi = math.atan2(lam, ut)
-            W2 = lam * lam + ut * ut
-            dphi = ut / W2
-            W = math.sqrt(W2)
-        alpha = theta - phi
-        Re = density * W * tip_speed * chord / viscosity
-        M = W * tip_speed / sound
-        cl, cd, dcl, dcd, blend = section_eval_blended(kind, params, blob, alpha, Re, M, has_bracket, brk, blend)
-        if loss_sine:
-            Ft, dFt = _prandtl_sine(k_tip, phi)
-        else:
-            Ft, dFt = _prandtl(k_tip, phi)
-        if k_root > 0.0:
-            if loss_sine:
-                Fr, dFr = _prandtl_sine(k_root, phi)
-            else:
-                Fr, dFr = _prandtl(k_root, phi)
-        else:
-            Fr = 1.0
-            dFr = 0.0
-        F = Ft * Fr
-        dF = (dFt * Fr + Ft * dFr) * dphi
-        if n_swirl > 1:
-            # tangential momentum: (sigma/2) W^2 ct r = 4 F |lam| a' r^3
-            ct = cl * math.sin(phi) + cd * math.cos(phi)
-            den = 8.0 * max(F, 1e-6) * max(abs(lam), 1e-6) * r * r
-            a_new = sigma * W2 * ct / den
-            # bounded so that the tangential velocity r (1 - a') keeps its sign
-            if a_new > 0.9:
-                a_new = 0.9
-            elif a_new < -0.9:
-                a_new = -0.9
-            if abs(a_new - a_t) < 1e-14:
-                break
-            a_t = 0.5 * (a_t + a_new)
+    if form == FORM_SMALL_ANGLE:
+        phi = lam / r
+        dphi = 1.0 / r
+        W2 = r * r
+        W = r
+        # the small-angle form has no meaning beyond |phi| = pi/2 (it occurs only at the axis in
+        # strong climb); limiting phi there keeps alpha in the section's domain and R continuous
+        if phi > HALF_PI:
+            phi = HALF_PI
+            dphi = 0.0
+        elif phi < -HALF_PI:
+            phi = -HALF_PI
+            dphi = 0.0
+    else:
+        phi = math.atan2(lam, r)
+        W2 = lam * lam + r * r
+        dphi = r / W2
+        W = math.sqrt(W2)
+    alpha = theta - phi
+    Re = density * W * tip_speed * chord / viscosity
+    M = W * tip_speed / sound
+    cl, cd, dcl, dcd, blend = section_eval_blended(kind, params, blob, alpha, Re, M, has_bracket, brk, blend)
+    F, dFp = _losses(k_tip, k_root, phi, tip_form, root_form)
+    dF = dFp * dphi
     if form == FORM_SMALL_ANGLE:
         be = 0.5 * sigma * W2 * cl
         dbe_dalpha = 0.5 * sigma * W2 * dcl
@@ -213,7 +241,7 @@ def station_residual(
     dmom = 4.0 * r * (dF * alam * (lam - lam_in) + F * (slam * (lam - lam_in) + alam))
     R = be - mom
     dR = dbe_dlam - dmom
-    return R, dR, dbe_dalpha, be, F, dF, phi, alpha, cl, cd, dcl, dcd, W2, a_t, Re, M, dphi, blend
+    return R, dR, dbe_dalpha, be, F, dF, phi, alpha, cl, cd, dcl, dcd, W2, Re, M, dphi, blend
 
 
 NO_GUESS = -1e300
@@ -224,7 +252,7 @@ def _taylor_step(res, step, lam, r, sigma, lam_in):
     """The small-angle residual state of :func:`station_residual` moved from lam to lam + step to
     first order (W = r fixed; alpha, phi, cl, cd and F linear in the step); thrust and residual are
     recomputed from the moved state, so the returned residual is the remaining O(step^2) part."""
-    (R, dR, dbe_dalpha, be, F, dF, phi, alpha, cl, cd, dcl, dcd, W2, a_t, Re, M, dphi, blend) = res
+    (R, dR, dbe_dalpha, be, F, dF, phi, alpha, cl, cd, dcl, dcd, W2, Re, M, dphi, blend) = res
     lam1 = lam + step
     dalpha = -dphi * step
     phi1 = phi + dphi * step
@@ -234,73 +262,66 @@ def _taylor_step(res, step, lam, r, sigma, lam_in):
     F1 = F + dF * step
     be1 = 0.5 * sigma * W2 * cl1
     R1 = be1 - 4.0 * F1 * abs(lam1) * (lam1 - lam_in) * r
-    return (R1, dR, dbe_dalpha, be1, F1, dF, phi1, alpha1, cl1, cd1, dcl, dcd, W2, a_t, Re, M, dphi, blend)
+    return (R1, dR, dbe_dalpha, be1, F1, dF, phi1, alpha1, cl1, cd1, dcl, dcd, W2, Re, M, dphi, blend)
 
 
-@njit(cache=True, fastmath=True, inline="always")
-def solve_station(
-    r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl,
+@njit(cache=True, inline="always")
+def _initial_inflow(r, sigma, theta, lam_in, chord, k_tip, kind, params, blob, tip_speed, density, viscosity,
+                    sound, form, has_bracket, brk, blend):
+    """Start of the station iteration: Eq. 15 with the section's linear lift (P_GUESS_SLOPE/
+    P_GUESS_ALPHA0 = slots 22, 23), F = 1 then F at that inflow (the paper's first two tip-loss
+    iterations); for a tabulated (nonlinear) lift curve in the small-angle form, the lift is
+    replaced by its tangent at the first estimate's angle of attack, so Eq. 15 solves the
+    lift-linearised annulus exactly (the secant through the zero-lift angle near stall)."""
+    cla = params[22] if params[22] > 0.0 else (params[0] if kind == 0 else 2.0 * math.pi)
+    th0 = theta - (params[23] if params[22] > 0.0 else (params[1] if kind == 0 else 0.0))
+    F = 1.0
+    lam = lam_in
+    alpha0 = theta - th0
+    n_guess = 3 if (kind != 0 and form == FORM_SMALL_ANGLE) else 2
+    for k in range(n_guess):
+        s = sigma * cla / (16.0 * F) - 0.5 * lam_in
+        disc = s * s + sigma * cla * th0 * r / (8.0 * F)
+        lam = math.sqrt(disc) - s if disc > 0.0 else lam_in
+        if k == n_guess - 1:
+            break
+        F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
+        F = max(F, 0.05)
+        if k == 0 and n_guess == 3:
+            a_g = theta - lam / r
+            cl_g, _cd, dcl_g, _dd, blend = section_eval_blended(
+                kind, params, blob, a_g, density * r * tip_speed * chord / viscosity, r * tip_speed / sound,
+                has_bracket, brk, blend)
+            if dcl_g > 0.2 * cla and dcl_g < 2.0 * cla:
+                cla = dcl_g
+                th0 = theta - (a_g - cl_g / dcl_g)
+            elif abs(a_g - alpha0) > 1e-3:
+                sec = cl_g / (a_g - alpha0)
+                if sec > 0.2 * cla and sec < 2.0 * cla:
+                    cla = sec
+    return lam, blend
+
+
+@njit(cache=True, fastmath=True)
+def _solve_small_angle(
+    r, sigma, theta, lam_in, chord, k_tip, k_root, tip_form, root_form,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
 ):
-    """Solve one annulus; writes the O_* rows of column j of ``out``.
-
-    Start: ``lam_guess`` (a previous solution, e.g. inside a trim) or Eq. 15 with the local linear
-    lift slope, F = 1 then F at that inflow (the paper's first two tip-loss iterations). Then a
-    safeguarded Newton iteration on the residual with F(lam) inside, to ``tol`` relative to the
-    local thrust-gradient scale. The momentum domain is lam >= lam_in/2 (for lam_in > 0)."""
-    # k = (Nb/2)(1 - r)/r of Eq. 10; a huge k gives F = 1 (no tip loss)
-    k_tip = 0.5 * n_blades * (1.0 - r) / r if tip_loss != LOSS_NONE else 1e300
-    loss_sine = tip_loss == LOSS_PRANDTL_SINE or root_loss == LOSS_PRANDTL_SINE
-    k_root = 0.0
-    if root_loss != LOSS_NONE and r_root > 0.0:
-        k_root = 0.5 * n_blades * (r - r_root) / r_root
-    a_t = 0.0
-    # residual scale: 1% of the thrust gradient of the annulus at cl = 1
+    """The paper's small-angle form (Eqs. 12-19): safeguarded Newton on lam, to ``tol`` relative
+    to 1% of the annulus' thrust gradient at cl = 1. The momentum domain is lam >= lam_in/2 (for
+    lam_in > 0)."""
     scale = max(0.5 * sigma * r * r * 0.01, 1e-14)
     lam_min = 0.5 * lam_in if lam_in > 0.0 else -1e300
-    # the small-angle form has W = Omega r: the station's Reynolds and Mach numbers do not change
-    # while lambda iterates, so a table's (Re, M) brackets are found once here
-    has_bracket = False
-    brk = NO_BRACKET
+    # W = Omega r: the station's Reynolds and Mach numbers do not change while lambda iterates,
+    # so a table's (Re, M) brackets are found once here
+    has_bracket, brk = section_bracket(kind, params, blob, density * r * tip_speed * chord / viscosity,
+                                       r * tip_speed / sound)
     blend = NO_BLEND
-    if form == FORM_SMALL_ANGLE:
-        has_bracket, brk = section_bracket(kind, params, blob, density * r * tip_speed * chord / viscosity,
-                                           r * tip_speed / sound)
-    # -- initial guess
     if lam_guess > NO_GUESS * 0.5 and lam_guess >= lam_min:
         lam = lam_guess
     else:
-        # linear-lift estimate of the section (P_GUESS_SLOPE/P_GUESS_ALPHA0 = slots 22, 23)
-        cla = params[22] if params[22] > 0.0 else (params[0] if kind == 0 else 2.0 * math.pi)
-        th0 = theta - (params[23] if params[22] > 0.0 else (params[1] if kind == 0 else 0.0))
-        F = 1.0
-        lam = lam_in
-        alpha0 = theta - th0
-        n_guess = 3 if (kind != 0 and form == FORM_SMALL_ANGLE) else 2
-        for k in range(n_guess):
-            s = sigma * cla / (16.0 * F) - 0.5 * lam_in
-            disc = s * s + sigma * cla * th0 * r / (8.0 * F)
-            lam = math.sqrt(disc) - s if disc > 0.0 else lam_in
-            if k == n_guess - 1:
-                break
-            F, _d = _prandtl(k_tip, lam / r)
-            F = max(F, 0.05)
-            if k == 0 and n_guess == 3:
-                # a nonlinear (tabulated) lift curve: replace the linear lift by its tangent at the
-                # first estimate's angle of attack (cl ~ cl_g + dcl_g (alpha - alpha_g)), so the
-                # closed form (Eq. 15) solves the lift-linearised annulus exactly; the secant through
-                # the zero-lift angle where the tangent is unusable (near stall)
-                a_g = theta - lam / r
-                cl_g, _cd, dcl_g, _dd, blend = section_eval_blended(
-                    kind, params, blob, a_g, density * r * tip_speed * chord / viscosity, r * tip_speed / sound,
-                    has_bracket, brk, blend)
-                if dcl_g > 0.2 * cla and dcl_g < 2.0 * cla:
-                    cla = dcl_g
-                    th0 = theta - (a_g - cl_g / dcl_g)
-                elif abs(a_g - alpha0) > 1e-3:
-                    sec = cl_g / (a_g - alpha0)
-                    if sec > 0.2 * cla and sec < 2.0 * cla:
-                        cla = sec
+        lam, blend = _initial_inflow(r, sigma, theta, lam_in, chord, k_tip, kind, params, blob, tip_speed, density,
+                                     viscosity, sound, FORM_SMALL_ANGLE, has_bracket, brk, blend)
         if lam < lam_min:
             lam = lam_min
     lo = lam_min
@@ -308,18 +329,16 @@ def solve_station(
     state = STATE_NORMAL
     converged = False
     it = 0
-    res = station_residual(
-        lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, swirl,
-        kind, params, blob, tip_speed, density, viscosity, sound, a_t, loss_sine, has_bracket, brk, blend,
-    )
-    # small-angle form: once a Newton step is tiny (|R| <= 1e-2 sqrt(tol) scale, so the step's own
-    # error ~ R^2 is far below tol), take it without another section evaluation: the state moves by
-    # its first-order Taylor update (exact to O(step^2); see _taylor_step)
-    taylor_tol = 1e-2 * math.sqrt(tol) * scale if form == FORM_SMALL_ANGLE else -1.0
+    res = station_residual(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE, tip_form,
+                           root_form, kind, params, blob, tip_speed, density, viscosity, sound, has_bracket, brk,
+                           blend)
+    # once a Newton step is tiny (|R| <= 1e-2 sqrt(tol) scale, so the step's own error ~ R^2 is far
+    # below tol), take it without another section evaluation: the state moves by its first-order
+    # Taylor update (exact to O(step^2); see _taylor_step)
+    taylor_tol = 1e-2 * math.sqrt(tol) * scale
     for it in range(1, max_iter + 1):
         R = res[0]
         dR = res[1]
-        a_t = res[13]
         if abs(R) <= tol * scale:
             converged = True
             break
@@ -353,87 +372,395 @@ def solve_station(
             converged = True
             break
         lam = lam_new
-        res = station_residual(
-            lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, swirl,
-            kind, params, blob, tip_speed, density, viscosity, sound, a_t, loss_sine, has_bracket, brk, res[17],
-        )
+        res = station_residual(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE, tip_form,
+                               root_form, kind, params, blob, tip_speed, density, viscosity, sound, has_bracket,
+                               brk, res[16])
     if state == STATE_NORMAL:
         if not converged:
             state = STATE_NOT_CONVERGED
         elif lam < lam_in:
             state = STATE_WINDMILL if lam_in > 0.0 else STATE_REVERSE
-    _write(out, j, lam, res, sigma, r, state, it, res[0], form)
-
-
-@njit(cache=True, inline="always")
-def _write(out, j, lam, res, sigma, r, state, it, R, form):
-    (R_, dR, dbe_dalpha, be, F, dF, phi, alpha, cl, cd, dcl, dcd, W2, a_t, Re, M, dphi, _blend) = res
+    (R, dR, dbe_dalpha, be, F, dF, phi, alpha, cl, cd, dcl, dcd, W2, Re, M, dphi, _blend) = res
     out[O_LAM, j] = lam
     out[O_PHI, j] = phi
     out[O_ALPHA, j] = alpha
     out[O_CL, j] = cl
     out[O_CD, j] = cd
     out[O_F, j] = F
-    out[O_SWIRL, j] = a_t
+    out[O_SWIRL, j] = 0.0
     out[O_RE, j] = Re
     out[O_MACH, j] = M
     out[O_DCT, j] = be
-    if form == FORM_SMALL_ANGLE:
-        # dCQ/dr = (sigma/2) r^2 (cl phi + cd) r = lam dCT/dr + (sigma/2) cd r^3
-        dcp0 = 0.5 * sigma * cd * r * r * r
-        dcq = lam * be + dcp0
-        dct_dth = dbe_dalpha
-        dcq_dth = lam * dbe_dalpha + 0.5 * sigma * dcd * r * r * r
-        # d(dCQ)/dlam at fixed theta: be + lam dbe/dlam + (sigma/2) r^3 dcd dalpha/dlam
-        dbe_dlam = -dbe_dalpha * dphi
-        dcq_dlam = be + lam * dbe_dlam - 0.5 * sigma * dcd * r * r * r * dphi
-    else:
-        cph = math.cos(phi)
-        sph = math.sin(phi)
-        ut = r * (1.0 - a_t)
-        dcq = 0.5 * sigma * W2 * (cl * sph + cd * cph) * r
-        dcp0 = 0.5 * sigma * W2 * cd * (r * cph + lam * sph)
-        dct_dth = dbe_dalpha
-        dcq_dth = 0.5 * sigma * W2 * (dcl * sph + dcd * cph) * r
-        cn = cl * cph - cd * sph
-        dcn_dalpha = dcl * cph - dcd * sph
-        dbe_dlam = 0.5 * sigma * (2.0 * lam * cn + W2 * (-dcn_dalpha * dphi + (-cl * sph - cd * cph) * dphi))
-        ctq = cl * sph + cd * cph
-        dct_dalpha = dcl * sph + dcd * cph
-        dcq_dlam = 0.5 * sigma * r * (2.0 * lam * ctq + W2 * (-dct_dalpha * dphi + (cl * cph - cd * sph) * dphi))
-    out[O_DCQ, j] = dcq
+    # dCQ/dr = (sigma/2) r^2 (cl phi + cd) r = lam dCT/dr + (sigma/2) cd r^3 (Eqs. 16-17)
+    dcp0 = 0.5 * sigma * cd * r * r * r
+    out[O_DCQ, j] = lam * be + dcp0
     out[O_DCP0, j] = dcp0
-    # implicit differentiation of R(lam, theta, lam_in) = 0
+    # implicit differentiation of R(lam, theta, lam_in) = 0; dR/dlam_in = +4 F |lam| r
     if dR != 0.0 and state != STATE_BRAKE:
         dlam_dth = -dbe_dalpha / dR
-        # dR/dlam_in = +4 F |lam| r
         dlam_dlamin = -(4.0 * F * abs(lam) * r) / dR
     else:
         dlam_dth = 0.0
-        dlam_dlamin = 0.0
+        dlam_dlamin = 0.5 if state == STATE_BRAKE else 0.0
+    dbe_dlam = -dbe_dalpha * dphi
+    dcq_dlam = be + lam * dbe_dlam - 0.5 * sigma * dcd * r * r * r * dphi
+    dcq_dth = lam * dbe_dalpha + 0.5 * sigma * dcd * r * r * r
     out[O_DLAM_DTHETA, j] = dlam_dth
     out[O_DLAM_DLAMIN, j] = dlam_dlamin
-    out[O_DCT_DLAM, j] = dbe_dlam
-    out[O_DCQ_DLAM, j] = dcq_dlam
-    out[O_DCT_DTHETA_PART, j] = dct_dth
-    out[O_DCQ_DTHETA_PART, j] = dcq_dth
+    out[O_DLAM_DVT, j] = 0.0
+    out[O_DCT_DTHETA, j] = dbe_dalpha + dbe_dlam * dlam_dth
+    out[O_DCT_DLAMIN, j] = dbe_dlam * dlam_dlamin
+    out[O_DCT_DVT, j] = 0.0
+    out[O_DCQ_DTHETA, j] = dcq_dth + dcq_dlam * dlam_dth
+    out[O_DCQ_DLAMIN, j] = dcq_dlam * dlam_dlamin
+    out[O_DCQ_DVT, j] = 0.0
+    out[O_DUT_DTHETA, j] = 0.0
+    out[O_DUT_DLAMIN, j] = 0.0
+    out[O_DUT_DVT, j] = 0.0
     out[O_STATE, j] = state
     out[O_ITER, j] = it
     out[O_RESIDUAL, j] = R
-    out[O_DR_DLAM, j] = dR
-    out[O_DBE_DALPHA, j] = dbe_dalpha
+    out[O_VT_IN, j] = 0.0
+
+
+@njit(cache=True, inline="always")
+def _buhl(k_wt, F):
+    """Axial induction a of Buhl's (2005) empirical thrust in the turbulent-wake state, from
+    4 F k_wt (1 - a)^2 = 8/9 + (4F - 40/9) a + (50/9 - 4F) a^2 (the blade-element thrust written
+    with the wind-turbine k_wt = G - 1 set equal to Buhl's curve), the root below 1; returns
+    (a, da/dk_wt, da/dF) by implicit differentiation of the quadratic Q(a) = 0."""
+    x = 2.0 * F * k_wt
+    g1 = x + F - 10.0 / 9.0
+    g2 = max(x - F * (4.0 / 3.0 - F), 0.0)
+    g3 = x + 2.0 * F - 25.0 / 9.0
+    if abs(g3) < 1e-6:
+        a = 1.0 - 1.0 / (2.0 * math.sqrt(max(g2, 1e-300)))
+    else:
+        a = (g1 - math.sqrt(g2)) / g3
+    A = 4.0 * F * k_wt - 50.0 / 9.0 + 4.0 * F
+    B = -8.0 * F * k_wt - 4.0 * F + 40.0 / 9.0
+    dQa = 2.0 * A * a + B
+    om = 1.0 - a
+    dQk = 4.0 * F * om * om
+    dQF = 4.0 * k_wt * om * om - 4.0 * a * om
+    if dQa == 0.0:
+        return a, 0.0, 0.0
+    return a, -dQk / dQa, -dQF / dQa
+
+
+@njit(cache=True)
+def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
+              kind, params, blob, tip_speed, density, viscosity, sound, kp_re, cl_lnw, cd_lnw):
+    """Everything of the general form at inflow angle ``phi`` (module docstring, Ning 2014):
+    (R, dR/dphi, dR/dtheta, G, dG/dphi, dG/dtheta, k', dk'/dphi, dk'/dtheta, F, cl, cd, cn, ct,
+    cn_phi, cn_theta, ct_phi, ct_theta, Re, M, k', region). The section is taken at the Reynolds
+    and Mach numbers of the relative speed W = vy / ((1 + kp_re) cos phi), exact in phi; only the
+    swirl factor ``kp_re`` in it comes from the previous evaluation (the iteration converges it;
+    without swirl it is 0 and W exact). ``cl_lnw``, ``cd_lnw``: d(cl, cd)/d ln W of the section (its
+    Reynolds and Mach dependence), so that dR/dphi includes W(phi). region: 0 momentum, 1 Buhl."""
+    s = math.sin(phi)
+    c = math.cos(phi)
+    alpha = theta - phi
+    W_re = abs(vy / ((1.0 + kp_re) * max(c, 1e-12)))
+    Re = density * W_re * tip_speed * chord / viscosity
+    M = W_re * tip_speed / sound
+    cl, cd, dcl, dcd = section_eval(kind, params, blob, alpha, Re, M)
+    F, dF = _losses(k_tip, k_root, phi, tip_form, root_form)
+    if F < 1e-12:
+        F = 1e-12
+        dF = 0.0
+    sp = 0.5 * sigma / r
+    cn = cl * c - cd * s
+    ct = cl * s + cd * c
+    cn_t = dcl * c - dcd * s
+    ct_t = dcl * s + dcd * c
+    # d/dphi at fixed theta: alpha = theta - phi, the resolution angle, and W (d ln W/dphi = tan phi)
+    tph = s / max(c, 1e-12)
+    cn_p = -cn_t - cl * s - cd * c + (cl_lnw * c - cd_lnw * s) * tph
+    ct_p = -ct_t + cl * c - cd * s + (cl_lnw * s + cd_lnw * c) * tph
+    s2 = s * s
+    Fs2 = F * s2
+    k = 0.25 * sp * cn / Fs2
+    k_p = 0.25 * sp * (cn_p / Fs2 - cn * (dF * s2 + 2.0 * F * s * c) / (Fs2 * Fs2))
+    k_t = 0.25 * sp * cn_t / Fs2
+    sg = 1.0 if s >= 0.0 else -1.0
+    if swirl:
+        den = 4.0 * F * abs(s) * c
+        den_p = 4.0 * (dF * abs(s) * c + F * sg * (c * c - s2))
+        kp = sp * ct / den
+        kp_p = sp * (ct_p * den - ct * den_p) / (den * den)
+        kp_t = sp * ct_t / den
+    else:
+        kp = 0.0
+        kp_p = 0.0
+        kp_t = 0.0
+    G = 1.0 - sg * k
+    G_p = -sg * k_p
+    G_t = -sg * k_t
+    region = 0
+    if high_thrust == HT_BUHL and sg * vx > 0.0 and G > 5.0 / 3.0:
+        # the annulus slows the arriving flow by more than 40%: Buhl's empirical thrust
+        kw = G - 1.0
+        a, a_k, a_F = _buhl(kw, F)
+        G = 1.0 / (1.0 - a)
+        GG = G * G
+        G_p = GG * (a_k * G_p + a_F * dF)
+        G_t = GG * a_k * G_t
+        region = 1
+    q = vx / vy
+    R = s * G - q * c * (1.0 + kp)
+    R_p = c * G + s * G_p - q * (-s * (1.0 + kp) + c * kp_p)
+    R_t = s * G_t - q * c * kp_t
+    return (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M,
+            kp, region)
+
+
+PHI_EDGE = 1e-7
+
+
+@njit(cache=True)
+def _solve_general(
+    r, sigma, theta, lam_in, vt_in, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
+    kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
+):
+    """The general form in phi (module docstring): safeguarded Newton inside a sign-change bracket."""
+    vx = lam_in
+    vy = r + vt_in
+    if not (vy > 0.0):
+        vy = 1e-9
+    # -- initial guess: a previous solution, or Eq. 15 with the section's linear lift
+    if lam_guess > NO_GUESS * 0.5:
+        lam0 = lam_guess
+    else:
+        lam0, _b = _initial_inflow(r, sigma, theta, lam_in, chord, k_tip, kind, params, blob, tip_speed, density,
+                                   viscosity, sound, FORM_GENERAL, False, NO_BRACKET, NO_BLEND)
+    phi = math.atan2(lam0, vy)
+    W = 0.0  # the swirl factor k' of the section's relative speed (lagged by one evaluation)
+    # the section's sensitivity to its relative speed (Reynolds and Mach numbers), once per station
+    c0 = math.cos(phi)
+    W0 = vy / max(c0, 1e-6)
+    re0 = density * W0 * tip_speed * chord / viscosity
+    m0 = W0 * tip_speed / sound
+    cl1, cd1, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0, m0)
+    cl2, cd2, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0 * 1.0001, m0 * 1.0001)
+    cl_lnw = (cl2 - cl1) / math.log(1.0001)
+    cd_lnw = (cd2 - cd1) / math.log(1.0001)
+    w_dep = swirl and (cl_lnw != 0.0 or cd_lnw != 0.0)
+    # the bracket assumed from the propeller working state: R(0+) < 0 < R(pi/2) (Ning 2014);
+    # verified below when the iteration runs into its ends
+    if phi > 0.0 or vx > 0.0:
+        lo = PHI_EDGE
+        hi = HALF_PI - PHI_EDGE
+    else:
+        lo = -HALF_PI + PHI_EDGE
+        hi = -PHI_EDGE
+    phi = min(max(phi, lo + 1e-6), hi - 1e-6)
+    lo_known = False
+    hi_known = False
+    converged = False
+    scanned = False
+    it = 0
+    st = phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
+                   kind, params, blob, tip_speed, density, viscosity, sound, W, cl_lnw, cd_lnw)
+    for it in range(1, max_iter + 1):
+        R = st[0]
+        dR = st[1]
+        W_next = st[20]
+        w_ok = (not w_dep) or abs(W_next - W) <= 1e-12 * (1.0 + abs(W))
+        sph = abs(math.sin(phi))
+        if abs(R) <= tol * (sph * (1.0 + abs(1.0 - st[3])) + abs(vx / vy) * math.cos(phi) * (1.0 + abs(st[6]))) \
+                and w_ok and dR > 0.0:
+            converged = True
+            break
+        # the bracket is updated only from evaluations whose lagged swirl factor (in the section's
+        # relative speed) has settled, so that it brackets the root of the converged function
+        # The physical root is where R rises through zero: keep lo < hi with R(lo) < 0 < R(hi).
+        # A negative point right of a positive one means a falling crossing lies between them and
+        # the rising root further right; a positive point left of a negative one is ignored.
+        if (not w_dep) or abs(W_next - W) <= 1e-9 * (1.0 + abs(W)):
+            if R < 0.0:
+                if hi_known and phi >= hi:
+                    hi = HALF_PI - PHI_EDGE if phi > 0.0 else -PHI_EDGE
+                    hi_known = False
+                lo = phi
+                lo_known = True
+            elif R > 0.0 and not (lo_known and phi <= lo):
+                hi = phi
+                hi_known = True
+        new = phi - R / dR if dR > 0.0 else phi
+        if not (dR > 0.0 and new > lo and new < hi):
+            new = 0.5 * (lo + hi)
+        if abs(new - phi) <= 1e-15 * max(1.0, abs(phi)) and w_ok:
+            converged = abs(R) <= 1e-9
+            if converged:
+                break
+        if (hi - lo) < 1e-13 and not (lo_known and hi_known):
+            # the iteration ran into an end of the assumed bracket without a sign change there:
+            # scan both half-ranges for the crossing where R increases through zero
+            if scanned:
+                break
+            scanned = True
+            found = False
+            n_scan = 48
+            best_lo = 0.0
+            best_hi = 0.0
+            for half in range(2):
+                if found:
+                    break
+                if half == 0:
+                    a0 = PHI_EDGE
+                    a1 = HALF_PI - PHI_EDGE
+                else:
+                    a0 = -HALF_PI + PHI_EDGE
+                    a1 = -PHI_EDGE
+                prev_p = a0
+                prev_r = phi_state(a0, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl,
+                                   high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, W, cl_lnw,
+                                   cd_lnw)[0]
+                # the rightmost rising crossing of this half-range
+                for m in range(1, n_scan + 1):
+                    t = m / n_scan
+                    pm = a0 + (a1 - a0) * t * t if half == 0 else a1 - (a1 - a0) * t * t
+                    rm = phi_state(pm, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl,
+                                   high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, W, cl_lnw,
+                                   cd_lnw)[0]
+                    if half == 0:
+                        if prev_r < 0.0 and rm >= 0.0:
+                            best_lo = prev_p
+                            best_hi = pm
+                            found = True
+                    else:
+                        # walking down from -0: a rising crossing has R >= 0 above, R < 0 below
+                        if rm < 0.0 and prev_r >= 0.0 and not found:
+                            best_lo = pm
+                            best_hi = prev_p
+                            found = True
+                    prev_p = pm
+                    prev_r = rm
+            if not found:
+                break
+            lo = best_lo
+            hi = best_hi
+            lo_known = True
+            hi_known = True
+            new = 0.5 * (lo + hi)
+        phi = new
+        W = W_next if abs(W_next) < 1e3 else W
+        st = phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
+                       kind, params, blob, tip_speed, density, viscosity, sound, W, cl_lnw, cd_lnw)
+    (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M, W_next,
+     region) = st
+    s = math.sin(phi)
+    c = math.cos(phi)
+    opk = 1.0 + kp
+    Ut = vy / opk
+    lam = Ut * s / c
+    W2 = Ut * Ut / (c * c)
+    u_t = vy - Ut
+    state = STATE_NORMAL
+    if not converged or not math.isfinite(lam):
+        state = STATE_NOT_CONVERGED
+    elif region == 1 or (vx > 0.0 and lam < 0.0):
+        state = STATE_BRAKE
+    elif lam < vx:
+        state = STATE_WINDMILL if vx > 0.0 else STATE_REVERSE
+    half_s = 0.5 * sigma
+    be = half_s * W2 * cn
+    dcq = half_s * W2 * ct * r
+    out[O_LAM, j] = lam
+    out[O_PHI, j] = phi
+    out[O_ALPHA, j] = theta - phi
+    out[O_CL, j] = cl
+    out[O_CD, j] = cd
+    out[O_F, j] = F
+    out[O_SWIRL, j] = u_t / r
+    out[O_RE, j] = Re
+    out[O_MACH, j] = M
+    out[O_DCT, j] = be
+    out[O_DCQ, j] = dcq
+    # profile power: the drag's share of the torque plus its share of the thrust power
+    out[O_DCP0, j] = half_s * W2 * cd * (r * c + lam * s)
+    # implicit differentiation of R(phi; theta, vx, vy) = 0
+    if R_p != 0.0 and state != STATE_NOT_CONVERGED:
+        R_vx = -c * opk / vy
+        R_vy = vx * c * opk / (vy * vy)
+        dph_th = -R_t / R_p
+        dph_vx = -R_vx / R_p
+        dph_vy = -R_vy / R_p
+    else:
+        dph_th = 0.0
+        dph_vx = 0.0
+        dph_vy = 0.0
+    # partials at fixed phi of Ut = vy/(1 + k'), lam = Ut tan(phi), W^2 = Ut^2/cos^2(phi)
+    Ut_p = -vy * kp_p / (opk * opk)
+    Ut_t = -vy * kp_t / (opk * opk)
+    Ut_vy = 1.0 / opk
+    lam_p = Ut_p * s / c + Ut / (c * c)
+    lam_t = Ut_t * s / c
+    lam_vy = Ut_vy * s / c
+    W2_p = 2.0 * Ut * Ut_p / (c * c) + 2.0 * Ut * Ut * s / (c * c * c)
+    W2_t = 2.0 * Ut * Ut_t / (c * c)
+    W2_vy = 2.0 * Ut * Ut_vy / (c * c)
+    ct_b_p = half_s * (W2_p * cn + W2 * cn_p)
+    ct_b_t = half_s * (W2_t * cn + W2 * cn_t)
+    ct_b_vy = half_s * W2_vy * cn
+    cq_b_p = half_s * r * (W2_p * ct + W2 * ct_p)
+    cq_b_t = half_s * r * (W2_t * ct + W2 * ct_t)
+    cq_b_vy = half_s * r * W2_vy * ct
+    out[O_DLAM_DTHETA, j] = lam_t + lam_p * dph_th
+    out[O_DLAM_DLAMIN, j] = lam_p * dph_vx
+    out[O_DLAM_DVT, j] = lam_vy + lam_p * dph_vy
+    out[O_DCT_DTHETA, j] = ct_b_t + ct_b_p * dph_th
+    out[O_DCT_DLAMIN, j] = ct_b_p * dph_vx
+    out[O_DCT_DVT, j] = ct_b_vy + ct_b_p * dph_vy
+    out[O_DCQ_DTHETA, j] = cq_b_t + cq_b_p * dph_th
+    out[O_DCQ_DLAMIN, j] = cq_b_p * dph_vx
+    out[O_DCQ_DVT, j] = cq_b_vy + cq_b_p * dph_vy
+    out[O_DUT_DTHETA, j] = -(Ut_t + Ut_p * dph_th)
+    out[O_DUT_DLAMIN, j] = -Ut_p * dph_vx
+    out[O_DUT_DVT, j] = 1.0 - (Ut_vy + Ut_p * dph_vy)
+    out[O_STATE, j] = state
+    out[O_ITER, j] = it
+    out[O_RESIDUAL, j] = R
+    out[O_VT_IN, j] = vt_in
+
+
+@njit(cache=True)
+def solve_station(
+    r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust,
+    kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
+):
+    """Solve one annulus at blade pitch ``theta`` [rad] with the axial ``lam_in`` and tangential
+    ``vt_in`` velocities arriving at it; writes the O_* rows of column j of ``out``.
+
+    ``lam_guess``: a previous solution (e.g. inside a trim) or NO_GUESS (then Eq. 15 with the
+    section's linear lift). ``form``: FORM_SMALL_ANGLE (the paper's Eqs. 12-19) or FORM_GENERAL
+    (phi residual, module docstring); ``swirl`` and ``high_thrust`` act in the general form."""
+    # k = (Nb/2)(1 - r)/r of Eq. 10; a huge k gives F = 1 (no tip loss)
+    k_tip = 0.5 * n_blades * (1.0 - r) / r if tip_loss != LOSS_NONE else 1e300
+    k_root = 0.0
+    if root_loss != LOSS_NONE and r_root > 0.0:
+        k_root = 0.5 * n_blades * (r - r_root) / r_root
+    if form == FORM_SMALL_ANGLE:
+        _solve_small_angle(r, sigma, theta, lam_in, chord, k_tip, k_root, tip_loss, root_loss, kind, params, blob,
+                           tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j)
+    else:
+        _solve_general(r, sigma, theta, lam_in, vt_in, chord, k_tip, k_root, tip_loss, root_loss, swirl != 0,
+                       high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
+                       max_iter, out, j)
 
 
 @njit(cache=True)
 def solve_rotor_stations(
-    r, dr, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl,
+    r, dr, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust,
     kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out,
 ):
     """Solve every annulus of one rotor (stations are independent, Eq. 13)."""
     for j in range(r.size):
         solve_station(
-            r[j], sigma[j], theta[j], lam_in[j], chord[j], n_blades, r_root, tip_loss, root_loss, form, swirl,
-            kinds[j], params[j], blob, tip_speed, density, viscosity, sound, lam_guess[j], tol, max_iter, out, j,
+            r[j], sigma[j], theta[j], lam_in[j], vt_in[j], chord[j], n_blades, r_root, tip_loss, root_loss, form,
+            swirl, high_thrust, kinds[j], params[j], blob, tip_speed, density, viscosity, sound, lam_guess[j], tol,
+            max_iter, out, j,
         )
 
 
@@ -471,70 +798,137 @@ def summarize_rotor(out, dr):
     return ct, cq, cp0, int(it), res, counts[STATE_WINDMILL], counts[STATE_BRAKE], counts[STATE_NOT_CONVERGED], counts[STATE_REVERSE]
 
 
-@njit(cache=True)
-def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, dr_upper, r_root_upper, wake_contraction, variant):
-    """Axial inflow arriving at the lower rotor's annuli from the upper slipstream (THEORY.md).
+# lower-rotor slipstream models (BEMTSettings.lower_inflow)
+SLIP_STREAMTUBE = 0
+SLIP_SAME_RADIUS = 1
+SLIP_DISK_AVERAGE = 2
+SLIP_DEVELOPED = 3
 
-    variant 0 'streamtube' (default): lam_inf + lam_iu(r / r_c) / r_c^2 inside r_c (the upper annulus
-    at r_u reaches the lower rotor at r_c r_u; mass conservation per streamtube);
-    variant 1 'same-radius': lam_inf + lam_iu(r) / r_c^2 inside r_c (Eq. 18 read literally);
-    variant 2 'disk-average': lam_inf + <lam_iu> / r_c^2 inside r_c, <.> the area average over the
-    upper disk. Outside r_c the lower rotor sees lam_inf (Eq. 19). Inside the upper rotor's root
+
+@njit(cache=True)
+def development_factor(z):
+    """kappa(z) = 1 + z / sqrt(z^2 + 1): the induced axial velocity a distance z (in R) behind a
+    uniformly loaded actuator disk, on its axis, relative to its value at the disk (1 at the disk,
+    2 far downstream)."""
+    z = max(z, 0.0)
+    return 1.0 + z / math.sqrt(z * z + 1.0)
+
+
+@njit(cache=True)
+def _interp_upper(r_upper, values, ru):
+    """Linear interpolation on the upper stations (clamped at the ends): (value, k, t)."""
+    nu = r_upper.size
+    if nu == 1:
+        return values[0], 0, 0.0
+    if ru <= r_upper[0]:
+        k = 0
+        t = 0.0
+    elif ru >= r_upper[nu - 1]:
+        k = nu - 2
+        t = 1.0
+    else:
+        k = np.searchsorted(r_upper, ru) - 1
+        t = (ru - r_upper[k]) / (r_upper[k + 1] - r_upper[k])
+    return values[k] * (1.0 - t) + values[k + 1] * t, k, t
+
+
+@njit(cache=True)
+def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r_root_upper, wake_contraction,
+                   variant, separation, carry_swirl):
+    """Axial and tangential velocity arriving at the lower rotor's annuli from the upper slipstream.
+
+    Axial (THEORY.md; Eqs. 18-19), by ``variant``:
+    0 'streamtube' (default): lam_inf + lam_iu(r / r_c) / r_c^2 inside r_c (the upper annulus at r_u
+      reaches the lower rotor at r_c r_u; the induced flow of each streamtube conserved);
+    1 'same-radius': lam_inf + lam_iu(r) / r_c^2 inside r_c (Eq. 18 read literally);
+    2 'disk-average': lam_inf + <lam_iu> / r_c^2 inside r_c, <.> the area average over the upper disk;
+    3 'developed': a mass-conserving developed slipstream: the upper rotor's induced velocity has
+      grown to kappa(z) lam_iu at z = separation/R (:func:`development_factor`) and each streamtube
+      conserves its mass flux, (lam_inf + lam_iu) d(r_u^2) = (lam_inf + kappa lam_iu) d(r_l^2), which
+      maps r_u to r_l and gives the contraction r_c = r_l(1) from the loading (the ideal 2^-1/2 in
+      hover far downstream; in climb less contraction, and no loss of the free-stream mass flux).
+    Outside the slipstream the lower rotor sees lam_inf (Eq. 19); inside the upper rotor's root
     cutout the streamtube carries no induced velocity.
-    Returns (lam_in_lower, d lam_in / d lam_iu weights as (index, weight) pairs for the chain rule)."""
+
+    Tangential (``carry_swirl``): the upper annulus leaves with the swirl 2 u_t,u (twice its value at
+    the disk, the actuator-disk jump); angular momentum is conserved along the streamtube, so the
+    lower annulus at r_l meets vt_in = 2 u_t,u(r_u) r_u / r_l turning against its blades
+    (counter-rotation).
+
+    Returns (lam_in_lower, vt_in_lower, idx, w, inside, source_radius, r_c): the interpolation data
+    (index, weight) on the upper stations for the chain rule, the upper radius each lower station's
+    streamtube came from and the contraction used."""
     n = r_lower.size
     lam_in = np.empty(n)
+    vt_in = np.zeros(n)
     idx = np.zeros(n, dtype=np.int64)
     w = np.zeros(n)
     inside = np.zeros(n, dtype=np.bool_)
-    rc2 = wake_contraction * wake_contraction
+    src = np.full(n, np.nan)
     nu = r_upper.size
-    avg = 0.0
-    if variant == 2:
-        num = 0.0
+    rc = wake_contraction
+    kappa = 1.0
+    rl2 = np.empty(nu + 1)
+    ru2 = np.empty(nu + 1)
+    if variant == SLIP_DEVELOPED:
+        kappa = development_factor(separation)
+        # edges of the upper annuli and their images at the lower plane (continuity per streamtube)
+        ru2[0] = (r_upper[0] - 0.5 * dr_upper[0]) ** 2
+        rl2[0] = ru2[0]
         for k in range(nu):
-            num += lam_i_upper[k] * 2.0 * r_upper[k] * dr_upper[k]
-        avg = num  # area average over the unit disk (area pi, weight 2 r dr / 1)
+            e1 = r_upper[k] + 0.5 * dr_upper[k]
+            ru2[k + 1] = e1 * e1
+            num = lam_inf + lam_i_upper[k]
+            den = lam_inf + kappa * lam_i_upper[k]
+            ratio = num / den if abs(den) > 1e-12 else 1.0 / kappa
+            ratio = min(max(ratio, 0.05), 20.0)
+            rl2[k + 1] = rl2[k] + ratio * (ru2[k + 1] - ru2[k])
+        rc = math.sqrt(rl2[nu])
+    rc2 = rc * rc
+    avg = 0.0
+    if variant == SLIP_DISK_AVERAGE:
+        for k in range(nu):
+            avg += lam_i_upper[k] * 2.0 * r_upper[k] * dr_upper[k]  # area average over the unit disk
     for j in range(n):
         rl = r_lower[j]
-        if rl > wake_contraction:
-            lam_in[j] = lam_inf
+        lam_in[j] = lam_inf
+        if rl > rc:
             continue
-        inside[j] = True
-        if variant == 2:
-            lam_in[j] = lam_inf + avg / rc2
-            continue
-        ru = rl / wake_contraction if variant == 0 else rl
+        if variant == SLIP_DEVELOPED:
+            if rl * rl < rl2[0]:
+                continue
+            # the upper radius of this streamtube: the map r_l^2 -> r_u^2 is piecewise linear
+            m = np.searchsorted(rl2, rl * rl) - 1
+            m = min(max(m, 0), nu - 1)
+            t2 = (rl * rl - rl2[m]) / (rl2[m + 1] - rl2[m]) if rl2[m + 1] > rl2[m] else 0.0
+            ru = math.sqrt(ru2[m] + t2 * (ru2[m + 1] - ru2[m]))
+        elif variant == SLIP_SAME_RADIUS:
+            ru = rl
+        else:
+            ru = rl / rc
         if ru < r_root_upper:
-            lam_in[j] = lam_inf
-            inside[j] = False
             continue
-        # linear interpolation on the upper stations (clamped at the ends)
-        if ru <= r_upper[0]:
-            k = 0
-            t = 0.0
-        elif ru >= r_upper[nu - 1]:
-            k = nu - 2
-            t = 1.0
-        else:
-            k = np.searchsorted(r_upper, ru) - 1
-            t = (ru - r_upper[k]) / (r_upper[k + 1] - r_upper[k])
-        if nu == 1:
-            k = 0
-            t = 0.0
-            val = lam_i_upper[0]
-        else:
-            val = lam_i_upper[k] * (1.0 - t) + lam_i_upper[k + 1] * t
+        val, k, t = _interp_upper(r_upper, lam_i_upper, ru)
+        inside[j] = True
         idx[j] = k
         w[j] = t
-        lam_in[j] = lam_inf + val / rc2
-    return lam_in, idx, w, inside
+        src[j] = ru
+        if variant == SLIP_DISK_AVERAGE:
+            lam_in[j] = lam_inf + avg / rc2
+        elif variant == SLIP_DEVELOPED:
+            lam_in[j] = lam_inf + kappa * val
+        else:
+            lam_in[j] = lam_inf + val / rc2
+        if carry_swirl:
+            ut, _k, _t = _interp_upper(r_upper, ut_upper, ru)
+            vt_in[j] = 2.0 * ut * ru / rl
+    return lam_in, vt_in, idx, w, inside, src, rc
 
 
 @njit(cache=True)
 def rotor_totals_with_derivatives(out, dr):
     """CT, CQ and their derivatives w.r.t. a uniform change of pitch (the collective), from the
-    implicit-differentiation rows: dX/dtheta = sum (dX_j/dtheta|lam + dX_j/dlam dlam_j/dtheta) dr_j."""
+    implicit-differentiation rows: dX/dtheta = sum dX_j/dtheta dr_j (total derivatives)."""
     ct = 0.0
     cq = 0.0
     dct = 0.0
@@ -542,32 +936,47 @@ def rotor_totals_with_derivatives(out, dr):
     for j in range(dr.size):
         ct += out[O_DCT, j] * dr[j]
         cq += out[O_DCQ, j] * dr[j]
-        dct += (out[O_DCT_DTHETA_PART, j] + out[O_DCT_DLAM, j] * out[O_DLAM_DTHETA, j]) * dr[j]
-        dcq += (out[O_DCQ_DTHETA_PART, j] + out[O_DCQ_DLAM, j] * out[O_DLAM_DTHETA, j]) * dr[j]
+        dct += out[O_DCT_DTHETA, j] * dr[j]
+        dcq += out[O_DCQ_DTHETA, j] * dr[j]
     return ct, cq, dct, dcq
 
 
 @njit(cache=True)
-def lower_wrt_upper_collective(out_u, r_u, dr_u, out_l, dr_l, idx, w, inside, wake_contraction, variant):
-    """d(CTl, CQl)/d(collective_upper) through the slipstream (chain rule over lower_incoming)."""
+def lower_wrt_upper_collective(out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, wake_contraction, variant,
+                               separation, carry_swirl):
+    """d(CTl, CQl)/d(collective_upper) through the slipstream (chain rule over lower_incoming,
+    axial and swirl parts). For the developed slipstream the contraction's own dependence on the
+    loading is left out (its effect on the lower rotor's totals is second order)."""
     rc2 = wake_contraction * wake_contraction
     dmean = 0.0
-    if variant == 2:
+    if variant == SLIP_DISK_AVERAGE:
         for k in range(r_u.size):
             dmean += out_u[O_DLAM_DTHETA, k] * 2.0 * r_u[k] * dr_u[k]
+    kappa = development_factor(separation) if variant == SLIP_DEVELOPED else 1.0
     nu = r_u.size
     dct = 0.0
     dcq = 0.0
     for j in range(dr_l.size):
         if not inside[j]:
             continue
-        if variant == 2:
+        k = idx[j]
+        k1 = min(k + 1, nu - 1)
+        dlam_u = out_u[O_DLAM_DTHETA, k] * (1.0 - w[j]) + out_u[O_DLAM_DTHETA, k1] * w[j]
+        if variant == SLIP_DISK_AVERAGE:
             dlamin = dmean / rc2
+        elif variant == SLIP_DEVELOPED:
+            dlamin = kappa * dlam_u
         else:
-            k = idx[j]
-            k1 = min(k + 1, nu - 1)
-            dlamin = (out_u[O_DLAM_DTHETA, k] * (1.0 - w[j]) + out_u[O_DLAM_DTHETA, k1] * w[j]) / rc2
-        dlam = out_l[O_DLAM_DLAMIN, j] * dlamin
-        dct += out_l[O_DCT_DLAM, j] * dlam * dr_l[j]
-        dcq += out_l[O_DCQ_DLAM, j] * dlam * dr_l[j]
+            dlamin = dlam_u / rc2
+        dct += out_l[O_DCT_DLAMIN, j] * dlamin * dr_l[j]
+        dcq += out_l[O_DCQ_DLAMIN, j] * dlamin * dr_l[j]
+        if carry_swirl:
+            dut = out_u[O_DUT_DTHETA, k] * (1.0 - w[j]) + out_u[O_DUT_DTHETA, k1] * w[j]
+            if variant == SLIP_SAME_RADIUS:
+                ru = r_l[j]
+            else:
+                ru = r_u[k] * (1.0 - w[j]) + r_u[k1] * w[j]
+            dvt = 2.0 * dut * ru / r_l[j]
+            dct += out_l[O_DCT_DVT, j] * dvt * dr_l[j]
+            dcq += out_l[O_DCQ_DVT, j] * dvt * dr_l[j]
     return dct, dcq

@@ -20,11 +20,14 @@ from ..results import CoaxialResult, Normalisation, RotorResult, station_summary
 from . import kernels as K
 
 FORMS = ("small-angle", "general")
-LOSS_MODELS = ("prandtl", "prandtl-sine", "none")
-LOWER_INFLOW_MODELS = ("streamtube", "same-radius", "disk-average")
+LOSS_MODELS = ("prandtl", "prandtl-sine", "prandtl-tan", "none")
+LOWER_INFLOW_MODELS = ("streamtube", "same-radius", "disk-average", "developed")
+LOWER_SWIRL_MODELS = ("slipstream", "none")
 UPPER_INFLOW_MODELS = ("isolated", "lower-induced")
+HIGH_THRUST_MODELS = ("buhl", "none")
 SPACINGS = ("uniform", "cosine")
-_LOSS_CODES = {"prandtl": K.LOSS_PRANDTL, "prandtl-sine": K.LOSS_PRANDTL_SINE, "none": K.LOSS_NONE}
+_LOSS_CODES = {"prandtl": K.LOSS_PRANDTL, "prandtl-sine": K.LOSS_PRANDTL_SINE, "prandtl-tan": K.LOSS_PRANDTL_TAN,
+               "none": K.LOSS_NONE}
 
 
 @dataclass(frozen=True)
@@ -35,11 +38,21 @@ class BEMTSettings:
         the paper's cases) or "general" (phi = atan(lambda / (r (1 - a'))), lift and drag resolved
         through phi; needed for proprotors in axial flight).
     tip_loss, root_loss : "prandtl" (Eqs. 9-10, f = (Nb/2)(1 - r)/(r phi)), "prandtl-sine" (the
-        propeller form with sin(phi) in place of phi) or "none"; the root factor has the same form with
+        propeller form with sin(phi) in place of phi), "prandtl-tan" (tan(phi): the wake advance
+        ratio form of XROTOR/QPROP) or "none"; the root factor has the same form with
         (r - r_0)/r_0 in place of (1 - r)/r.
-    swirl : tangential induction (general form only).
-    lower_inflow : how the upper slipstream reaches the lower rotor inside r_c: "streamtube"
-        (THEORY.md's choice), "same-radius" or "disk-average".
+    swirl : tangential induction (general form only): each annulus' angular momentum balance.
+    high_thrust : "buhl" (Buhl's 2005 empirical thrust where an annulus slows the arriving flow by
+        more than 40%, the turbulent-wake state of a windmilling rotor; general form) or "none"
+        (momentum theory everywhere; such stations are flagged). The small-angle form always
+        flags them (the paper's momentum theory).
+    lower_inflow : how the upper slipstream reaches the lower rotor: "streamtube" (THEORY.md's
+        choice, inside the geometry's r_c), "same-radius", "disk-average" (comparison variants) or
+        "developed" (mass-conserving developed slipstream: the induced velocity grown with the
+        separation as behind an actuator disk, the contraction following from streamtube
+        continuity; see ``kernels.lower_incoming``).
+    lower_swirl : "slipstream" (the upper rotor's swirl reaches the lower rotor, angular momentum
+        conserved per streamtube; active with ``swirl``) or "none".
     upper_inflow : "isolated" (the paper: the upper rotor is unaffected by the lower) or
         "lower-induced" (beyond the paper: the lower rotor's wake, as nested semi-infinite vortex
         cylinders, induces inflow at the upper rotor a distance ``separation`` upstream; see
@@ -54,7 +67,9 @@ class BEMTSettings:
     tip_loss: str = "prandtl"
     root_loss: str = "none"
     swirl: bool = False
+    high_thrust: str = "buhl"
     lower_inflow: str = "streamtube"
+    lower_swirl: str = "slipstream"
     upper_inflow: str = "isolated"
     n_stations: int = 100
     spacing: str = "uniform"
@@ -69,7 +84,9 @@ class BEMTSettings:
             raise InputError("swirl", self.swirl, "true or false")
         if self.swirl and self.form != "general":
             raise InputError("swirl", self.swirl, "false with form='small-angle' (swirl needs the general form)")
+        choice("high_thrust", self.high_thrust, HIGH_THRUST_MODELS)
         choice("lower_inflow", self.lower_inflow, LOWER_INFLOW_MODELS)
+        choice("lower_swirl", self.lower_swirl, LOWER_SWIRL_MODELS)
         choice("upper_inflow", self.upper_inflow, UPPER_INFLOW_MODELS)
         n = positive_int("n_stations", self.n_stations)
         if n < 4:
@@ -80,12 +97,15 @@ class BEMTSettings:
 
     @property
     def _codes(self):
+        """(form, tip loss, root loss, swirl, lower inflow, high thrust, lower swirl) kernel codes."""
         return (
             K.FORM_SMALL_ANGLE if self.form == "small-angle" else K.FORM_GENERAL,
             _LOSS_CODES[self.tip_loss],
             _LOSS_CODES[self.root_loss],
             1 if self.swirl else 0,
             LOWER_INFLOW_MODELS.index(self.lower_inflow),
+            K.HT_BUHL if self.high_thrust == "buhl" else K.HT_NONE,
+            bool(self.swirl and self.lower_swirl == "slipstream"),
         )
 
 
@@ -205,17 +225,22 @@ class RotorAir:
 
 
 def solve_stations(prep: PreparedRotor, air: RotorAir, theta: np.ndarray, lam_in: np.ndarray, settings: BEMTSettings,
-                   lam_guess: np.ndarray | None = None) -> np.ndarray:
+                   lam_guess: np.ndarray | None = None, vt_in: np.ndarray | None = None) -> np.ndarray:
     """Solve every annulus of a prepared rotor (Eq. 13 with F, Eqs. 9-10) at blade pitch ``theta``
-    [rad, per station] and incoming inflow ``lam_in`` (per station); ``lam_guess`` warm-starts the
-    per-station Newton iterations (a previous solution). Returns the raw station rows
-    ``(kernels.N_OUT, n_stations)`` (rows ``kernels.O_*``), to be packaged by :func:`rotor_result`."""
-    form, tip, root, swirl, _ = settings._codes
-    out = np.empty((K.N_OUT, prep.r.size))
-    guess = lam_guess if lam_guess is not None else np.full(prep.r.size, K.NO_GUESS)
+    [rad, per station] with the axial ``lam_in`` and tangential ``vt_in`` (default 0; positive
+    against the blades' motion) velocities arriving at each station, in Omega R units;
+    ``lam_guess`` warm-starts the per-station iterations (a previous solution). Returns the raw
+    station rows ``(kernels.N_OUT, n_stations)`` (rows ``kernels.O_*``), to be packaged by
+    :func:`rotor_result`."""
+    form, tip, root, swirl, _, high_thrust, _ = settings._codes
+    n = prep.r.size
+    out = np.empty((K.N_OUT, n))
+    guess = lam_guess if lam_guess is not None else np.full(n, K.NO_GUESS)
+    vt = np.zeros(n) if vt_in is None else np.ascontiguousarray(vt_in, dtype=np.float64)
     K.solve_rotor_stations(
-        prep.r, prep.dr, prep.sigma, theta, lam_in, prep.chord, float(prep.n_blades), prep.root_cutout,
-        tip, root, form, swirl, prep.kinds, prep.params, prep.blob,
+        prep.r, prep.dr, prep.sigma, np.ascontiguousarray(theta, dtype=np.float64),
+        np.ascontiguousarray(lam_in, dtype=np.float64), vt, prep.chord, float(prep.n_blades), prep.root_cutout,
+        tip, root, form, swirl, high_thrust, prep.kinds, prep.params, prep.blob,
         air.tip_speed, air.density, air.viscosity, air.sound, guess, settings.tolerance, settings.max_iterations, out,
     )
     return out
@@ -253,7 +278,7 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: n
         collective=float(collective), climb_ratio=air.climb_ratio, solidity=prep.solidity,
         n_blades=prep.n_blades, normalisation=norm, converged=bool(converged), message=message,
         n_iterations=int(n_it if n_iterations is None else n_iterations),
-        residual=float(res if residual is None else residual), trim=trim,
+        residual=float(res if residual is None else residual), trim=trim, incoming_swirl=out[K.O_VT_IN],
     )
 
 
@@ -296,14 +321,17 @@ def prepare_coaxial(coaxial, settings: BEMTSettings = BEMTSettings()) -> Prepare
 def lower_incoming_inflow(prep: PreparedCoaxial, upper_out: np.ndarray, climb_ratio: float,
                           settings: BEMTSettings, wake_contraction: float | None = None,
                           upper_incoming: np.ndarray | None = None):
-    """Inflow arriving at the lower rotor (Eqs. 18-19 as THEORY.md fixes them); the upper rotor's
-    own induced inflow is its total minus what arrives at it (``upper_incoming``, default lambda_inf)."""
+    """Axial and tangential velocity arriving at the lower rotor (Eqs. 18-19 as THEORY.md fixes
+    them, or the developed slipstream; ``kernels.lower_incoming``); the upper rotor's own induced
+    inflow is its total minus what arrives at it (``upper_incoming``, default lambda_inf).
+    Returns (lam_in, vt_in, idx, w, inside, source_radius, r_c)."""
     rc = prep.coaxial.wake_contraction if wake_contraction is None else wake_contraction
     base = climb_ratio if upper_incoming is None else upper_incoming
     lam_iu = upper_out[K.O_LAM] - base
+    codes = settings._codes
     return K.lower_incoming(
-        prep.lower.r, climb_ratio, prep.upper.r, lam_iu, prep.upper.dr, prep.upper.root_cutout, rc,
-        settings._codes[4],
+        prep.lower.r, climb_ratio, prep.upper.r, lam_iu, upper_out[K.O_SWIRL] * prep.upper.r, prep.upper.dr,
+        prep.upper.root_cutout, rc, codes[4], prep.coaxial.separation / prep.coaxial.radius, codes[6],
     )
 
 
@@ -325,12 +353,23 @@ MUTUAL_TOLERANCE = 1e-13
 MUTUAL_MAX_PASSES = 200
 
 
-def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, wake_contraction=None, guesses=None):
-    """Station solutions of both rotors at fixed collectives.
+class CoaxialStations:
+    """Station solutions of both rotors at fixed collectives (:func:`coaxial_stations`)."""
 
-    Returns (out_u, lam_in_u, out_l, lam_in_l, chain, n_passes, coupling_residual) where chain holds
-    the lower-inflow interpolation data for the trim Jacobian. With ``upper_inflow="isolated"`` one
-    pass; with "lower-induced" a fixed-point iteration between the rotors (Aitken-accelerated)."""
+    __slots__ = ("out_u", "lam_in_u", "out_l", "lam_in_l", "vt_in_l", "chain", "wake_contraction", "n_passes",
+                 "coupling_residual")
+
+    def __init__(self, out_u, lam_in_u, out_l, lam_in_l, vt_in_l, chain, wake_contraction, n_passes, resid):
+        self.out_u, self.lam_in_u, self.out_l, self.lam_in_l, self.vt_in_l = out_u, lam_in_u, out_l, lam_in_l, vt_in_l
+        self.chain, self.wake_contraction, self.n_passes, self.coupling_residual = chain, wake_contraction, n_passes, resid
+
+
+def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, wake_contraction=None,
+                     guesses=None) -> CoaxialStations:
+    """Station solutions of both rotors at fixed collectives: the upper rotor, then the lower rotor
+    in the upper slipstream (axial and, with swirl, tangential). ``chain`` holds the slipstream's
+    interpolation data for the trim Jacobian. With ``upper_inflow="isolated"`` one pass; with
+    "lower-induced" a fixed-point iteration between the rotors (Aitken-accelerated)."""
     th_u = cu + prep.upper.twist
     th_l = cl_ + prep.lower.twist
     g_u, g_l = (None, None) if guesses is None else guesses
@@ -343,9 +382,9 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, wake_contrac
     while True:
         n_pass += 1
         out_u = solve_stations(prep.upper, air, th_u, lam_in_u, settings, g_u)
-        lam_in_l, idx, w, inside = lower_incoming_inflow(prep, out_u, air.climb_ratio, settings, wake_contraction,
-                                                         lam_in_u if mutual else None)
-        out_l = solve_stations(prep.lower, air, th_l, lam_in_l, settings, g_l)
+        lam_in_l, vt_in_l, idx, w, inside, _src, rc = lower_incoming_inflow(
+            prep, out_u, air.climb_ratio, settings, wake_contraction, lam_in_u if mutual else None)
+        out_l = solve_stations(prep.lower, air, th_l, lam_in_l, settings, g_l, vt_in_l)
         if not mutual:
             break
         g_u, g_l = out_u[K.O_LAM], out_l[K.O_LAM]
@@ -363,15 +402,16 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, wake_contrac
                 omega = min(max(-float(prev_omega * (prev_delta @ dd)) / denom, 0.2), 1.5)
         prev_delta, prev_omega = delta, omega
         lam_in_u = lam_in_u + omega * delta
-    return out_u, lam_in_u, out_l, lam_in_l, (idx, w, inside), n_pass, resid
+    return CoaxialStations(out_u, lam_in_u, out_l, lam_in_l, vt_in_l, (idx, w, inside), float(rc), n_pass, resid)
 
 
 def _coaxial_from_angles(prep, air, cu, cl_, settings, wake_contraction, trim=None, **kw) -> CoaxialResult:
-    out_u, lam_in_u, out_l, lam_in_l, _, n_pass, resid = coaxial_stations(prep, air, cu, cl_, settings, wake_contraction)
+    cs = coaxial_stations(prep, air, cu, cl_, settings, wake_contraction)
+    n_pass, resid = cs.n_passes, cs.coupling_residual
     th_u = cu + prep.upper.twist
     th_l = cl_ + prep.lower.twist
-    up = rotor_result(prep.upper, air, cu, th_u, lam_in_u, out_u)
-    lo = rotor_result(prep.lower, air, cl_, th_l, lam_in_l, out_l)
+    up = rotor_result(prep.upper, air, cu, th_u, cs.lam_in_u, cs.out_u)
+    lo = rotor_result(prep.lower, air, cl_, th_l, cs.lam_in_l, cs.out_l)
     coupled = resid <= 1e-10
     converged = kw.pop("converged", up.converged and lo.converged and coupled)
     message = kw.pop("message", None)
@@ -379,7 +419,7 @@ def _coaxial_from_angles(prep, air, cu, cl_, settings, wake_contraction, trim=No
         message = "converged" if converged else f"upper: {up.message}; lower: {lo.message}"
         if not coupled:
             message += f"; rotor-rotor coupling not converged after {n_pass} passes (residual {resid:.2e})"
-    rc = prep.coaxial.wake_contraction if wake_contraction is None else wake_contraction
+    rc = cs.wake_contraction
     return CoaxialResult(
         upper=up, lower=lo, wake_contraction=rc, lower_inflow_model=settings.lower_inflow,
         converged=bool(converged), message=message,

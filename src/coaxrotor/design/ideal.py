@@ -161,7 +161,7 @@ def _check_settings(settings: BEMTSettings):
 
 def _run_design(prep: PreparedRotor, air: RotorAir, targets: np.ndarray, lam_in: np.ndarray, settings: BEMTSettings,
                 theta_guess: np.ndarray | None):
-    form, tip, root, swirl, _ = settings._codes
+    form, tip, root, swirl = settings._codes[:4]
     n = prep.r.size
     out = np.empty((BK.N_OUT, n))
     theta = np.empty(n)
@@ -190,13 +190,8 @@ def _station_sensitivities(out):
     """Per-annulus total derivatives at fixed incoming inflow (from the solver's rows):
     A = d dCT/d theta, B = d dCT/d lam_in, C = d dCQ/d theta, D = d dCQ/d lam_in, and
     lam_theta, lam_lamin."""
-    lt = out[BK.O_DLAM_DTHETA]
-    li = out[BK.O_DLAM_DLAMIN]
-    A = out[BK.O_DCT_DTHETA_PART] + out[BK.O_DCT_DLAM] * lt
-    B = out[BK.O_DCT_DLAM] * li
-    C = out[BK.O_DCQ_DTHETA_PART] + out[BK.O_DCQ_DLAM] * lt
-    D = out[BK.O_DCQ_DLAM] * li
-    return A, B, C, D, lt, li
+    return (out[BK.O_DCT_DTHETA], out[BK.O_DCT_DLAMIN], out[BK.O_DCQ_DTHETA], out[BK.O_DCQ_DLAMIN],
+            out[BK.O_DLAM_DTHETA], out[BK.O_DLAM_DLAMIN])
 
 
 def _rotor_design(prep, air, targets, lam_in, theta, out, flags, iters, settings, collective_for_result=None,
@@ -243,7 +238,7 @@ def design_targets(prep: PreparedRotor, air: RotorAir, CT: float, lam_in: np.nda
     base = linear_thrust_target(prep.r, prep.dr, CT)
     if loading == "linear-thrust" or settings.tip_loss == "none" and settings.root_loss == "none":
         return base
-    form, tip, root, _, _ = settings._codes
+    form, tip, root = settings._codes[:3]
     S = float(prep.r @ prep.dr)
     k = CT / S
     lam = np.empty(prep.r.size)
@@ -333,7 +328,7 @@ def ideal_coaxial(coaxial: CoaxialRotor, operating: OperatingPoint, CT: float, m
     def evaluate(ctu):
         tgt_u = design_targets(pu, air, ctu, lam_in_u, loading, settings)
         out_u, th_u, fl_u, it_u = _run_design(pu, air, tgt_u, lam_in_u, settings, guess["u"])
-        lam_in_l, idx, w, inside = lower_incoming_inflow(prep, out_u, air.climb_ratio, settings, rc)
+        lam_in_l, _vt, idx, w, inside, _src, _rc = lower_incoming_inflow(prep, out_u, air.climb_ratio, settings, rc)
         lam_in_l = np.array(lam_in_l)
         tgt_l = design_targets(pl, air, CT - ctu, lam_in_l, loading, settings)
         out_l, th_l, fl_l, it_l = _run_design(pl, air, tgt_l, lam_in_l, settings, guess["l"])

@@ -10,7 +10,7 @@ theta such that the converged annulus (Eq. 15, or Eq. 18/19 with the incoming in
 the tip-loss iteration of Eqs. 9-10 converged) carries the target thrust gradient dCT/dr. The
 paper does this "by means of a fixed-point iteration using Eq. 15"; here a safeguarded Newton
 iteration on theta uses d(dCT/dr)/d theta from implicit differentiation of the annulus residual
-(the kernel rows O_DCT_DTHETA_PART + O_DCT_DLAM * O_DLAM_DTHETA), with a bisection fallback. A
+(the kernel row O_DCT_DTHETA), with a bisection fallback. A
 target beyond the section's maximum lift (stall) cannot be met: the station is flagged and left
 at the pitch of the largest thrust found.
 
@@ -66,11 +66,10 @@ ALPHA_LIMIT = 0.5 * math.pi
 @njit(cache=True)
 def _station(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl,
              kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j):
-    K.solve_station(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl,
-                    kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j)
-    dct = out[K.O_DCT, j]
-    ddct = out[K.O_DCT_DTHETA_PART, j] + out[K.O_DCT_DLAM, j] * out[K.O_DLAM_DTHETA, j]
-    return dct, ddct
+    K.solve_station(r, sigma, theta, lam_in, 0.0, chord, n_blades, r_root, tip_loss, root_loss, form, swirl,
+                    K.HT_BUHL, kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter,
+                    out, j)
+    return out[K.O_DCT, j], out[K.O_DCT_DTHETA, j]
 
 
 @njit(cache=True)
@@ -163,7 +162,6 @@ def uniform_inflow_loading(r, lam_in, k, sigma, chord, n_blades, r_root, tip_los
     the tip loss): the momentum balance 4 F lam (lam - lam_in) r = F k r gives
     lam = lam_in/2 + sqrt(lam_in^2/4 + k/4) independently of F, and F at that inflow (from the
     BEMT's own residual function, so exactly the F the analysis will use)."""
-    loss_sine = tip_loss == K.LOSS_PRANDTL_SINE or root_loss == K.LOSS_PRANDTL_SINE
     for j in range(r.size):
         rj = r[j]
         lam = 0.5 * lam_in[j] + math.sqrt(0.25 * lam_in[j] * lam_in[j] + 0.25 * k)
@@ -171,21 +169,21 @@ def uniform_inflow_loading(r, lam_in, k, sigma, chord, n_blades, r_root, tip_los
         k_root = 0.0
         if root_loss != K.LOSS_NONE and r_root > 0.0:
             k_root = 0.5 * n_blades * (rj - r_root) / r_root
-        res = K.station_residual(lam, rj, sigma[j], 0.0, lam_in[j], chord[j], k_tip, k_root, form, 0,
-                                  kinds[j], params[j], blob, tip_speed, density, viscosity, sound, 0.0, loss_sine,
-                                  False, K.NO_BRACKET, K.NO_BLEND)
+        res = K.station_residual(lam, rj, sigma[j], 0.0, lam_in[j], chord[j], k_tip, k_root, form, tip_loss,
+                                 root_loss, kinds[j], params[j], blob, tip_speed, density, viscosity, sound,
+                                 False, K.NO_BRACKET, K.NO_BLEND)
         lam_out[j] = lam
         F_out[j] = res[4]
 
 
 @njit(cache=True)
 def _eqs(lam, theta, chord, lam_in, r, n_blades_over_pi_radius, k_tip, k_root, form,
-         kind, params, blob, tip_speed, density, viscosity, sound, loss_sine):
+         kind, params, blob, tip_speed, density, viscosity, sound, tip_loss, root_loss):
     """(R, dCT/dr, dCQ/dr, cl) of one annulus as explicit functions of (lam, theta, chord, lam_in)."""
     sigma = chord * n_blades_over_pi_radius
-    res = K.station_residual(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, 0,
-                              kind, params, blob, tip_speed, density, viscosity, sound, 0.0, loss_sine,
-                                  False, K.NO_BRACKET, K.NO_BLEND)
+    res = K.station_residual(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, tip_loss, root_loss,
+                             kind, params, blob, tip_speed, density, viscosity, sound, False, K.NO_BRACKET,
+                             K.NO_BLEND)
     R = res[0]
     be = res[3]
     phi = res[6]
@@ -208,7 +206,6 @@ def station_partials(r, chord, theta, lam, lam_in, state, n_blades, radius, r_ro
     the BEMT holds lam = lam_in/2, not a root) get R_lam = 1, R_lamin = -1/2 so that the implicit
     rule d lam = -R_x dx / R_lam reproduces d lam = d lam_in / 2 there."""
     nb_pr = n_blades / (math.pi * radius)
-    loss_sine = tip_loss == K.LOSS_PRANDTL_SINE or root_loss == K.LOSS_PRANDTL_SINE
     for j in range(r.size):
         rj = r[j]
         k_tip = 0.5 * n_blades * (1.0 - rj) / rj if tip_loss != K.LOSS_NONE else 1e300
@@ -224,9 +221,9 @@ def station_partials(r, chord, theta, lam, lam_in, state, n_blades, radius, r_ro
             xp[kx] += hs[kx]
             xm[kx] -= hs[kx]
             fp = _eqs(xp[0], xp[1], xp[2], xp[3], rj, nb_pr, k_tip, k_root, form, kinds[j], params[j], blob,
-                      tip_speed, density, viscosity, sound, loss_sine)
+                      tip_speed, density, viscosity, sound, tip_loss, root_loss)
             fm = _eqs(xm[0], xm[1], xm[2], xm[3], rj, nb_pr, k_tip, k_root, form, kinds[j], params[j], blob,
-                      tip_speed, density, viscosity, sound, loss_sine)
+                      tip_speed, density, viscosity, sound, tip_loss, root_loss)
             for q in range(4):
                 d[kx, q] = (fp[q] - fm[q]) / (2.0 * hs[kx])
         if state[j] == K.STATE_BRAKE:

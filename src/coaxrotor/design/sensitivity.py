@@ -88,7 +88,7 @@ def interpolation_matrix(prep: PreparedCoaxial, idx, w, inside, wake_contraction
 
 
 def _partials(prep_rotor, air, theta, out, lam_in, settings):
-    form, tip, root, _, _ = settings._codes
+    form, tip, root = settings._codes[:3]
     n = prep_rotor.r.size
     P = np.empty((DK.N_PARTIALS, n))
     DK.station_partials(prep_rotor.r, prep_rotor.chord, np.ascontiguousarray(theta, dtype=float),
@@ -144,7 +144,8 @@ def coaxial_sensitivities(prep: PreparedCoaxial, air: RotorAir, theta_u, chord_u
     g_u, g_l = (None, None) if guesses is None else guesses
     lam_in_u = np.full(pu.r.size, air.climb_ratio)
     out_u = solve_stations(pu, air, np.ascontiguousarray(theta_u, dtype=float), lam_in_u, settings, g_u)
-    lam_in_l, idx, w, inside = lower_incoming_inflow(pc, out_u, air.climb_ratio, settings, wake_contraction)
+    lam_in_l, _vt, idx, w, inside, _src, _rc = lower_incoming_inflow(pc, out_u, air.climb_ratio, settings,
+                                                                     wake_contraction)
     lam_in_l = np.array(lam_in_l)
     out_l = solve_stations(pl, air, np.ascontiguousarray(theta_l, dtype=float), lam_in_l, settings, g_l)
     Pu = _partials(pu, air, theta_u, out_u, lam_in_u, settings)

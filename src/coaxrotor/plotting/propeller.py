@@ -63,13 +63,13 @@ def efficiency_comparison(curves, ax=None, xlabel="Advance ratio J = V/(nD)", ti
 
 
 def contra_swirl(result, ax=None, title=None):
-    """Swirl along the span of a ContraResult: left by the front rotor (2 u_t), arriving at the
-    rear rotor, and left behind the rear rotor (all in Omega R units, positive in the front rotor's
-    sense)."""
+    """Swirl along the span of a contra-rotating pair (a CoaxialResult, front = upper): left by the
+    front rotor (2 u_t), arriving at the rear rotor, and left behind the rear rotor (all in Omega R
+    units, positive in the front rotor's sense)."""
     ax = _ax(ax)
-    ax.plot(result.front.r, result.front_outgoing_swirl, "-", color="tab:red", label="behind the front rotor")
-    ax.plot(result.rear.r, result.rear_incoming_swirl, "--", color="tab:orange", label="arriving at the rear rotor")
-    ax.plot(result.rear.r, result.rear_outgoing_swirl, "-", color="tab:blue", label="behind the rear rotor (residual)")
+    ax.plot(result.upper.r, result.upper_outgoing_swirl, "-", color="tab:red", label="behind the front rotor")
+    ax.plot(result.lower.r, result.lower_incoming_swirl, "--", color="tab:orange", label="arriving at the rear rotor")
+    ax.plot(result.lower.r, result.lower_outgoing_swirl, "-", color="tab:blue", label="behind the rear rotor (residual)")
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("Non-dimensional radial position, r")
     ax.set_ylabel(r"Swirl velocity $v_\theta / (\Omega R)$")

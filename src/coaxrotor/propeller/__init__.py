@@ -8,7 +8,9 @@ Public entry points:
   APC 4.2x4, NACA 658 propeller 5868-9) in :mod:`.models`;
 * :func:`solve_propeller`, :func:`sweep_advance_ratio` (core BEMT in propeller mode);
 * :func:`compare_propeller` (RMS errors against measured files, :mod:`.validation`);
-* :func:`solve_contra`, :func:`trim_contra` (contra-rotating pairs, :mod:`.contra`).
+* contra-rotating pairs are the core's coaxial BEMT (``coaxrotor.bemt.solve_coaxial``,
+  ``coaxrotor.trim.trim_coaxial``) with :data:`.models.PAIR_OPTIONS`: the developed slipstream
+  carrying the front rotor's swirl to the rear rotor.
 """
 
 from .conventions import (
@@ -21,7 +23,7 @@ from .conventions import (
     operating_point,
     rotor_speed_from_rpm,
 )
-from .models import BUILTIN_NAMES, PropellerModel, PropellerPhysics, builtin_propeller
+from .models import BUILTIN_NAMES, PAIR_OPTIONS, PropellerModel, PropellerPhysics, builtin_propeller
 from .solver import PropellerPoint, PropellerSweep, flow_state, solve_propeller, sweep_advance_ratio
 from .validation import compare_propeller
 
@@ -29,6 +31,7 @@ __all__ = [
     "BUILTIN_NAMES",
     "CP_PROP_PER_CP",
     "CT_PROP_PER_CT",
+    "PAIR_OPTIONS",
     "PropellerCoefficients",
     "PropellerModel",
     "PropellerPhysics",

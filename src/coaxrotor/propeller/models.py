@@ -42,6 +42,12 @@ BLADE_ANGLE_REFERENCES = ("chord", "flat-face")
 AIRFOIL_CHOICES = ("e63", "naca4412", "clarky")
 
 
+# the core's coaxial options for a contra-rotating pair in axial flight: the developed, mass-conserving
+# slipstream (carrying the front rotor's swirl to the rear rotor with ``swirl``) and the rear rotor's
+# induced velocity at the front rotor
+PAIR_OPTIONS = {"lower_inflow": "developed", "upper_inflow": "lower-induced", "lower_swirl": "slipstream"}
+
+
 @dataclass(frozen=True)
 class PropellerPhysics:
     """Physics switches of a propeller calculation (strings, SI inside).
@@ -84,9 +90,13 @@ class PropellerPhysics:
         choice("transition", self.transition, ("tripped", "free"))
         in_range("lift_scale", self.lift_scale, 0.5, 1.5)
 
-    def bemt_settings(self) -> BEMTSettings:
-        return BEMTSettings(form=self.form, tip_loss=self.tip_loss, root_loss=self.hub_loss, swirl=self.swirl,
-                            n_stations=self.n_stations, spacing=self.spacing)
+    def bemt_settings(self, **overrides) -> BEMTSettings:
+        """The core BEMT settings of these switches; ``overrides`` set further BEMTSettings fields
+        (e.g. :data:`PAIR_OPTIONS` for a contra-rotating pair)."""
+        base = dict(form=self.form, tip_loss=self.tip_loss, root_loss=self.hub_loss, swirl=self.swirl,
+                    n_stations=self.n_stations, spacing=self.spacing)
+        base.update(overrides)
+        return BEMTSettings(**base)
 
     @classmethod
     def fidelity(cls, name: str) -> "PropellerPhysics":
@@ -240,5 +250,5 @@ def contra_rotating_pair(front: Rotor, rear: Rotor | None = None, separation: fl
     return CoaxialRotor(front, Rotor(rear.blade, other), separation=separation, wake_contraction=wake_contraction)
 
 
-__all__ = ["PropellerPhysics", "PropellerModel", "builtin_propeller", "apc10x7sf", "apc42x4", "naca658",
+__all__ = ["PAIR_OPTIONS", "PropellerPhysics", "PropellerModel", "builtin_propeller", "apc10x7sf", "apc42x4", "naca658",
            "naca658_blade", "contra_rotating_pair", "BUILTIN_NAMES"]

@@ -22,7 +22,10 @@ import numpy as np
 from ..airfoils.tables import TableRangeWarning
 from ..io.writers import provenance_lines, save_figure, write_csv
 from . import reference as ref
-from .contra import ContraSettings, prepare_pair, solve_contra, solve_single, trim_contra
+from ..bemt import solve_coaxial, solve_rotor
+from ..bemt.solver import prepare_coaxial, prepare_rotor
+from ..trim import CollectiveRange, trim_coaxial
+from .models import PAIR_OPTIONS
 from .conventions import CT_PROP_PER_CT, operating_point
 from .models import PropellerPhysics, builtin_propeller, contra_rotating_pair, naca658_blade
 from .solver import sweep_advance_ratio
@@ -30,6 +33,7 @@ from .validation import FLOOR_CT, FLOOR_CP, FLOOR_ETA, PropellerComparison, comp
 
 VALIDATION_SETS = (("apc10x7sf", ref.UIUC_APC10X7SF_AXIAL), ("naca658", ref.NACA658_DATA))
 FLOOR_GROUPS = {"naca658": ("beta=15deg", "beta=25deg", "beta=35deg")}  # apc10x7sf: every run
+PAIR_COLLECTIVES = CollectiveRange(math.radians(-5.0), math.radians(80.0))  # propeller blade angles at 0.75 R
 CONTRA_SEPARATION = 0.2  # z/R of the contra-rotating pair (an assumption; Report 747 spacing not at hand)
 
 
@@ -329,16 +333,15 @@ def contra_study(beta075_deg: float, advance_ratios, rpm: float = 800.0, separat
     blades (equal rpm, torque balance by differential pitch) at the same total thrust, with and
     without the front rotor's swirl at the rear rotor. One dict per J (NaN where a trim fails)."""
     rot = naca658_blade(physics)
-    cs_on = ContraSettings(rear_swirl="slipstream", physics=physics)
-    cs_off = ContraSettings(rear_swirl="none", physics=physics)
-    pair = prepare_pair(contra_rotating_pair(rot, separation=separation_over_radius * rot.radius), cs_on)
+    cs_on = physics.bemt_settings(**PAIR_OPTIONS)
+    cs_off = physics.bemt_settings(**(PAIR_OPTIONS | {"lower_swirl": "none"}))
+    pair = prepare_coaxial(contra_rotating_pair(rot, separation=separation_over_radius * rot.radius), cs_on)
     radius = rot.radius
-    rot = pair.front
+    rot = pair.upper
     rows = []
-    prev = {}
     for J in advance_ratios:
         op = operating_point(float(J), rpm, 2 * radius)
-        single = solve_single(rot, op, math.radians(beta075_deg), cs_on)
+        single = solve_rotor(rot, op, math.radians(beta075_deg), cs_on)
         row = {"J": float(J), "beta075_deg": beta075_deg, "CT": single.CT, "CT_prop": single.CT * CT_PROP_PER_CT,
                "eta_single": single.CT * single.climb_ratio / single.CP if single.CT > 0 else math.nan,
                "CP_single": single.CP}
@@ -347,12 +350,10 @@ def contra_study(beta075_deg: float, advance_ratios, rpm: float = 800.0, separat
                 row |= {f"eta_contra_{tag}": math.nan, f"collective_front_{tag}": math.nan,
                         f"collective_rear_{tag}": math.nan, f"CP_swirl_{tag}": math.nan, f"converged_{tag}": False}
                 continue
-            tr = trim_contra(pair, op, single.CT, cs, initial=prev.get(tag))
-            if tr.converged:
-                prev[tag] = (tr.front.collective, tr.rear.collective)
+            tr = trim_coaxial(pair, op, single.CT, "torque-balance", cs, PAIR_COLLECTIVES)
             row |= {f"eta_contra_{tag}": tr.efficiency if tr.converged else math.nan,
-                    f"collective_front_{tag}": math.degrees(tr.front.collective),
-                    f"collective_rear_{tag}": math.degrees(tr.rear.collective),
+                    f"collective_front_{tag}": math.degrees(tr.upper.collective),
+                    f"collective_rear_{tag}": math.degrees(tr.lower.collective),
                     f"CP_swirl_{tag}": tr.CP_swirl, f"converged_{tag}": tr.converged}
         row["CP_swirl_single"] = float(np.sum(single.inflow_ratio * (2 * single.swirl_factor * single.r) ** 2
                                               * single.r * single.dr))
@@ -403,8 +404,9 @@ def _fig_contra(out: Path, physics, quick) -> dict:
     b = 55.0
     Jp = 2.4
     op = operating_point(Jp, 800.0, 2 * rot.radius)
-    single = solve_single(rot, op, math.radians(b), ContraSettings(physics=physics))
-    tr = trim_contra(pair, op, single.CT, ContraSettings(physics=physics))
+    cs = physics.bemt_settings(**PAIR_OPTIONS)
+    single = solve_rotor(rot, op, math.radians(b), cs)
+    tr = trim_coaxial(pair, op, single.CT, "torque-balance", cs, PAIR_COLLECTIVES)
     contra_swirl(tr, axes[2], title=f"Swirl, torque-balanced pair at the thrust of the single {b:g} deg propeller, J = {Jp}")
     png = out / "propeller_contra.png"
     csv = out / "propeller_contra.csv"
@@ -457,19 +459,19 @@ def naca747_shape(curves, physics: PropellerPhysics = PropellerPhysics(), n: int
     [(config, curve, beta, lam, CT/sigma, CP/sigma, eta)], sigma."""
     blade = naca658_blade(physics)
     sigma = blade.solidity
-    cs = ContraSettings(physics=physics)
-    pair = prepare_pair(contra_rotating_pair(blade, separation=separation_over_radius * blade.radius), cs)
-    rot = pair.front
+    cs = physics.bemt_settings(**PAIR_OPTIONS)
+    pair = prepare_coaxial(contra_rotating_pair(blade, separation=separation_over_radius * blade.radius), cs)
+    rot = pair.upper
     ends = naca747_curve_ends(curves)
 
     def op(lam):
         return operating_point(float(lam * math.pi), 800.0, 2 * blade.radius)
 
     def f_single(b, lam):
-        return solve_single(rot, op(lam), math.radians(b), cs).CT
+        return solve_rotor(rot, op(lam), math.radians(b), cs).CT
 
     def f_pair(b, lam):
-        return solve_contra(pair, op(lam), math.radians(b), math.radians(b), cs).CP
+        return solve_coaxial(pair, op(lam), math.radians(b), math.radians(b), cs).CP
 
     out = []
     for (conf, qty, k), (xmax, _) in sorted(ends.items()):
@@ -485,10 +487,10 @@ def naca747_shape(curves, physics: PropellerPhysics = PropellerPhysics(), n: int
             continue
         for lam in np.linspace(0.08, xmax * 1.02, n):
             if kind == "single":
-                r = solve_single(rot, op(lam), math.radians(b), cs)
+                r = solve_rotor(rot, op(lam), math.radians(b), cs)
                 ct, cp = r.CT, r.CP
             else:
-                r = solve_contra(pair, op(lam), math.radians(b), math.radians(b), cs)
+                r = solve_coaxial(pair, op(lam), math.radians(b), math.radians(b), cs)
                 ct, cp = r.CT, r.CP
             out.append((kind, k, b, float(lam), ct / sigma, cp / sigma, ct * lam / cp if cp > 0 else math.nan))
     return out, sigma
