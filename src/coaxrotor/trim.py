@@ -246,6 +246,15 @@ def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balan
     ])
     x0 = np.clip(x0, collective_range.low, collective_range.high)
     ok, x, n_it, res, totals = _newton_coaxial(ev, target, mode, x0, collective_range, scale)
+    if not ok:
+        # a second start from the upper rotor trimmed alone to half the thrust (far from hover, e.g. a
+        # proprotor in axial flight, the momentum estimate above is poor), the same differential
+        half = trim_rotor(prep.upper, operating, 0.5 * target, settings, collective_range)
+        if half.converged:
+            mid = _initial_collective(prep.upper, 0.5 * target, air.climb_ratio)
+            x1 = np.clip(half.collective + (x0 - mid), collective_range.low, collective_range.high)
+            ok, x, n2, res, totals = _newton_coaxial(ev, target, mode, x1, collective_range, scale)
+            n_it += n2
     if ok:
         info = TrimInfo(mode, target, n_it, res, "newton")
         if totals[0] < 0.0 or totals[2] < 0.0:
