@@ -4,6 +4,7 @@
 
 Figures (Harrington rotor 1, 100 stations per rotor, Prandtl tip loss, small-angle form):
   single_solve_us      one fixed-collective solve of a prepared rotor, result object included
+  single_solve_swirl_us  the same in the general form with swirl (phi residual, Ning 2014)
   coaxial_trim_us      one torque-balanced coaxial trim to CT = 0.005 (Newton, exact Jacobian)
   batch_coaxial_per_s  fixed-collective coaxial solves per second in a batch of 20,000 points
   *_table              the same with a tabulated section (when coaxrotor.airfoils provides one)
@@ -62,6 +63,10 @@ def run(repeat: int = 5) -> dict:
         rot = prepare_rotor(co.upper, settings)
         figures["single_solve_us" + suffix] = 1e6 * _time_per_call(
             lambda: solve_rotor(rot, op, math.radians(8.0), settings), 2000, repeat)
+        swirl = BEMTSettings(n_stations=100, form="general", swirl=True)
+        rot_s = prepare_rotor(co.upper, swirl)
+        figures["single_solve_swirl_us" + suffix] = 1e6 * _time_per_call(
+            lambda: solve_rotor(rot_s, op, math.radians(8.0), swirl), 2000, repeat)
         pc = prepare_coaxial(co, settings)
         res = trim_coaxial(pc, op, 0.005, "torque-balance", settings)
         assert res.converged, res.message
