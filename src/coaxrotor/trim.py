@@ -247,12 +247,12 @@ def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balan
     x0 = np.clip(x0, collective_range.low, collective_range.high)
     ok, x, n_it, res, totals = _newton_coaxial(ev, target, mode, x0, collective_range, scale)
     if not ok:
-        # a second start from the upper rotor trimmed alone to half the thrust (far from hover, e.g. a
-        # proprotor in axial flight, the momentum estimate above is poor), the same differential
+        # a second start, both rotors at the collective of the upper rotor trimmed alone to half the
+        # thrust (far from hover, e.g. a proprotor in axial flight, the hover momentum estimate above
+        # can put the lower rotor in stall)
         half = trim_rotor(prep.upper, operating, 0.5 * target, settings, collective_range)
         if half.converged:
-            mid = _initial_collective(prep.upper, 0.5 * target, air.climb_ratio)
-            x1 = np.clip(half.collective + (x0 - mid), collective_range.low, collective_range.high)
+            x1 = np.full(2, half.collective)
             ok, x, n2, res, totals = _newton_coaxial(ev, target, mode, x1, collective_range, scale)
             n_it += n2
     if ok:
@@ -280,15 +280,20 @@ def _coaxial_residuals(totals, derivs, target, mode, scale):
 
 
 def _newton_coaxial(ev: _CoaxialEval, target, mode, x0, bounds, scale, max_iter=60):
-    """Newton-Raphson on (collective_upper, collective_lower) with the BEMT Jacobian."""
+    """Newton-Raphson on (collective_upper, collective_lower) with the BEMT Jacobian, steps limited
+    to 0.1 rad and damped by backtracking (halved until the largest relative residual decreases),
+    so that a nearly singular Jacobian (both rotors at high pitch in axial flight) cannot make the
+    iteration oscillate. Returns (ok, x, n_evaluations, residual, totals)."""
     xu, xl = float(x0[0]), float(x0[1])
-    res = math.inf
-    totals = None
-    for n_it in range(1, max_iter + 1):
-        totals, derivs = ev.run(xu, xl)
-        (g0, g1), ((a, b), (c, d)), res = _coaxial_residuals(totals, derivs, target, mode, scale)
+    totals, derivs = ev.run(xu, xl)
+    g, J, res = _coaxial_residuals(totals, derivs, target, mode, scale)
+    n_eval = 1
+    while n_eval < max_iter:
         if res <= RELATIVE_TOLERANCE and ev.stations_ok():
-            return True, (xu, xl), n_it, res, totals
+            return True, (xu, xl), n_eval, res, totals
+        if not (derivs[0] > 0.0 and derivs[4] > 0.0):
+            break  # a rotor past stall (thrust falling with its collective): Newton would walk away
+        (g0, g1), ((a, b), (c, d)) = g, J
         det = a * d - b * c
         if not math.isfinite(det) or abs(det) < 1e-30:
             break
@@ -298,10 +303,25 @@ def _newton_coaxial(ev: _CoaxialEval, target, mode, x0, bounds, scale, max_iter=
         big = max(abs(su), abs(sl))
         if big > 0.1:
             su, sl = su * 0.1 / big, sl * 0.1 / big
-        xu, xl = xu + su, xl + sl
-        if min(xu, xl) < bounds.low or max(xu, xl) > bounds.high:
+        t = 1.0
+        accepted = False
+        for _ in range(10):
+            nu, nl = xu + t * su, xl + t * sl
+            if bounds.low <= min(nu, nl) and max(nu, nl) <= bounds.high:
+                tot2, der2 = ev.run(nu, nl)
+                n_eval += 1
+                g2, J2, res2 = _coaxial_residuals(tot2, der2, target, mode, scale)
+                if res2 < res or res2 <= RELATIVE_TOLERANCE:
+                    xu, xl, totals, derivs, g, J, res = nu, nl, tot2, der2, g2, J2, res2
+                    accepted = True
+                    break
+            t *= 0.5
+        if not accepted:
             break
-    return False, (xu, xl), n_it, res, totals
+    if res <= RELATIVE_TOLERANCE and ev.stations_ok():
+        ev.run(xu, xl)
+        return True, (xu, xl), n_eval, res, totals
+    return False, (xu, xl), n_eval, res, totals
 
 
 def _coaxial_bracketing(ev: _CoaxialEval, cw, mode, bounds, scale, n_prev):

@@ -210,7 +210,7 @@ def test_trim_jacobian_with_swirl_is_exact():
     res = trim_coaxial(co, op, single.CT, "torque-balance", st,
                        CollectiveRange(math.radians(-5.0), math.radians(80.0)))
     assert res.converged, res.message
-    # Newton from both starts does not yet converge here (the bracketing fallback meets the trim)
+    assert res.trim.method == "newton" and res.trim.n_iterations <= 30
     assert abs(res.torque_imbalance) <= 1e-9 * res.upper.CQ
 
 
