@@ -588,7 +588,8 @@ def _solve_general(
                 hi = phi
                 hi_known = True
         new = phi - R / dR if dR > 0.0 else phi
-        if not (dR > 0.0 and new > lo and new < hi):
+        # (inclusive: a step of round-off size from a point just made lo or hi stays Newton)
+        if not (dR > 0.0 and new >= lo and new <= hi):
             new = 0.5 * (lo + hi)
         if abs(new - phi) <= 1e-15 * max(1.0, abs(phi)) and w_ok:
             converged = abs(R) <= 1e-9

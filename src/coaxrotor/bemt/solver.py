@@ -52,9 +52,7 @@ class BEMTSettings:
         separation as behind an actuator disk, the contraction following from streamtube
         continuity; see ``kernels.lower_incoming``).
     lower_swirl : "slipstream" (the upper rotor's swirl reaches the lower rotor, angular momentum
-        conserved per streamtube; active with ``swirl``) or "none" (the default for now: with the
-        mutual "lower-induced" coupling at Harrington's spacing the torque-balance trim does not yet
-        converge reliably with it; contra-rotating pairs select it through PAIR_OPTIONS).
+        conserved per streamtube; active with ``swirl``) or "none" (the former core's assumption).
     upper_inflow : "isolated" (the paper: the upper rotor is unaffected by the lower) or
         "lower-induced" (beyond the paper: the lower rotor's wake, as nested semi-infinite vortex
         cylinders, induces inflow at the upper rotor a distance ``separation`` upstream; see
@@ -71,7 +69,7 @@ class BEMTSettings:
     swirl: bool = False
     high_thrust: str = "buhl"
     lower_inflow: str = "streamtube"
-    lower_swirl: str = "none"
+    lower_swirl: str = "slipstream"
     upper_inflow: str = "isolated"
     n_stations: int = 100
     spacing: str = "uniform"
