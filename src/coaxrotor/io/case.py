@@ -7,9 +7,11 @@ Keys mirror the dataclass fields; SI units unless the key carries a suffix (``_d
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 import sys
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -80,13 +82,18 @@ climb_speed = 0.0            # axial (climb) speed [m/s] (default 0); or climb_r
 altitude = 0.0               # ISA altitude [m] (default 0); or density [kg/m^3] with optional
                              # viscosity [Pa s] and speed_of_sound [m/s]
 
-[solver]
+[solver]                     # coaxrotor.BEMTSettings fields (docs/theory.md)
 form = "small-angle"         # "small-angle" (paper) or "general" (large inflow angles) (default "small-angle")
-tip_loss = "prandtl"         # "prandtl" or "none" (default "prandtl")
-root_loss = "none"           # "prandtl" or "none" (default "none")
+tip_loss = "prandtl"         # "prandtl", "prandtl-sine", "prandtl-tan" or "none" (default "prandtl")
+root_loss = "none"           # the same choices (default "none")
 swirl = false                # tangential induction, general form only (default false)
-lower_inflow = "streamtube"  # "streamtube", "same-radius" or "disk-average" (default "streamtube")
+# high_thrust = "buhl"       # turbulent-wake correction, general form: "buhl" or "none" (default "buhl")
+lower_inflow = "streamtube"  # "streamtube", "same-radius", "disk-average" or "developed" (default "streamtube")
+# lower_swirl = "slipstream" # upper swirl at the lower rotor (with swirl): "slipstream" or "none" (default)
+# upper_inflow = "isolated"  # "isolated" (paper) or "lower-induced" (default "isolated")
 n_stations = 100             # annuli per rotor (default 100)
+# spacing = "uniform"        # "uniform" or "cosine" (default "uniform")
+# tolerance = 1e-12          # station residual tolerance (default 1e-12); max_iterations = 60
 
 [run]
 mode = "thrust"              # "thrust": trim to the CT values; "collective": fixed collectives (default "thrust")
@@ -359,8 +366,7 @@ def load_case(path) -> Case:
         climb = float(parse_number(path, "operating.climb_ratio", op_t["climb_ratio"])) * tip_speed
     operating = OperatingPoint(climb_speed=climb, atmosphere=atm, **kw)
     solver_t = raw.get("solver", {})
-    check_keys(path, solver_t, {"form", "tip_loss", "root_loss", "swirl", "lower_inflow", "n_stations", "spacing"},
-               "solver.")
+    check_keys(path, solver_t, {f.name for f in fields(BEMTSettings)}, "solver.")
     try:
         settings = BEMTSettings(**solver_t)
     except InputError as e:
