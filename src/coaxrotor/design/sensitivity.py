@@ -138,6 +138,10 @@ def coaxial_sensitivities(prep: PreparedCoaxial, air: RotorAir, theta_u, chord_u
         raise InputError("settings.swirl", settings.swirl, "false (the design gradients do not include swirl)")
     if getattr(settings, "upper_inflow", "isolated") != "isolated":
         raise InputError("settings.upper_inflow", settings.upper_inflow, "'isolated' for the design gradients")
+    if settings.lower_inflow == "developed":
+        raise InputError("settings.lower_inflow", settings.lower_inflow,
+                         "a prescribed-contraction model for the design gradients ('streamtube', 'same-radius', "
+                         "'disk-average')")
     pu = _with_chord(prep.upper, chord_u)
     pl = _with_chord(prep.lower, chord_l)
     pc = PreparedCoaxial(prep.coaxial, pu, pl)
