@@ -67,7 +67,9 @@ def contra_swirl(result, ax=None, title=None):
     front rotor (2 u_t), arriving at the rear rotor, and left behind the rear rotor (all in Omega R
     units, positive in the front rotor's sense)."""
     ax = _ax(ax)
-    ax.plot(result.upper.r, result.upper_outgoing_swirl, "-", color="tab:red", label="behind the front rotor")
+    # drawn wide under the arriving swirl: with little contraction the two nearly coincide
+    ax.plot(result.upper.r, result.upper_outgoing_swirl, "-", color="tab:red", lw=3.0, alpha=0.5,
+            label="behind the front rotor")
     ax.plot(result.lower.r, result.lower_incoming_swirl, "--", color="tab:orange", label="arriving at the rear rotor")
     ax.plot(result.lower.r, result.lower_outgoing_swirl, "-", color="tab:blue", label="behind the rear rotor (residual)")
     ax.axhline(0.0, color="k", lw=0.5)
