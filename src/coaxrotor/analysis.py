@@ -157,14 +157,24 @@ def torque_balanced_collective_sweep(coaxial, operating, collectives_upper, sett
         lo, hi = max(lo, -math.pi / 2 + 1e-6), min(hi, math.pi / 2 - 1e-6)
         grid = np.linspace(lo, hi, 12)
         vals = [imbalance(x) for x in grid]
-        k = next((i for i in range(len(grid) - 1) if vals[i] * vals[i + 1] <= 0), None)
-        if k is None:
+        changes = [i for i in range(len(grid) - 1) if vals[i] * vals[i + 1] <= 0]
+        if not changes:
             j = int(np.argmin(np.abs(vals)))
             r = solve_coaxial(prep, operating, cu, float(grid[j]), settings)
             out.append(replace(r, converged=False, message=f"no torque balance for lower collective in "
                                                            f"[{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg"))
             continue
-        cl = brentq(imbalance, grid[k], grid[k + 1], xtol=1e-12, rtol=1e-12)
-        r = solve_coaxial(prep, operating, cu, cl, settings)
+        # at low lower pitch a second balance can exist with the lower rotor in the brake state
+        # (negative thrust, the turbulent-wake correction): the first balance with lifting lower
+        # rotor is taken, the first of all where there is none
+        first = None
+        for k in changes:
+            cl = brentq(imbalance, grid[k], grid[k + 1], xtol=1e-12, rtol=1e-12)
+            r = solve_coaxial(prep, operating, cu, cl, settings)
+            first = first or r
+            if r.lower.CT > 0:
+                break
+        else:
+            r = first
         out.append(r)
     return tuple(out)
