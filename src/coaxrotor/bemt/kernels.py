@@ -535,7 +535,7 @@ def _solve_general(
         lam0, _b = _initial_inflow(r, sigma, theta, lam_in, chord, k_tip, kind, params, blob, tip_speed, density,
                                    viscosity, sound, FORM_GENERAL, False, NO_BRACKET, NO_BLEND)
     phi = math.atan2(lam0, vy)
-    W = 0.0  # the swirl factor k' of the section's relative speed (lagged by one evaluation)
+    kp_lag = 0.0  # the swirl factor k' in the section's relative speed (lagged by one evaluation)
     # the section's sensitivity to its relative speed (Reynolds and Mach numbers), once per station
     c0 = math.cos(phi)
     W0 = vy / max(c0, 1e-6)
@@ -545,7 +545,7 @@ def _solve_general(
     cl2, cd2, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0 * 1.0001, m0 * 1.0001)
     cl_lnw = (cl2 - cl1) / math.log(1.0001)
     cd_lnw = (cd2 - cd1) / math.log(1.0001)
-    w_dep = swirl and (cl_lnw != 0.0 or cd_lnw != 0.0)
+    speed_dependent = swirl and (cl_lnw != 0.0 or cd_lnw != 0.0)
     # the bracket assumed from the propeller working state: R(0+) < 0 < R(pi/2) (Ning 2014);
     # verified below when the iteration runs into its ends
     if phi > 0.0 or vx > 0.0:
@@ -561,15 +561,15 @@ def _solve_general(
     scanned = False
     it = 0
     st = phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
-                   kind, params, blob, tip_speed, density, viscosity, sound, W, cl_lnw, cd_lnw)
+                   kind, params, blob, tip_speed, density, viscosity, sound, kp_lag, cl_lnw, cd_lnw)
     for it in range(1, max_iter + 1):
         R = st[0]
         dR = st[1]
-        W_next = st[20]
-        w_ok = (not w_dep) or abs(W_next - W) <= 1e-12 * (1.0 + abs(W))
+        kp_next = st[20]
+        kp_settled = (not speed_dependent) or abs(kp_next - kp_lag) <= 1e-12 * (1.0 + abs(kp_lag))
         sph = abs(math.sin(phi))
         if abs(R) <= tol * (sph * (1.0 + abs(1.0 - st[3])) + abs(vx / vy) * math.cos(phi) * (1.0 + abs(st[6]))) \
-                and w_ok and dR > 0.0:
+                and kp_settled and dR > 0.0:
             converged = True
             break
         # the bracket is updated only from evaluations whose lagged swirl factor (in the section's
@@ -577,7 +577,7 @@ def _solve_general(
         # The physical root is where R rises through zero: keep lo < hi with R(lo) < 0 < R(hi).
         # A negative point right of a positive one means a falling crossing lies between them and
         # the rising root further right; a positive point left of a negative one is ignored.
-        if (not w_dep) or abs(W_next - W) <= 1e-9 * (1.0 + abs(W)):
+        if (not speed_dependent) or abs(kp_next - kp_lag) <= 1e-9 * (1.0 + abs(kp_lag)):
             if R < 0.0:
                 if hi_known and phi >= hi:
                     hi = HALF_PI - PHI_EDGE if phi > 0.0 else -PHI_EDGE
@@ -591,7 +591,7 @@ def _solve_general(
         # (inclusive: a step of round-off size from a point just made lo or hi stays Newton)
         if not (dR > 0.0 and new >= lo and new <= hi):
             new = 0.5 * (lo + hi)
-        if abs(new - phi) <= 1e-15 * max(1.0, abs(phi)) and w_ok:
+        if abs(new - phi) <= 1e-15 * max(1.0, abs(phi)) and kp_settled:
             converged = abs(R) <= 1e-9
             if converged:
                 break
@@ -616,15 +616,15 @@ def _solve_general(
                     a1 = -PHI_EDGE
                 prev_p = a0
                 prev_r = phi_state(a0, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl,
-                                   high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, W, cl_lnw,
-                                   cd_lnw)[0]
+                                   high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, kp_lag,
+                                   cl_lnw, cd_lnw)[0]
                 # the rightmost rising crossing of this half-range
                 for m in range(1, n_scan + 1):
                     t = m / n_scan
                     pm = a0 + (a1 - a0) * t * t if half == 0 else a1 - (a1 - a0) * t * t
                     rm = phi_state(pm, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl,
-                                   high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, W, cl_lnw,
-                                   cd_lnw)[0]
+                                   high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, kp_lag,
+                                   cl_lnw, cd_lnw)[0]
                     if half == 0:
                         if prev_r < 0.0 and rm >= 0.0:
                             best_lo = prev_p
@@ -646,10 +646,10 @@ def _solve_general(
             hi_known = True
             new = 0.5 * (lo + hi)
         phi = new
-        W = W_next if abs(W_next) < 1e3 else W
+        kp_lag = kp_next if abs(kp_next) < 1e3 else kp_lag
         st = phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
-                       kind, params, blob, tip_speed, density, viscosity, sound, W, cl_lnw, cd_lnw)
-    (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M, W_next,
+                       kind, params, blob, tip_speed, density, viscosity, sound, kp_lag, cl_lnw, cd_lnw)
+    (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M, _kp,
      region) = st
     s = math.sin(phi)
     c = math.cos(phi)
