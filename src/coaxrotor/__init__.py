@@ -8,7 +8,7 @@ SI units and radians throughout; coefficients use one rotor's disk area.
 
 from ._validation import InputError
 from .airfoils import AnalyticSection
-from .bemt import BEMTSettings, solve_coaxial, solve_rotor
+from .bemt import BEMTSettings, bemt_preset, solve_coaxial, solve_rotor
 from .geometry import Blade, CoaxialRotor, Rotor
 from .operating import Atmosphere, OperatingPoint
 
@@ -21,6 +21,7 @@ __all__ = [
     "Blade",
     "CoaxialRotor",
     "InputError",
+    "bemt_preset",
     "OperatingPoint",
     "Rotor",
     "solve_coaxial",

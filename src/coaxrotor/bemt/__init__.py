@@ -12,9 +12,18 @@ from .solver import (
     solve_rotor,
     solve_stations,
 )
+from .presets import FIDELITIES, PAIR_OPTIONS, PRESETS, Preset, bemt_preset, describe_presets, fidelity_preset
 
 __all__ = [
     "BEMTSettings",
+    # named physics presets (the one registry: coaxrotor.bemt.presets)
+    "PRESETS",
+    "Preset",
+    "bemt_preset",
+    "describe_presets",
+    "fidelity_preset",
+    "FIDELITIES",
+    "PAIR_OPTIONS",
     "PreparedCoaxial",
     "PreparedRotor",
     "prepare_coaxial",

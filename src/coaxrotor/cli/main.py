@@ -168,7 +168,7 @@ def cmd_run(args) -> int:
     from ..io.case import load_case
     from ..io.writers import provenance_lines, write_csv
 
-    case = load_case(args.case)
+    case = load_case(args.case, preset=args.preset)
     results = _run_points(case)
     header, rows = _point_rows(case, results)
     # table on stdout
@@ -221,6 +221,7 @@ def _is_propeller_file(path) -> bool:
 
 def cmd_validate(args) -> int:
     from ..analysis import compare_with_measurements
+    from ..bemt.presets import bemt_preset
     from ..data import harrington as H
     from ..io.case import load_case
     from ..io.measurements import read_measurements
@@ -233,9 +234,9 @@ def cmd_validate(args) -> int:
     if args.rotor in ("harrington-1", "harrington-2"):
         number = int(args.rotor[-1])
         model = H.harrington_rotor(number, args.fidelity)
-        settings = H.bemt_settings(args.fidelity)
+        settings = bemt_preset(args.preset) if args.preset else H.bemt_settings(args.fidelity)
     else:
-        case = load_case(args.rotor)
+        case = load_case(args.rotor, preset=args.preset)
         if case.kind != "coaxial":
             raise UserError(f"{args.rotor}: validate needs a coaxial case (case.type = \"coaxial\"); the single-rotor "
                             "points are run on its upper rotor alone")
@@ -266,12 +267,21 @@ def cmd_validate(args) -> int:
     return 0
 
 
+def cmd_presets(args) -> int:
+    from ..bemt.presets import describe_presets
+
+    print(describe_presets())
+    return 0
+
+
 # ---------------------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="coaxrotor", description="Coaxial rotor aerodynamics: momentum theory, BEMT, "
                                 "trims and metrics (Leishman & Ananthan 2006).")
     from .. import __version__
+    from ..bemt.presets import FIDELITIES, PRESETS
 
+    preset_help = "BEMT physics preset (" + ", ".join(PRESETS) + "; `coaxrotor presets` describes them)"
     p.add_argument("--version", action="version", version=f"coaxrotor {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("reproduce", help="write the paper's tables and figures, validation table and an index page")
@@ -285,6 +295,8 @@ def build_parser() -> argparse.ArgumentParser:
     u = sub.add_parser("run", help="run a case file: one point or a sweep, print a table, write CSV")
     u.add_argument("case")
     u.add_argument("--out", help="output folder (default: the case file's name without .toml)")
+    u.add_argument("--preset", choices=tuple(PRESETS), metavar="NAME",
+                   help=preset_help + ": replaces the case file's solver.preset; its other [solver] keys still apply")
     u.set_defaults(func=cmd_run)
     v = sub.add_parser("validate", help="compare the model with measured CT-CP points (rotor or propeller format)")
     v.add_argument("--rotor", required=True,
@@ -293,10 +305,15 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--data", required=True,
                    help="CSV with configuration, tip_speed_ft_s, CT, CP (rotor format, rotorcraft coefficients) or with "
                         "J, CT, CP, rpm (propeller format: CT = T/(rho n^2 D^4), CP = P/(rho n^3 D^5)); '#' comments allowed")
-    v.add_argument("--fidelity", default="best", choices=("paper", "best"),
-                   help="for the built-in Harrington rotors (default: best)")
+    v.add_argument("--fidelity", default="best", choices=FIDELITIES,
+                   help="for the built-in rotors and propellers: the blade model and BEMT preset (default: best)")
+    v.add_argument("--preset", choices=tuple(PRESETS), metavar="NAME",
+                   help=preset_help + ": the BEMT settings in place of the fidelity's (the fidelity still picks the "
+                        "built-in blade model) or of a case file's solver.preset")
     v.add_argument("--json", action="store_true", help="print one JSON object")
     v.set_defaults(func=cmd_validate)
+    s = sub.add_parser("presets", help="list the named BEMT physics presets (case files: [solver] preset = NAME)")
+    s.set_defaults(func=cmd_presets)
     _add_optional_commands(sub)
     return p
 

@@ -7,7 +7,8 @@ geometry is read from ``shared/validation/reference``) or a single-rotor case fi
 ``run.collective_deg`` is the blade setting, its [solver] table the BEMT options). For the built-in
 propellers ``--fidelity`` "best" runs the general-angle BEMT with
 swirl, Prandtl tip and hub loss and Reynolds/Mach-dependent tables; "paper" the paper's small-angle
-form. Errors in CT and CP (relative) and efficiency (absolute) are reported per point and as RMS
+form; ``--preset`` names a single-propeller preset of :mod:`coaxrotor.bemt.presets` instead
+(for a case file: in place of its solver.preset). Errors in CT and CP (relative) and efficiency (absolute) are reported per point and as RMS
 per data set (one rpm, run or blade angle) over the points with measured efficiency > 0.3.
 """
 
@@ -24,14 +25,24 @@ def _user_error(msg):
     return UserError(msg)
 
 
-def _model(args, physics):
+def _physics(args):
+    """The built-in propellers' physics: --preset (a single-propeller preset) or --fidelity."""
+    from ..propeller.models import PropellerPhysics
+
+    preset = getattr(args, "preset", None)
+    if preset:
+        return PropellerPhysics.from_preset(preset)
+    return PropellerPhysics.fidelity(getattr(args, "fidelity", "best") or "best")
+
+
+def _model(args):
     from ..propeller.models import BUILTIN_NAMES, PropellerModel, PropellerPhysics, builtin_propeller
 
     name = str(args.rotor)
     if name.lower().endswith(".toml") or Path(name).is_file():
         from ..io.case import load_case
 
-        case = load_case(name)
+        case = load_case(name, preset=getattr(args, "preset", None))
         if case.kind != "single":
             raise _user_error(f"{name}: a propeller validation needs a single-rotor case (case.type = \"single\")")
         cols = case.run.collective if case.run.mode == "collective" else ()
@@ -40,6 +51,7 @@ def _model(args, physics):
         own = PropellerPhysics(form=st.form, swirl=st.swirl, tip_loss=st.tip_loss, hub_loss=st.root_loss,
                                n_stations=st.n_stations, spacing=st.spacing)
         return PropellerModel(case.name, case.rotor, collective, f"case file {name}", physics=own)
+    physics = _physics(args)
     try:
         return builtin_propeller(name, physics)
     except FileNotFoundError as e:
@@ -55,13 +67,11 @@ def _num(x):
 
 def validate(args) -> int:
     """Run the comparison and print it (a table, or one JSON object with ``--json``)."""
-    from ..propeller.models import PropellerPhysics
     from ..propeller.reference import read_propeller_measurements
     from ..propeller.validation import compare_propeller
 
-    physics = PropellerPhysics.fidelity(getattr(args, "fidelity", "best") or "best")
     points = read_propeller_measurements(args.data)
-    model = _model(args, physics)
+    model = _model(args)
     if any(math.isfinite(p.beta075) for p in points) and model.beta075 is not None:
         if not any(math.isfinite(p.beta075) and abs(p.beta075 - model.beta075) < 1e-9 for p in points):
             have = sorted({round(math.degrees(p.beta075), 3) for p in points if math.isfinite(p.beta075)})

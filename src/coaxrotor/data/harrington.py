@@ -25,6 +25,7 @@ import numpy as np
 
 from .._validation import InputError, choice
 from ..airfoils import AnalyticSection
+from ..bemt.presets import FIDELITIES, bemt_preset, fidelity_preset
 from ..geometry import Blade, CoaxialRotor, Rotor
 from ..operating import FT, Atmosphere, OperatingPoint
 
@@ -37,7 +38,6 @@ PARAMETERS_FILE = "harrington_rotor_parameters.csv"
 SEPARATION = {1: 2.33 * FT, 2: 2.0 * FT}
 SOLIDITY = {1: 0.027, 2: 0.076}
 ROOT_CUTOUT = {1: 20.0 / 150.0, 2: 30.0 / 150.0}
-FIDELITIES = ("paper", "best")
 
 
 @dataclass(frozen=True)
@@ -211,13 +211,10 @@ def bemt_settings(fidelity: str = "paper", **overrides):
     Harrington's close spacing, H/D = 0.08-0.09 (see coaxrotor.bemt.interference), and the
     general-angle form with swirl (lift and drag resolved through the inflow angle, tangential
     induction from the annulus's angular momentum; against the small-angle form it changes the RMS CP
-    errors by -0.4 to +0.15 points, lower on four of the five data sets)."""
-    from ..bemt import BEMTSettings
-
-    choice("fidelity", fidelity, FIDELITIES)
-    base = {} if fidelity == "paper" else {"upper_inflow": "lower-induced", "form": "general", "swirl": True}
-    base.update(overrides)
-    return BEMTSettings(**base)
+    errors by -0.4 to +0.15 points, lower on four of the five data sets). These are the presets
+    "paper" and "best-physics" of :mod:`coaxrotor.bemt.presets`; ``overrides`` set further
+    BEMTSettings fields."""
+    return bemt_preset(fidelity_preset(fidelity, "rotor"), **overrides)
 
 
 def operating_point(tip_speed_ft_s: float) -> OperatingPoint:

@@ -25,6 +25,7 @@ else:  # pragma: no cover
 from .._validation import InputError
 from ..airfoils import AnalyticSection
 from ..bemt import BEMTSettings
+from ..bemt.presets import PRESETS, bemt_preset
 from ..geometry import Blade, CoaxialRotor, Rotor
 from ..operating import FT, Atmosphere, OperatingPoint
 
@@ -83,6 +84,9 @@ altitude = 0.0               # ISA altitude [m] (default 0); or density [kg/m^3]
                              # viscosity [Pa s] and speed_of_sound [m/s]
 
 [solver]                     # coaxrotor.BEMTSettings fields (docs/theory.md)
+# preset = "paper"           # named physics preset (`coaxrotor presets` lists them; default "paper"):
+                             # <PRESETS>;
+                             # every key given below overrides it (comment them out to keep the preset's values)
 form = "small-angle"         # "small-angle" (paper) or "general" (large inflow angles) (default "small-angle")
 tip_loss = "prandtl"         # "prandtl", "prandtl-sine", "prandtl-tan" or "none" (default "prandtl")
 root_loss = "none"           # the same choices (default "none")
@@ -107,6 +111,7 @@ trim = "torque-balance"      # coaxial trim: "torque-balance" or "equal-thrust" 
 # wake_revolutions = 10.0    # total wake length in revolutions (default 10),
 # core_model = "vatistas"    # "vatistas", "scully", "rankine" or "lamb-oseen" (default "vatistas")
 """
+TEMPLATE = TEMPLATE.replace("<PRESETS>", ", ".join(f'"{n}"' for n in PRESETS))  # the registry's names
 
 SECTION_KEYS = {
     "model", "lift_slope", "zero_lift_angle_deg", "d0", "d1", "d2", "cl_max", "cl_min", "stall", "cd_max",
@@ -311,8 +316,11 @@ def read_toml(path) -> dict:
         raise CaseError(f"{path}: not valid TOML ({e})") from None
 
 
-def load_case(path) -> Case:
-    """Read and validate a case file. Raises :class:`CaseError` with a one-line message."""
+def load_case(path, preset: str | None = None) -> Case:
+    """Read and validate a case file. Raises :class:`CaseError` with a one-line message.
+
+    The BEMT settings are the ``[solver]`` table's ``preset`` (default "paper", the BEMTSettings
+    defaults; ``preset`` here replaces it) with the table's other keys overriding it."""
     path = str(path)
     raw = read_toml(path)
     check_keys(path, raw, TOP_KEYS, "")
@@ -366,9 +374,10 @@ def load_case(path) -> Case:
         climb = float(parse_number(path, "operating.climb_ratio", op_t["climb_ratio"])) * tip_speed
     operating = OperatingPoint(climb_speed=climb, atmosphere=atm, **kw)
     solver_t = raw.get("solver", {})
-    check_keys(path, solver_t, {f.name for f in fields(BEMTSettings)}, "solver.")
+    check_keys(path, solver_t, {f.name for f in fields(BEMTSettings)} | {"preset"}, "solver.")
+    solver_opts = {k: v for k, v in solver_t.items() if k != "preset"}
     try:
-        settings = BEMTSettings(**solver_t)
+        settings = bemt_preset(preset if preset is not None else solver_t.get("preset", "paper"), **solver_opts)
     except InputError as e:
         raise CaseError(f"{path}: solver.{e.field} = {e.shown}: expected {e.expected}") from None
     except TypeError as e:

@@ -24,28 +24,30 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
 from .._validation import InputError, choice, in_range
 from ..airfoils.spanwise import ThicknessFamily
 from ..bemt import BEMTSettings
+from ..bemt.presets import FIDELITIES, PAIR_OPTIONS, PRESETS, bemt_preset, fidelity_preset
 from ..geometry import Blade, CoaxialRotor, Rotor
 from . import reference as ref
 from .sections import clark_y_flat_face_angle, family_thickness_range, section_model
 
 INCH = 0.0254
 FT = 0.3048
-FIDELITIES = ("paper", "best")
 BLADE_ANGLE_REFERENCES = ("chord", "flat-face")
 AIRFOIL_CHOICES = ("e63", "naca4412", "clarky")
 
+# PAIR_OPTIONS (imported above, re-exported): the core's coaxial options for a contra-rotating pair in
+# axial flight, defined with the presets in coaxrotor.bemt.presets ("contra-rotating" = "propeller" + them)
 
-# the core's coaxial options for a contra-rotating pair in axial flight: the developed, mass-conserving
-# slipstream (carrying the front rotor's swirl to the rear rotor with ``swirl``) and the rear rotor's
-# induced velocity at the front rotor
-PAIR_OPTIONS = {"lower_inflow": "developed", "upper_inflow": "lower-induced", "lower_swirl": "slipstream"}
+# PropellerPhysics field -> the BEMTSettings field it sets; its defaults are the "propeller" preset's
+_BEMT_FIELDS = {"form": "form", "swirl": "swirl", "tip_loss": "tip_loss", "hub_loss": "root_loss",
+                "n_stations": "n_stations", "spacing": "spacing"}
+_BEST = bemt_preset("propeller")
 
 
 @dataclass(frozen=True)
@@ -63,20 +65,21 @@ class PropellerPhysics:
     mach : "local" (compressible tables at the station's helical Mach number) or "incompressible".
     transition : boundary-layer transition of the NeuralFoil polars, "tripped" (x/c = 0.05) or "free".
     n_stations, spacing : radial discretisation of the core BEMT.
+    The BEMT switches default to the "propeller" preset (:mod:`coaxrotor.bemt.presets`).
     lift_scale : DIAGNOSTIC ONLY (default 1 = the model): section lift multiplied about the
         zero-lift angle, for the sensitivity studies of the validation note
         (``coaxrotor.propeller.sections``); not a physical model, never to be tuned into a default.
     """
 
-    form: str = "general"
-    swirl: bool = True
-    tip_loss: str = "prandtl-sine"
-    hub_loss: str = "prandtl-sine"
+    form: str = _BEST.form
+    swirl: bool = _BEST.swirl
+    tip_loss: str = _BEST.tip_loss
+    hub_loss: str = _BEST.root_loss
     reynolds: object = "local"
     mach: str = "local"
     transition: str = "tripped"
-    n_stations: int = 50
-    spacing: str = "uniform"
+    n_stations: int = _BEST.n_stations
+    spacing: str = _BEST.spacing
     lift_scale: float = 1.0
 
     def __post_init__(self):
@@ -93,19 +96,27 @@ class PropellerPhysics:
     def bemt_settings(self, **overrides) -> BEMTSettings:
         """The core BEMT settings of these switches; ``overrides`` set further BEMTSettings fields
         (e.g. :data:`PAIR_OPTIONS` for a contra-rotating pair)."""
-        base = dict(form=self.form, tip_loss=self.tip_loss, root_loss=self.hub_loss, swirl=self.swirl,
-                    n_stations=self.n_stations, spacing=self.spacing)
-        base.update(overrides)
-        return BEMTSettings(**base)
+        base = {b: getattr(self, p) for p, b in _BEMT_FIELDS.items()}
+        return BEMTSettings(**(base | overrides))
 
     @classmethod
     def fidelity(cls, name: str) -> "PropellerPhysics":
-        """"best": the defaults; "paper": the paper's BEMT (small-angle form, no swirl, Eq. 10 tip
-        loss, no hub loss) on the same section tables."""
-        choice("fidelity", name, FIDELITIES)
-        if name == "best":
-            return cls()
-        return cls(form="small-angle", swirl=False, tip_loss="prandtl", hub_loss="none")
+        """"best": the defaults (the "propeller" preset); "paper": the paper's BEMT (the
+        "propeller-paper" preset: small-angle form, no swirl, Eq. 10 tip loss, no hub loss) on the
+        same section tables."""
+        return cls.from_preset(fidelity_preset(name, "propeller"))
+
+    @classmethod
+    def from_preset(cls, name: str, **changes) -> "PropellerPhysics":
+        """The switches of a single-propeller preset of :data:`coaxrotor.bemt.presets.PRESETS` (one
+        that sets no BEMTSettings field beyond these switches away from its default), ``changes``
+        setting further PropellerPhysics fields."""
+        s = bemt_preset(name)
+        if _extra_fields(s):
+            fits = [n for n in PRESETS if not _extra_fields(bemt_preset(n))]
+            raise InputError("preset", name, "a single-propeller preset (" + ", ".join(repr(n) for n in fits)
+                             + f"); {name!r} also sets " + ", ".join(_extra_fields(s)))
+        return cls(**({p: getattr(s, b) for p, b in _BEMT_FIELDS.items()} | changes))
 
     def replace(self, **changes) -> "PropellerPhysics":
         return replace(self, **changes)
@@ -115,6 +126,13 @@ class PropellerPhysics:
                 f"{self.hub_loss}, Reynolds {self.reynolds}, Mach {self.mach}, transition {self.transition}, "
                 f"{self.n_stations} stations"
                 + ("" if self.lift_scale == 1.0 else f", DIAGNOSTIC lift scale {self.lift_scale:g}"))
+
+
+def _extra_fields(settings: BEMTSettings) -> list[str]:
+    """The BEMTSettings fields PropellerPhysics cannot hold that ``settings`` sets away from the defaults."""
+    default = BEMTSettings()
+    return [f.name for f in fields(BEMTSettings) if f.name not in _BEMT_FIELDS.values()
+            and getattr(settings, f.name) != getattr(default, f.name)]
 
 
 @dataclass(frozen=True)
