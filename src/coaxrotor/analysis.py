@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .bemt.solver import BEMTSettings, prepare_coaxial, prepare_rotor
+from .controls import bracketed_root, find_brackets
 from .geometry import CoaxialRotor
 from .metrics import CoaxialInducedFactors, coaxial_induced_factors, induced_power_factor
 from .operating import OperatingPoint
@@ -137,12 +138,11 @@ def compare_with_measurements(coaxial: CoaxialRotor, points, settings: BEMTSetti
 def torque_balanced_collective_sweep(coaxial, operating, collectives_upper, settings: BEMTSettings = BEMTSettings(),
                                      lower_offset_range=(math.radians(-8.0), math.radians(15.0))):
     """For each upper collective [rad], the lower collective that balances the torque (CQu = CQl),
-    found by Brent's method on the lower collective; the thrust is whatever results. Unlike a thrust
+    found by the trim driver's bracketing (a scan for sign changes, then Brent's method) on the lower
+    collective; the thrust is whatever results. Unlike a thrust
     trim this follows the rotor through stall, where thrust falls as the collective rises (the
     fold-back of the paper's Figs. 32-33). Returns a tuple of CoaxialResult; a point with no
     balance in the range has converged=False and says so."""
-    from scipy.optimize import brentq
-
     from .bemt import solve_coaxial
 
     prep = prepare_coaxial(coaxial, settings)
@@ -155,9 +155,7 @@ def torque_balanced_collective_sweep(coaxial, operating, collectives_upper, sett
 
         lo, hi = cu + lower_offset_range[0], cu + lower_offset_range[1]
         lo, hi = max(lo, -math.pi / 2 + 1e-6), min(hi, math.pi / 2 - 1e-6)
-        grid = np.linspace(lo, hi, 12)
-        vals = [imbalance(x) for x in grid]
-        changes = [i for i in range(len(grid) - 1) if vals[i] * vals[i + 1] <= 0]
+        changes, (grid, vals) = find_brackets(imbalance, lo, hi, 12, first_only=False)
         if not changes:
             j = int(np.argmin(np.abs(vals)))
             r = solve_coaxial(prep, operating, cu, float(grid[j]), settings)
@@ -168,8 +166,8 @@ def torque_balanced_collective_sweep(coaxial, operating, collectives_upper, sett
         # (negative thrust, the turbulent-wake correction): the first balance with lifting lower
         # rotor is taken, the first of all where there is none
         first = None
-        for k in changes:
-            cl = brentq(imbalance, grid[k], grid[k + 1], xtol=1e-12, rtol=1e-12)
+        for a, b in changes:
+            cl, _ = bracketed_root(imbalance, a, b, xtol=1e-12)
             r = solve_coaxial(prep, operating, cu, cl, settings)
             first = first or r
             if r.lower.CT > 0:

@@ -40,6 +40,7 @@ import numpy as np
 from scipy.optimize import brentq, least_squares
 
 from ._validation import InputError, choice, finite_array, finite_float, in_range, non_negative, positive
+from .controls import bracketed_root
 
 IDEAL_WAKE_CONTRACTION = 2.0**-0.5
 
@@ -166,8 +167,7 @@ def coaxial_momentum(CW: float, sharing: str | float = "torque-balance", *,
         CTu = 0.5 * CW
     elif sharing == "torque-balance":
         g = lambda x: (lambda s: s[3] - s[4])(state(x))
-        CTu, info = brentq(g, 1e-6 * CW, CW * (1 - 1e-6), xtol=1e-16, rtol=1e-15, full_output=True)
-        n_it = info.iterations
+        CTu, n_it = bracketed_root(g, 1e-6 * CW, CW * (1 - 1e-6), xtol=1e-16)
     else:
         CTu = CW * sharing / (1.0 + sharing)
     lu, ll, CTl, CPu, CPl = state(CTu)

@@ -156,9 +156,84 @@ class RotorResult:
         }
 
 
+class RotorSystem:
+    """The one rotor-pair result family: system totals of one rotor or an upper/lower pair.
+
+    Shared by the coaxial BEMT (:class:`CoaxialResult`, also the contra-rotating pair) and the
+    free wake (:class:`coaxrotor.fvm.FVMSolution`); a subclass provides ``rotors`` (one, or upper
+    then lower, each with CT, CQ, CP and solidity on ONE rotor's disk area), ``upper`` and
+    ``lower`` (a pair), ``climb_ratio`` and ``normalisation``. System coefficients are sums over the rotors: CT = CTu + CTl = CW. The
+    figures of merit are computed once, in :mod:`coaxrotor.metrics`."""
+
+    __slots__ = ()
+
+    @property
+    def is_coaxial(self) -> bool:
+        return len(self.rotors) == 2
+
+    @property
+    def CT(self) -> float:
+        return float(sum(r.CT for r in self.rotors))
+
+    @property
+    def CQ(self) -> float:
+        return float(sum(r.CQ for r in self.rotors))
+
+    @property
+    def CP(self) -> float:
+        return float(sum(r.CP for r in self.rotors))
+
+    @property
+    def solidity(self) -> float:
+        return float(sum(r.solidity for r in self.rotors))
+
+    @property
+    def torque_imbalance(self) -> float:
+        """CQu - CQl (zero at torque balance)."""
+        return self.upper.CQ - self.lower.CQ
+
+    @property
+    def thrust_sharing(self) -> float:
+        """CTu / CTl."""
+        return self.upper.CT / self.lower.CT if self.lower.CT != 0 else math.inf
+
+    @property
+    def figure_of_merit(self) -> float:
+        """System figure of merit: Coleman's Eq. 23 with computed power, CW^1.5 / (sqrt 2 CP) (a
+        single rotor's CT^1.5 / (sqrt 2 CP)); NaN where CT or CP is not positive."""
+        from .metrics import figure_of_merit_coleman
+
+        if not (self.CP > 0 and self.CT > 0):
+            return math.nan
+        return float(figure_of_merit_coleman(self.CT, self.CP))
+
+    def figures_of_merit(self):
+        """Every coaxial figure of merit (Eqs. 23, 27, 30 and each rotor's), see
+        :func:`coaxrotor.metrics.coaxial_figures_of_merit`."""
+        from .metrics import coaxial_figures_of_merit
+
+        return coaxial_figures_of_merit(self)
+
+    @property
+    def efficiency(self) -> float:
+        """Propulsive efficiency of the system, CT lambda_inf / CP (Eq. 31); NaN at zero power."""
+        return self.CT * self.climb_ratio / self.CP if self.CP != 0 else math.nan
+
+    @property
+    def thrust(self) -> float:
+        """System thrust [N]."""
+        return self.CT * self.normalisation.thrust_unit
+
+    @property
+    def power(self) -> float:
+        """System power [W]."""
+        return self.CP * self.normalisation.power_unit
+
+
 @dataclass(frozen=True)
-class CoaxialResult:
-    """Coaxial BEMT solution: ``upper`` and ``lower`` rotor results and system totals.
+class CoaxialResult(RotorSystem):
+    """Coaxial BEMT solution (also a contra-rotating pair): ``upper`` and ``lower`` rotor results
+    and the system totals of :class:`RotorSystem`.
 
     System coefficients are sums over the two rotors on ONE rotor's disk area: CT = CTu + CTl = CW.
     """
@@ -174,16 +249,8 @@ class CoaxialResult:
     trim: TrimInfo | None = None
 
     @property
-    def CT(self) -> float:
-        return self.upper.CT + self.lower.CT
-
-    @property
-    def CP(self) -> float:
-        return self.upper.CP + self.lower.CP
-
-    @property
-    def CQ(self) -> float:
-        return self.upper.CQ + self.lower.CQ
+    def rotors(self) -> tuple:
+        return (self.upper, self.lower)
 
     @property
     def CP_induced(self) -> float:
@@ -198,31 +265,12 @@ class CoaxialResult:
         return self.upper.CP_useful + self.lower.CP_useful
 
     @property
-    def torque_imbalance(self) -> float:
-        """CQu - CQl (zero at torque balance)."""
-        return self.upper.CQ - self.lower.CQ
-
-    @property
-    def thrust_sharing(self) -> float:
-        """CTu / CTl."""
-        return self.upper.CT / self.lower.CT if self.lower.CT != 0 else math.inf
-
-    @property
     def climb_ratio(self) -> float:
         return self.upper.climb_ratio
 
     @property
-    def solidity(self) -> float:
-        return self.upper.solidity + self.lower.solidity
-
-    @property
     def normalisation(self) -> Normalisation:
         return self.upper.normalisation
-
-    @property
-    def efficiency(self) -> float:
-        """Propulsive efficiency of the pair, CT lambda_inf / CP (Eq. 31); NaN at zero power."""
-        return self.CT * self.climb_ratio / self.CP if self.CP != 0 else math.nan
 
     # swirl in the slipstream (Omega R units, positive in the upper rotor's sense of rotation)
     @property

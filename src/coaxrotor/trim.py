@@ -16,10 +16,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ._validation import InputError, choice, finite_float, in_range
 from .bemt import kernels as K
+from .controls import RELATIVE_TOLERANCE, ControlResiduals, bracketed_root, find_brackets, solve_newton, solve_scalar
 from .bemt.solver import (
     BEMTSettings,
     PreparedCoaxial,
@@ -34,7 +34,6 @@ from .bemt.solver import (
 from .results import CoaxialResult, RotorResult, TrimInfo
 
 TRIM_MODES = ("torque-balance", "equal-thrust")
-RELATIVE_TOLERANCE = 1e-10
 
 
 @dataclass(frozen=True)
@@ -53,7 +52,7 @@ class CollectiveRange:
 
 # ---------------------------------------------------------------------------------------------
 # rotor evaluation with derivatives
-class _RotorEval:
+class RotorEvaluator:
     """Runs one rotor's stations and integrates totals and their collective derivatives."""
 
     def __init__(self, prep: PreparedRotor, air: RotorAir, settings: BEMTSettings):
@@ -83,7 +82,7 @@ class _RotorEval:
         return rotor_result(self.prep, self.air, self.collective, self.theta, self.lam_in, self.out, **kw)
 
 
-class _CoaxialEval:
+class CoaxialEvaluator:
     """Coupled evaluation of both rotors with totals and collective derivatives.
 
     The derivatives are exact for the paper's one-way coupling; with ``upper_inflow=
@@ -96,8 +95,8 @@ class _CoaxialEval:
         self.settings = settings
         self.rc_override = wake_contraction
         self.rc = prep.coaxial.wake_contraction if wake_contraction is None else wake_contraction
-        self.upper = _RotorEval(prep.upper, air, settings)
-        self.lower = _RotorEval(prep.lower, air, settings)
+        self.upper = RotorEvaluator(prep.upper, air, settings)
+        self.lower = RotorEvaluator(prep.lower, air, settings)
         self.mutual = settings.upper_inflow == "lower-induced"
         self.coupling_residual = 0.0
 
@@ -147,59 +146,26 @@ def _initial_collective(prep: PreparedRotor, CT: float, climb_ratio: float, infl
     return theta75 - twist75
 
 
-def _brent_1d(f, lo, hi, xtol=1e-13):
-    return brentq(f, lo, hi, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=200, full_output=True)
-
-
-def _scan_for_bracket(f, lo, hi, n=24):
-    """First sign change of f on a grid over [lo, hi]; returns (a, b) or None, and the samples."""
-    xs = np.linspace(lo, hi, n)
-    vals = []
-    prev = None
-    for x in xs:
-        v = f(x)
-        vals.append(v)
-        if prev is not None and np.isfinite(v) and np.isfinite(prev[1]) and prev[1] * v <= 0.0:
-            return (prev[0], x), (xs, vals)
-        prev = (x, v)
-    return None, (xs, vals)
-
-
 def _trim_1d(evaluate, target: float, x0: float, bounds: CollectiveRange, scale: float):
-    """Drive evaluate(x) -> (value, derivative) to target: Newton, then Brent. Returns
-    (x, ok, n_iterations, rel_residual, method, message)."""
-    x = min(max(x0, bounds.low), bounds.high)
-    n_it = 0
-    for n_it in range(1, 40):
-        v, d = evaluate(x)
-        g = v - target
-        if abs(g) <= RELATIVE_TOLERANCE * scale:
-            return x, True, n_it, abs(g) / scale, "newton", "converged"
-        if not (d > 0.0) or not math.isfinite(d):
-            break
-        step = -g / d
-        step = max(min(step, 0.1), -0.1)
-        xn = x + step
-        if xn < bounds.low or xn > bounds.high:
-            break
-        x = xn
-    # bracketing fallback
-    fv = lambda x: evaluate(x)[0] - target
-    bracket, (xs, vals) = _scan_for_bracket(fv, bounds.low, bounds.high)
-    if bracket is None:
-        vals = np.asarray(vals)
-        k = int(np.nanargmax(vals))
-        best = vals[k] + target
-        if np.nanmax(vals) < 0.0:
-            return (xs[k], False, n_it, abs(vals[k]) / scale, "bracketing",
-                    f"stall: the largest value reachable in the collective range is {best:.6g} "
-                    f"(at {math.degrees(xs[k]):.2f} deg) below the target {target:.6g}")
-        return (xs[int(np.nanargmin(np.abs(vals)))], False, n_it, float(np.nanmin(np.abs(vals))) / scale,
-                "bracketing", f"no collective in the range gives the target {target:.6g}")
-    x, info = _brent_1d(fv, *bracket)
-    v, _ = evaluate(x)
-    res = abs(v - target) / scale
-    return x, res <= 1e-8, n_it + info.iterations, res, "bracketing", "converged" if res <= 1e-8 else info.flag
+    """Drive evaluate(x) -> (value, derivative) to target through the trim driver (Newton, then a
+    scan and Brent). Returns (x, ok, n_iterations, rel_residual, method, message)."""
+    sol = solve_scalar(lambda x: _shifted(evaluate(x), target), x0, bounds.low, bounds.high, scale=scale,
+                       increasing=True, max_step=0.1)
+    x = sol.x[0]
+    if sol.converged or not sol.samples:
+        return x, sol.converged, sol.n_evaluations, sol.residual, sol.method, sol.message
+    xs, vals = (np.asarray(v) for v in sol.samples)
+    k = int(np.nanargmax(vals))
+    if np.nanmax(vals) < 0.0:
+        msg = (f"stall: the largest value reachable in the collective range is {vals[k] + target:.6g} "
+               f"(at {math.degrees(xs[k]):.2f} deg) below the target {target:.6g}")
+        return xs[k], False, sol.n_evaluations, abs(vals[k]) / scale, sol.method, msg
+    return x, False, sol.n_evaluations, sol.residual, sol.method, f"no collective in the range gives the target {target:.6g}"
+
+
+def _shifted(value_and_slope, target):
+    v, d = value_and_slope
+    return v - target, d
 
 
 # ---------------------------------------------------------------------------------------------
@@ -209,7 +175,7 @@ def trim_rotor(rotor, operating, target_CT: float, settings: BEMTSettings = BEMT
     target = finite_float("target_CT", target_CT)
     prep = prepare_rotor(rotor, settings)
     air = RotorAir(operating, prep.radius)
-    ev = _RotorEval(prep, air, settings)
+    ev = RotorEvaluator(prep, air, settings)
     lam_in = np.full(prep.r.size, air.climb_ratio)
 
     def f(x):
@@ -238,7 +204,7 @@ def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balan
     air = RotorAir(operating, prep.upper.radius)
     if wake_contraction is not None:
         in_range("wake_contraction", wake_contraction, 0.0, 1.0, low_open=True)
-    ev = _CoaxialEval(prep, air, settings, wake_contraction)
+    ev = CoaxialEvaluator(prep, air, settings, wake_contraction)
     scale = max(abs(target), 1e-6)
     x0 = np.array([
         _initial_collective(prep.upper, (0.55 if mode == "torque-balance" else 0.5) * target, air.climb_ratio),
@@ -279,52 +245,28 @@ def _coaxial_residuals(totals, derivs, target, mode, scale):
     return g, J, res
 
 
-def _newton_coaxial(ev: _CoaxialEval, target, mode, x0, bounds, scale, max_iter=60):
-    """Newton-Raphson on (collective_upper, collective_lower) with the BEMT Jacobian, steps limited
-    to 0.1 rad and damped by backtracking (halved until the largest relative residual decreases),
-    so that a nearly singular Jacobian (both rotors at high pitch in axial flight) cannot make the
-    iteration oscillate. Returns (ok, x, n_evaluations, residual, totals)."""
-    xu, xl = float(x0[0]), float(x0[1])
-    totals, derivs = ev.run(xu, xl)
-    g, J, res = _coaxial_residuals(totals, derivs, target, mode, scale)
-    n_eval = 1
-    while n_eval < max_iter:
-        if res <= RELATIVE_TOLERANCE and ev.stations_ok():
-            return True, (xu, xl), n_eval, res, totals
-        if not (derivs[0] > 0.0 and derivs[4] > 0.0):
-            break  # a rotor past stall (thrust falling with its collective): Newton would walk away
-        (g0, g1), ((a, b), (c, d)) = g, J
-        det = a * d - b * c
-        if not math.isfinite(det) or abs(det) < 1e-30:
-            break
-        # 2x2 Newton step by Cramer's rule, limited to 0.1 rad
-        su = -(d * g0 - b * g1) / det
-        sl = -(a * g1 - c * g0) / det
-        big = max(abs(su), abs(sl))
-        if big > 0.1:
-            su, sl = su * 0.1 / big, sl * 0.1 / big
-        t = 1.0
-        accepted = False
-        for _ in range(10):
-            nu, nl = xu + t * su, xl + t * sl
-            if bounds.low <= min(nu, nl) and max(nu, nl) <= bounds.high:
-                tot2, der2 = ev.run(nu, nl)
-                n_eval += 1
-                g2, J2, res2 = _coaxial_residuals(tot2, der2, target, mode, scale)
-                if res2 < res or res2 <= RELATIVE_TOLERANCE:
-                    xu, xl, totals, derivs, g, J, res = nu, nl, tot2, der2, g2, J2, res2
-                    accepted = True
-                    break
-            t *= 0.5
-        if not accepted:
-            break
-    if res <= RELATIVE_TOLERANCE and ev.stations_ok():
-        ev.run(xu, xl)
-        return True, (xu, xl), n_eval, res, totals
-    return False, (xu, xl), n_eval, res, totals
+def _newton_coaxial(ev: CoaxialEvaluator, target, mode, x0, bounds, scale, max_iter=60):
+    """Newton-Raphson on (collective_upper, collective_lower) with the BEMT Jacobian through the trim
+    driver (steps limited to 0.1 rad and damped by backtracking, so that a nearly singular Jacobian,
+    both rotors at high pitch in axial flight, cannot make the iteration oscillate; Newton stops at a
+    rotor past stall, thrust falling with its collective). Returns (ok, x, n_evaluations, residual,
+    totals) with the model left at x."""
+    last = {}
+
+    def evaluate(x):
+        totals, derivs = ev.run(float(x[0]), float(x[1]))
+        g, J, res = _coaxial_residuals(totals, derivs, target, mode, scale)
+        last["x"], last["totals"] = (float(x[0]), float(x[1])), totals
+        return ControlResiduals(g, J, res, newton_usable=derivs[0] > 0.0 and derivs[4] > 0.0,
+                                settled=ev.stations_ok())
+
+    sol, _ = solve_newton(evaluate, x0, bounds.low, bounds.high, max_evaluations=max_iter, max_step=0.1)
+    if last["x"] != sol.x:
+        evaluate(np.asarray(sol.x))
+    return sol.converged, sol.x, sol.n_evaluations, sol.residual, last["totals"]
 
 
-def _coaxial_bracketing(ev: _CoaxialEval, cw, mode, bounds, scale, n_prev):
+def _coaxial_bracketing(ev: CoaxialEvaluator, cw, mode, bounds, scale, n_prev):
     """Nested Brent: for each upper collective find the lower collective meeting the thrust
     condition (CTu + CTl = CW, or CTl = CW/2), then the upper collective meeting the second
     (CQu = CQl, or CTu = CW/2). Needs no derivatives; used when Newton fails."""
@@ -337,11 +279,11 @@ def _coaxial_bracketing(ev: _CoaxialEval, cw, mode, bounds, scale, n_prev):
             CTu, CQu, CTl, CQl = ev.run(cu, cl)[0]
             return (CTu + CTl - cw) if mode == "torque-balance" else (CTl - 0.5 * cw)
 
-        bracket, (xs, vals) = _scan_for_bracket(h, bounds.low, bounds.high, n=16)
-        if bracket is None:
+        found, (xs, vals) = find_brackets(h, bounds.low, bounds.high, n=16)
+        if not found:
             k = int(np.nanargmin(np.abs(vals)))
             return None, xs[k], vals[k]
-        cl, _ = _brent_1d(h, *bracket)
+        cl, _ = bracketed_root(h, *found[0])
         return cl, cl, 0.0
 
     def outer(cu):
@@ -353,9 +295,9 @@ def _coaxial_bracketing(ev: _CoaxialEval, cw, mode, bounds, scale, n_prev):
         last["ok"] = (cu, cl)
         return (CQu - CQl) if mode == "torque-balance" else (CTu - 0.5 * cw)
 
-    bracket, (xs, vals) = _scan_for_bracket(outer, bounds.low, bounds.high, n=16)
+    found, (xs, vals) = find_brackets(outer, bounds.low, bounds.high, n=16)
     vals = np.asarray(vals, dtype=float)
-    if bracket is None:
+    if not found:
         finite = np.isfinite(vals)
         if not np.any(finite):
             cu, cl, miss = last.get("fail", (xs[len(xs) // 2], xs[len(xs) // 2], math.nan))
@@ -370,7 +312,7 @@ def _coaxial_bracketing(ev: _CoaxialEval, cw, mode, bounds, scale, n_prev):
         info = TrimInfo(mode, cw, count[0], float(abs(vals[k])) / scale, "bracketing")
         return ev.result(info, False, f"no {what} within the collective range (closest |residual| = "
                                       f"{abs(vals[k]):.3g} at upper collective {math.degrees(xs[k]):.2f} deg)")
-    cu, _ = _brent_1d(outer, *bracket)
+    cu, _ = bracketed_root(outer, *found[0])
     cl, _, _ = inner(cu)
     totals, derivs = ev.run(cu, cl)
     _, _, res = _coaxial_residuals(totals, derivs, cw, mode, scale)

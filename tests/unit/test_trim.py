@@ -5,7 +5,7 @@ import pytest
 
 from coaxrotor import AnalyticSection, BEMTSettings, Blade, CoaxialRotor, OperatingPoint, Rotor
 from coaxrotor.bemt import solve_coaxial, solve_rotor
-from coaxrotor.trim import CollectiveRange, _CoaxialEval, trim_coaxial, trim_rotor
+from coaxrotor.trim import CollectiveRange, CoaxialEvaluator, trim_coaxial, trim_rotor
 from coaxrotor.bemt.solver import RotorAir, prepare_coaxial
 
 R = 5.0
@@ -49,7 +49,7 @@ def test_equal_thrust_trim():
 
 def test_jacobian_matches_finite_differences():
     prep = prepare_coaxial(coax(twist=lambda r: -0.1 * r), BEMTSettings())
-    ev = _CoaxialEval(prep, RotorAir(OP, R), BEMTSettings())
+    ev = CoaxialEvaluator(prep, RotorAir(OP, R), BEMTSettings())
     x = (0.15, 0.16)
     f0, d = ev.run(*x)
     h = 1e-6

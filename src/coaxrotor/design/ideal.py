@@ -32,12 +32,12 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .._validation import InputError, choice, finite_float, in_range
 from ..airfoils import AnalyticSection
 from ..bemt import kernels as BK
 from ..bemt.solver import BEMTSettings, PreparedRotor, RotorAir, rotor_result, lower_incoming_inflow, prepare_coaxial
+from ..controls import solve_scalar
 from ..geometry import Blade, CoaxialRotor, Rotor
 from ..operating import OperatingPoint
 from ..results import CoaxialResult, RotorResult, TrimInfo
@@ -368,48 +368,33 @@ def ideal_coaxial(coaxial: CoaxialRotor, operating: OperatingPoint, CT: float, m
         outer_ok = True
         outer_msg = "converged"
     else:
-        ctu = 0.55 * CT
-        outer_ok = False
-        outer_msg = "torque balance not found"
-        residual = math.inf
-        lo, hi = 1e-6 * CT, CT * (1 - 1e-6)
-        glo = ghi = None
-        for n_outer in range(1, 30):
+        # the trim driver on the relative torque imbalance (Newton with the exact derivative, kept
+        # inside the sign-change interval, then a scan of CTu/CW in 0.05-0.95 and Brent's method)
+        last = {}
+
+        def relative(ctu):
             g, dg, CQu, CQl, res = evaluate(ctu)
-            residual = abs(g) / max(abs(CQu), abs(CQl), 1e-14)
-            if residual <= TORQUE_TOLERANCE:
-                outer_ok = True
-                outer_msg = "converged"
-                break
-            if g > 0:
-                hi, ghi = min(hi, ctu), g
-            else:
-                lo, glo = max(lo, ctu), g
-            step = -g / dg if (dg != 0 and math.isfinite(dg)) else math.nan
-            cand = ctu + step if math.isfinite(step) else math.nan
-            if not (lo < cand < hi):
-                cand = 0.5 * (lo + hi)
-            ctu = cand
-        if not outer_ok:
-            # bracketing fallback over the whole split range
-            f = lambda x: evaluate(x)[0]
-            a, b = 0.05 * CT, 0.95 * CT
-            fa, fb = f(a), f(b)
-            if fa * fb < 0:
-                ctu = brentq(f, a, b, xtol=1e-15 * CT, rtol=1e-14, maxiter=200)
-                g, dg, CQu, CQl, res = evaluate(ctu)
-                residual = abs(g) / max(abs(CQu), abs(CQl), 1e-14)
-                outer_ok = residual <= 1e-8
-                outer_msg = "converged" if outer_ok else f"torque balance to {residual:.2e} only"
-            else:
-                k = int(np.argmin([abs(fa), abs(fb)]))
-                ctu = (a, b)[k]
-                g, dg, CQu, CQl, res = evaluate(ctu)
-                residual = abs(g) / max(abs(CQu), abs(CQl), 1e-14)
-                outer_msg = (f"no torque balance for thrust splits CTu/CW in 0.05-0.95 (CQu - CQl = {fa:.3g} .. "
-                             f"{fb:.3g})")
+            q = max(abs(CQu), abs(CQl), 1e-14)
+            last["ctu"], last["res"] = ctu, res
+            return g / q, dg / q
+
+        sol = solve_scalar(relative, 0.55 * CT, 1e-6 * CT, CT * (1 - 1e-6), tolerance=TORQUE_TOLERANCE,
+                           max_newton=29, scan_range=(0.05 * CT, 0.95 * CT), xtol=1e-15 * CT)
+        ctu = sol.x[0]
+        if last["ctu"] != ctu:
+            relative(ctu)
+        res = last["res"]
+        n_outer, residual, outer_ok = sol.n_evaluations, sol.residual, sol.converged
+        if outer_ok:
+            outer_msg = "converged"
+        elif sol.samples:
+            vals = sol.samples[1]
+            outer_msg = (f"no torque balance for thrust splits CTu/CW in 0.05-0.95 ((CQu - CQl)/CQ = "
+                         f"{vals[0]:.3g} .. {vals[-1]:.3g})")
+        else:
+            outer_msg = f"torque balance to {residual:.2e} only"
     out_u, th_u, fl_u, it_u, out_l, th_l, fl_l, it_l, lam_in_l, tgt_u, tgt_l = res
-    trim = TrimInfo(mode, CT, n_outer, residual, "newton")
+    trim = TrimInfo(mode, CT, n_outer, residual, "newton" if mode == "equal-thrust" else sol.method)
     du = _rotor_design(pu, air, tgt_u, lam_in_u, th_u, out_u, fl_u, it_u, settings, trim=trim)
     dl = _rotor_design(pl, air, tgt_l, lam_in_l, th_l, out_l, fl_l, it_l, settings, trim=trim)
     designed = designed_coaxial(coaxial, pu.r, du.pitch, dl.pitch, rc)

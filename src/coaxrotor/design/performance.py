@@ -5,8 +5,8 @@ increasing values of reference blade pitch (collective pitch) over a range of ti
 with a torque balance at each point. Here the reference pitch is the mean collective
 theta_0 = (theta_u + theta_l)/2 of the two rotors (each rotor's collective is its pitch at
 r = 0.75, the design twist being relative to it), and the torque balance is met by a differential
-collective delta: theta_u = theta_0 + delta, theta_l = theta_0 - delta, with delta found by a
-bracketed root search (Brent) on CQu - CQl. A point with no torque balance for |delta| <= 15 deg
+collective delta: theta_u = theta_0 + delta, theta_l = theta_0 - delta, with delta found by the
+trim driver (Newton with the exact derivative, then Brent) on CQu - CQl. A point with no torque balance for |delta| <= 15 deg
 is reported as such (the paper: efficiency "limited ... because a torque balance between the
 upper and lower rotors cannot be achieved"). The hover FM curves (Figs. 32-33, 46, 48) are the
 same sweep at lambda_inf = 0, carried on past stall so that the curves double back.
@@ -19,10 +19,11 @@ from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .._validation import InputError
 from ..bemt import BEMTSettings, prepare_coaxial, prepare_rotor, solve_coaxial, solve_rotor
+from ..bemt.solver import RotorAir
+from ..controls import solve_scalar
 from ..geometry import CoaxialRotor, Rotor
 from ..metrics import (
     composite_efficiency,
@@ -33,6 +34,7 @@ from ..metrics import (
 )
 from ..operating import OperatingPoint
 from ..results import CoaxialResult
+from ..trim import CoaxialEvaluator
 
 MAX_DIFFERENTIAL = math.radians(15.0)
 
@@ -61,52 +63,35 @@ class BalancedPoint:
 def torque_balanced(coaxial, operating: OperatingPoint, mean_collective: float,
                     settings: BEMTSettings = BEMTSettings(), wake_contraction: float | None = None,
                     delta_guess: float = 0.0) -> BalancedPoint:
-    """Solve the differential collective delta for CQu = CQl at the mean collective theta_0."""
+    """Solve the differential collective delta for CQu = CQl at the mean collective theta_0, with the
+    trim driver (:func:`coaxrotor.controls.solve_scalar`): Newton on the relative imbalance with the
+    BEMT's exact derivative d(CQu - CQl)/d delta = dCQu/dtheta_u - dCQl/dtheta_u + dCQl/dtheta_l, then
+    a scan of |delta| <= 15 deg and Brent's method, taking the balance nearest ``delta_guess``."""
     prep = prepare_coaxial(coaxial, settings)
     li = operating.climb_ratio(prep.upper.radius)
-    cache = {}
+    air = RotorAir(operating, prep.upper.radius)
+    ev = CoaxialEvaluator(prep, air, settings, wake_contraction)
+    count = [0]
 
-    def run(d):
-        if d not in cache:
-            cache[d] = solve_coaxial(prep, operating, mean_collective + d, mean_collective - d, settings,
-                                     wake_contraction=wake_contraction)
-        return cache[d]
-
-    def g(d):
-        res = run(d)
-        return res.upper.CQ - res.lower.CQ
+    def evaluate(d):
+        count[0] += 1
+        (CTu, CQu, CTl, CQl), (dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l) = ev.run(mean_collective + d,
+                                                                                  mean_collective - d)
+        q = max(abs(CQu), abs(CQl), 1e-300)
+        return (CQu - CQl) / q, (dCQu - dCQl_u + dCQl_l) / q
 
     lim = MAX_DIFFERENTIAL
-    d0 = min(max(delta_guess, -lim), lim)
-    step = math.radians(1.0)
-    a, b = d0 - step, d0 + step
-    a, b = max(a, -lim), min(b, lim)
-    ga, gb = g(a), g(b)
-    n = 0
-    while ga * gb > 0 and n < 12:
-        n += 1
-        width = b - a
-        if abs(ga) < abs(gb):
-            a = max(a - 1.6 * width, -lim)
-            ga = g(a)
-        else:
-            b = min(b + 1.6 * width, lim)
-            gb = g(b)
-        if a <= -lim and b >= lim:
-            break
-    if ga * gb > 0:
-        # the whole range has one sign: no torque balance
-        xs = np.linspace(-lim, lim, 13)
-        vals = np.array([g(x) for x in xs])
-        k = int(np.argmin(np.abs(vals)))
-        res = run(float(xs[k]))
+    sol = solve_scalar(evaluate, min(max(delta_guess, -lim), lim), -lim, lim, max_step=math.radians(3.0),
+                       scan_points=25, prefer=delta_guess)
+    d = sol.x[0]
+    res = solve_coaxial(prep, operating, mean_collective + d, mean_collective - d, settings,
+                        wake_contraction=wake_contraction)
+    if not sol.converged:
         return BalancedPoint(mean_collective, li, res, False,
                              f"no torque balance for a differential collective within +-{math.degrees(lim):.0f} deg "
-                             f"(smallest |CQu - CQl| = {abs(vals[k]):.3g})", len(cache), _imbalance(res))
-    d = brentq(g, a, b, xtol=1e-12, rtol=1e-12, maxiter=100)
-    res = run(d)
-    return BalancedPoint(mean_collective, li, res, True, "converged" if res.converged else res.message, len(cache),
-                         _imbalance(res))
+                             f"(smallest |CQu - CQl| / CQ = {sol.residual:.3g})", count[0] + 1, _imbalance(res))
+    return BalancedPoint(mean_collective, li, res, True, "converged" if res.converged else res.message,
+                         count[0] + 1, _imbalance(res))
 
 
 def _imbalance(res) -> float:

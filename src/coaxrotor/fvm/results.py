@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from ..results import Normalisation, RotorSystem
+
 
 @dataclass(frozen=True)
 class WakeGeometry:
@@ -76,7 +78,7 @@ class FVMRotorResult:
 
 
 @dataclass(frozen=True)
-class FVMSolution:
+class FVMSolution(RotorSystem):
     """Result of :func:`coaxrotor.fvm.solve_fvm` or :func:`coaxrotor.fvm.trim_fvm`.
 
     ``converged``: the wake reached a periodic state within the tolerance (solve) or the trim
@@ -86,7 +88,9 @@ class FVMSolution:
     last two revolutions; trim: the largest normalised trim residual).
     Normalisation: ``reference_area`` A = pi R^2 [m^2], ``tip_speed`` Omega R [m/s],
     ``density`` [kg/m^3]. ``rotors``: one (single rotor) or two (upper, lower) FVMRotorResult;
-    CT, CQ, CP: system totals (sums over the rotors, one rotor's disk area).
+    CT, CQ, CP, figure_of_merit, efficiency, torque_imbalance: the system totals of the one
+    rotor-pair family :class:`coaxrotor.results.RotorSystem` (sums over the rotors, one rotor's disk
+    area), as for the coaxial BEMT.
     ``wake_contraction``: radius / R of the upper (or only) rotor's tip vortices where they cross
     the plane ``contraction_plane_distance`` [m] below that rotor (the lower rotor's plane for a
     coaxial, the same distance for a single rotor), averaged over the tip vortices; NaN if the wake
@@ -103,9 +107,6 @@ class FVMSolution:
     tip_speed: float
     density: float
     rotors: tuple[FVMRotorResult, ...]
-    CT: float
-    CQ: float
-    CP: float
     wake_contraction: float
     far_wake_contraction: float
     contraction_plane_distance: float
@@ -123,8 +124,6 @@ class FVMSolution:
     @property
     def normalisation(self):
         """The coefficients' basis as the shared ``coaxrotor.results.Normalisation``."""
-        from ..results import Normalisation
-
         return Normalisation(self.reference_area, self.tip_speed, self.density, float(np.sqrt(self.reference_area / np.pi)))
 
     @property
@@ -143,13 +142,3 @@ class FVMSolution:
             raise AttributeError("a coaxial solution has .upper and .lower, not .rotor")
         return self.rotors[0]
 
-    @property
-    def is_coaxial(self) -> bool:
-        return len(self.rotors) == 2
-
-    @property
-    def figure_of_merit(self) -> float:
-        """Coleman's system figure of merit CT^1.5 / (sqrt 2 CP) (THEORY.md, Metrics)."""
-        if not (self.CP > 0 and self.CT > 0):
-            return float("nan")
-        return float(self.CT**1.5 / (np.sqrt(2.0) * self.CP))

@@ -52,6 +52,7 @@ from scipy.linalg import lu_factor, lu_solve
 from .._validation import InputError, finite_float
 from ..airfoils import pack_sections
 from ..airfoils.kernels import section_eval_many
+from ..controls import newton_step
 from ..geometry import CoaxialRotor, Rotor
 from ..operating import OperatingPoint
 from .backend import get_backend
@@ -911,8 +912,7 @@ def _solution(march: _March, converged, message, residual, target_CT=None, n_upd
     return FVMSolution(
         converged=bool(converged), message=message, n_iterations=len(march.revolution_totals) - history_from,
         residual=float(residual), reference_area=math.pi * p.radius**2, tip_speed=p.tip_speed,
-        density=p.density, rotors=tuple(rotors), CT=sum(r.CT for r in rotors), CQ=sum(r.CQ for r in rotors),
-        CP=sum(r.CP for r in rotors), wake_contraction=contraction,
+        density=p.density, rotors=tuple(rotors), wake_contraction=contraction,
         far_wake_contraction=p.tip_vortex_developed_radius(pos), contraction_plane_distance=h,
         wake=p.wake_geometry(pos, march.k) if s.keep_wake else None, settings=s, target_CT=target_CT,
         n_trim_updates=n_updates, climb_ratio=p.climb_speed / p.tip_speed, timings=timings,
@@ -935,7 +935,7 @@ def _failed(problem, settings, message, target_CT=None, march=None):
     return FVMSolution(
         converged=False, message=message, n_iterations=0 if march is None else len(march.revolution_totals),
         residual=float("nan"), reference_area=math.pi * problem.radius**2, tip_speed=problem.tip_speed,
-        density=problem.density, rotors=rotors, CT=float("nan"), CQ=float("nan"), CP=float("nan"),
+        density=problem.density, rotors=rotors,
         wake_contraction=float("nan"), far_wake_contraction=float("nan"), contraction_plane_distance=float("nan"),
         wake=None, settings=settings, target_CT=target_CT,
     )  # fmt: skip
@@ -1036,12 +1036,10 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
         if n_target > 0 and jac is not None:
             theta = np.array([e.collective for e in problem.entries])
             f = _trim_residual(march.revolution_totals[-1], target, coax)
-            try:
-                step = np.clip(-np.linalg.solve(jac, f), -3 * settings.max_collective_step, 3 * settings.max_collective_step)
+            step = newton_step(f, jac, 3 * settings.max_collective_step)
+            if step is not None:
                 lo, hi = settings.collective_limits
                 problem.set_collectives(np.clip(theta + step, lo, hi))
-            except np.linalg.LinAlgError:
-                pass
 
         def report(fraction, text, n_target=n_target):
             if progress is not None:
@@ -1098,11 +1096,9 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
         theta = np.array([e.collective for e in problem.entries])
         if jac is None or n_updates % 4 == 0:
             jac = _frozen_jacobian(problem, march, theta, settings.jacobian_step, coax)
-        try:
-            step = -np.linalg.solve(jac, f)
-        except np.linalg.LinAlgError:
+        step = newton_step(f, jac, settings.max_collective_step)
+        if step is None:
             return False, "singular trim Jacobian (no thrust or torque control authority)", residual, n_updates, jac
-        step = np.clip(step, -settings.max_collective_step, settings.max_collective_step)
         new = theta + step
         if np.any(new < lo) or np.any(new > hi):
             return (

@@ -429,14 +429,12 @@ def _fig_contra(out: Path, physics, quick) -> dict:
 
 def _zero_crossing_blade_angle(f, lam0, lo=5.0, hi=75.0) -> float:
     """Blade angle [deg] at which f(beta, lam0) changes sign (scan, then Brent to 0.01 deg); NaN if none."""
-    from scipy.optimize import brentq
+    from ..controls import bracketed_root, find_brackets
 
-    bs = np.linspace(lo, hi, 11)
-    vals = [f(b, lam0) for b in bs]
-    for a, b, fa, fb in zip(bs[:-1], bs[1:], vals[:-1], vals[1:]):
-        if np.isfinite(fa) and np.isfinite(fb) and fa * fb <= 0:
-            return float(brentq(lambda x: f(x, lam0), a, b, xtol=1e-2))
-    return math.nan
+    found, _ = find_brackets(lambda b: f(b, lam0), lo, hi, 11)
+    if not found:
+        return math.nan
+    return bracketed_root(lambda x: f(x, lam0), *found[0], xtol=1e-2)[0]
 
 
 def naca747_curve_ends(curves) -> dict:
