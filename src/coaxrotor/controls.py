@@ -65,32 +65,42 @@ class ControlSolution:
 
 def newton_step(values, jacobian, max_step: float = math.inf):
     """The Newton step s solving J s = -g, scaled down so that max|s| <= ``max_step``; None where J
-    is singular or not finite. 1x1 and 2x2 systems are solved in closed form (the trims' sizes)."""
-    g = np.atleast_1d(np.asarray(values, dtype=float))
-    J = np.atleast_2d(np.asarray(jacobian, dtype=float))
-    n = g.size
+    is singular or not finite. 1x1 and 2x2 systems are solved in closed form on Python floats (the
+    trims' sizes; a trim's own overhead counts against its speed), larger ones by LU."""
+    g = [float(v) for v in np.ravel(values)] if isinstance(values, np.ndarray) else [float(v) for v in values]
+    n = len(g)
     if n == 1:
-        d = J[0, 0]
+        d = float(np.ravel(jacobian)[0]) if isinstance(jacobian, np.ndarray) else float(_flat(jacobian)[0])
         if not math.isfinite(d) or d == 0.0:
             return None
-        s = np.array([-g[0] / d])
+        s = [-g[0] / d]
     elif n == 2:
-        (a, b), (c, d) = J
+        a, b, c, d = (float(v) for v in (np.ravel(jacobian) if isinstance(jacobian, np.ndarray) else _flat(jacobian)))
         det = a * d - b * c
         if not math.isfinite(det) or abs(det) < 1e-30:
             return None
-        s = np.array([-(d * g[0] - b * g[1]) / det, -(a * g[1] - c * g[0]) / det])
+        s = [-(d * g[0] - b * g[1]) / det, -(a * g[1] - c * g[0]) / det]
     else:
         try:
-            s = -np.linalg.solve(J, g)
+            s = list(-np.linalg.solve(np.asarray(jacobian, dtype=float), np.asarray(g)))
         except np.linalg.LinAlgError:
             return None
-    if not np.all(np.isfinite(s)):
+    if not all(math.isfinite(v) for v in s):
         return None
-    big = float(np.max(np.abs(s)))
+    big = max(abs(v) for v in s)
     if big > max_step:
-        s = s * (max_step / big)
-    return s
+        s = [v * (max_step / big) for v in s]
+    return np.array(s)
+
+
+def _flat(nested):
+    out = []
+    for row in nested:
+        if isinstance(row, (tuple, list)):
+            out.extend(row)
+        else:
+            out.append(row)
+    return out
 
 
 def solve_newton(evaluate: Callable[[np.ndarray], ControlResiduals], x0, low: float, high: float, *,
@@ -100,10 +110,11 @@ def solve_newton(evaluate: Callable[[np.ndarray], ControlResiduals], x0, low: fl
 
     Each step is limited to ``max_step`` and halved until the scaled residual norm decreases (so a
     nearly singular Jacobian cannot make the iteration oscillate); Newton stops when an evaluation
-    is not ``newton_usable``, the Jacobian is singular or no halving helps. Returns the solution and
-    the last accepted evaluation (the caller's model is left at the last evaluated point, which is
-    the accepted one unless a rejected trial came last: callers re-evaluate when they need it)."""
-    x = np.clip(np.asarray(x0, dtype=float).copy(), low, high)
+    is not ``newton_usable``, the Jacobian is singular or no halving helps. ``evaluate`` receives
+    the controls as a tuple of floats. Returns the solution and the last accepted evaluation (the
+    caller's model is left at the last evaluated point, which is the accepted one unless a rejected
+    trial came last: callers re-evaluate when they need it)."""
+    x = tuple(min(max(float(v), low), high) for v in np.ravel(x0))
     cur = evaluate(x)
     n_eval = 1
 
@@ -119,8 +130,8 @@ def solve_newton(evaluate: Callable[[np.ndarray], ControlResiduals], x0, low: fl
         t = 1.0
         accepted = False
         for _ in range(max_halvings):
-            trial = x + t * step
-            if np.all(trial >= low) and np.all(trial <= high):
+            trial = tuple(xi + t * si for xi, si in zip(x, step.tolist()))
+            if low <= min(trial) and max(trial) <= high:
                 new = evaluate(trial)
                 n_eval += 1
                 if new.norm < cur.norm or new.norm <= tolerance:
@@ -131,7 +142,7 @@ def solve_newton(evaluate: Callable[[np.ndarray], ControlResiduals], x0, low: fl
             break
     ok = done(cur)
     msg = "converged" if ok else f"Newton stopped at scaled residual {cur.norm:.3g}"
-    return ControlSolution(tuple(float(v) for v in x), ok, n_eval, float(cur.norm), "newton", msg), cur
+    return ControlSolution(x, ok, n_eval, float(cur.norm), "newton", msg), cur
 
 
 def find_brackets(f: Callable[[float], float], low: float, high: float, n: int = 24, *, first_only: bool = True):

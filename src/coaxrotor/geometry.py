@@ -15,7 +15,7 @@ thrust-weighted solidity sigma_e = 3 int_0^1 sigma(r) r^2 dr is reported (Harrin
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any, Callable, Sequence, Union
 
@@ -23,6 +23,10 @@ import numpy as np
 
 from ._validation import InputError, choice, finite_array, in_range, non_negative, positive, positive_int
 from .airfoils import AnalyticSection, SectionModel
+
+# r_c of the upper wake at the lower rotor when a coaxial does not give one: the paper's hover
+# value (Figs. 4-5, and the MTR hover designs); defined here once
+DEFAULT_WAKE_CONTRACTION = 0.82
 
 Distribution = Union[float, Callable[[np.ndarray], np.ndarray], Sequence[float], np.ndarray]
 
@@ -209,7 +213,7 @@ class CoaxialRotor:
     upper: Rotor
     lower: Rotor
     separation: float = 0.0
-    wake_contraction: float = 0.82
+    wake_contraction: float = DEFAULT_WAKE_CONTRACTION
     index_angle: float = 0.0
 
     def __post_init__(self):
@@ -234,6 +238,13 @@ class CoaxialRotor:
     @property
     def radius(self) -> float:
         return self.upper.radius
+
+    def with_wake_contraction(self, wake_contraction: float) -> "CoaxialRotor":
+        """The same coaxial with another r_c (e.g. the paper's 0.95 in axial flight, or a value
+        taken from a free-wake run): the one way to change it, for every solver."""
+        if wake_contraction == self.wake_contraction:
+            return self
+        return replace(self, wake_contraction=wake_contraction)
 
     @property
     def disk_area(self) -> float:

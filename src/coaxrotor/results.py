@@ -39,6 +39,15 @@ class Normalisation:
         return self.thrust_unit * self.radius
 
 
+def _assemble(cls, values: dict):
+    """A frozen dataclass instance from a complete field dict, without the per-field __init__
+    (the solvers give every field; ``tests/unit/test_bemt.py`` checks the result equals the
+    dataclass-built one)."""
+    obj = object.__new__(cls)
+    obj.__dict__.update(values)
+    return obj
+
+
 @dataclass(frozen=True)
 class TrimInfo:
     """How a trimmed result was obtained."""
@@ -93,6 +102,12 @@ class RotorResult:
     residual: float
     trim: TrimInfo | None = None
     incoming_swirl: np.ndarray | None = None  # tangential velocity arriving (Omega R units; lower rotor)
+
+    @classmethod
+    def assemble(cls, **values) -> "RotorResult":
+        """Build from already validated solver output: every field given by keyword, set at once
+        (a frozen dataclass' __init__ sets 36 fields one by one, a fifth of a solve's time)."""
+        return _assemble(cls, values)
 
     @property
     def CP(self) -> float:

@@ -73,10 +73,11 @@ class RotorEvaluator:
         """Adopt a station solution; return CT, CQ and their collective derivatives."""
         self.guess = out[K.O_LAM].copy()
         self.out, self.lam_in, self.theta, self.collective = out, lam_in, collective + self.prep.twist, collective
-        return K.rotor_totals_with_derivatives(out, self.prep.dr)
+        CT, CQ, dCT, dCQ, self.n_not_converged = K.rotor_totals_with_derivatives(out, self.prep.dr)
+        return CT, CQ, dCT, dCQ
 
     def stations_ok(self) -> bool:
-        return not (self.out[K.O_STATE] == K.STATE_NOT_CONVERGED).any()
+        return self.n_not_converged == 0
 
     def result(self, **kw) -> RotorResult:
         return rotor_result(self.prep, self.air, self.collective, self.theta, self.lam_in, self.out, **kw)
@@ -89,12 +90,11 @@ class CoaxialEvaluator:
     "lower-induced"`` the lower-to-upper coupling term is left out of the Jacobian (Newton then
     converges linearly; the bracketing fallback does not need derivatives)."""
 
-    def __init__(self, prep: PreparedCoaxial, air: RotorAir, settings: BEMTSettings, wake_contraction=None):
+    def __init__(self, prep: PreparedCoaxial, air: RotorAir, settings: BEMTSettings):
         self.prep = prep
         self.air = air
         self.settings = settings
-        self.rc_override = wake_contraction
-        self.rc = prep.coaxial.wake_contraction if wake_contraction is None else wake_contraction
+        self.rc = prep.coaxial.wake_contraction
         self.upper = RotorEvaluator(prep.upper, air, settings)
         self.lower = RotorEvaluator(prep.lower, air, settings)
         self.mutual = settings.upper_inflow == "lower-induced"
@@ -103,7 +103,7 @@ class CoaxialEvaluator:
     def run(self, cu, cl):
         """Totals (CTu, CQu, CTl, CQl) and derivative blocks w.r.t. (cu, cl)."""
         guesses = (self.upper.guess, self.lower.guess)
-        cs = coaxial_stations(self.prep, self.air, cu, cl, self.settings, self.rc_override, guesses)
+        cs = coaxial_stations(self.prep, self.air, cu, cl, self.settings, guesses)
         self.coupling_residual = cs.coupling_residual
         self.rc = cs.wake_contraction
         CTu, CQu, dCTu, dCQu = self.upper.load(cu, cs.lam_in_u, cs.out_u)
@@ -192,8 +192,8 @@ def trim_rotor(rotor, operating, target_CT: float, settings: BEMTSettings = BEMT
 
 
 def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balance",
-                 settings: BEMTSettings = BEMTSettings(), collective_range: CollectiveRange = CollectiveRange(),
-                 *, wake_contraction: float | None = None) -> CoaxialResult:
+                 settings: BEMTSettings = BEMTSettings(), collective_range: CollectiveRange = CollectiveRange()
+                 ) -> CoaxialResult:
     """Coaxial trimmed to a system thrust CT = CTu + CTl (one rotor's disk area).
 
     mode "torque-balance": CQu = CQl (the paper's and Harrington's trim);
@@ -202,9 +202,7 @@ def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balan
     choice("mode", mode, TRIM_MODES)
     prep = prepare_coaxial(coaxial, settings)
     air = RotorAir(operating, prep.upper.radius)
-    if wake_contraction is not None:
-        in_range("wake_contraction", wake_contraction, 0.0, 1.0, low_open=True)
-    ev = CoaxialEvaluator(prep, air, settings, wake_contraction)
+    ev = CoaxialEvaluator(prep, air, settings)
     scale = max(abs(target), 1e-6)
     x0 = np.array([
         _initial_collective(prep.upper, (0.55 if mode == "torque-balance" else 0.5) * target, air.climb_ratio),
@@ -262,7 +260,7 @@ def _newton_coaxial(ev: CoaxialEvaluator, target, mode, x0, bounds, scale, max_i
 
     sol, _ = solve_newton(evaluate, x0, bounds.low, bounds.high, max_evaluations=max_iter, max_step=0.1)
     if last["x"] != sol.x:
-        evaluate(np.asarray(sol.x))
+        evaluate(sol.x)
     return sol.converged, sol.x, sol.n_evaluations, sol.residual, last["totals"]
 
 

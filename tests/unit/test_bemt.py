@@ -101,7 +101,7 @@ def test_lower_inflow_variants():
 
 def test_wake_contraction_override():
     co = CoaxialRotor(rotor(rotation="clockwise"), rotor(), wake_contraction=0.82)
-    a = solve_coaxial(co, OP, 0.14, 0.14, wake_contraction=0.95)
+    a = solve_coaxial(co.with_wake_contraction(0.95), OP, 0.14, 0.14)
     assert a.wake_contraction == 0.95
     assert np.all(a.lower.incoming_inflow[(a.lower.r > 0.82) & (a.lower.r <= 0.95)] > 0)
 
@@ -182,3 +182,21 @@ def test_station_state_is_the_state_at_the_returned_inflow():
         F = res.tip_loss_factor
         momentum = 4.0 * F * res.inflow_ratio * (res.inflow_ratio - res.climb_ratio) * res.r
         np.testing.assert_allclose(res.dCT_dr, momentum, rtol=1e-11, atol=1e-15)
+
+
+def test_fast_assembled_result_equals_the_dataclass_built_one():
+    from coaxrotor.data import harrington as H
+
+    """rotor_result builds RotorResult without the per-field __init__: same fields, same values."""
+    import dataclasses
+
+    from coaxrotor.results import RotorResult
+
+    co = H.harrington_rotor(1, "paper")
+    res = solve_rotor(co.upper, H.operating_point(500), math.radians(8.0))
+    values = {f.name: getattr(res, f.name) for f in dataclasses.fields(RotorResult)}
+    assert set(vars(res)) >= set(values)
+    built = RotorResult(**values)
+    for name, v in values.items():
+        w = getattr(built, name)
+        assert (np.array_equal(v, w) if isinstance(v, np.ndarray) else v == w), name

@@ -43,7 +43,7 @@ def test_mtr_hover_optimum_figure_of_merit_and_twist():
                       design_lift="linear")
     tw_l = math.degrees(np.ptp(d.pitch_lower))
     tw_u = math.degrees(np.ptp(d.pitch_upper))
-    pts = balanced_sweep(d.coaxial, mtr.hover_operating(), np.radians(np.arange(8.0, 24.0, 2.0)), st, 0.82)
+    pts = balanced_sweep(d.coaxial.with_wake_contraction(0.82), mtr.hover_operating(), np.radians(np.arange(8.0, 24.0, 2.0)), st)
     fm = [coaxial_figures_of_merit(p.result).thrust_sharing for p in pts if p.ok and p.result.lower.CT > 0]
     print(f"MTR hover optimum: twist upper {tw_u:.1f} deg, lower {tw_l:.1f} deg (paper: lower approaching 40); "
           f"max FM (Eq. 30) {max(fm):.3f} (paper ~0.62)")

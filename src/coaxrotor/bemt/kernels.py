@@ -929,17 +929,21 @@ def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r
 @njit(cache=True)
 def rotor_totals_with_derivatives(out, dr):
     """CT, CQ and their derivatives w.r.t. a uniform change of pitch (the collective), from the
-    implicit-differentiation rows: dX/dtheta = sum dX_j/dtheta dr_j (total derivatives)."""
+    implicit-differentiation rows: dX/dtheta = sum dX_j/dtheta dr_j (total derivatives), and the
+    number of stations that did not converge."""
     ct = 0.0
     cq = 0.0
     dct = 0.0
     dcq = 0.0
+    n_nc = 0
     for j in range(dr.size):
         ct += out[O_DCT, j] * dr[j]
         cq += out[O_DCQ, j] * dr[j]
         dct += out[O_DCT_DTHETA, j] * dr[j]
         dcq += out[O_DCQ_DTHETA, j] * dr[j]
-    return ct, cq, dct, dcq
+        if out[O_STATE, j] == STATE_NOT_CONVERGED:
+            n_nc += 1
+    return ct, cq, dct, dcq, n_nc
 
 
 @njit(cache=True)

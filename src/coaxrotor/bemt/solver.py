@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -95,7 +96,7 @@ class BEMTSettings:
         in_range("tolerance", self.tolerance, 1e-16, 1e-3)
         positive_int("max_iterations", self.max_iterations)
 
-    @property
+    @cached_property
     def _codes(self):
         """(form, tip loss, root loss, swirl, lower inflow, high thrust, lower swirl) kernel codes."""
         return (
@@ -145,6 +146,22 @@ class PreparedRotor:
     def __post_init__(self):
         object.__setattr__(self, "_solidity", self.rotor.solidity)
         object.__setattr__(self, "_has_tables", bool(np.any(self.kinds != 0)))
+        # constant kernel inputs, made once (a solve's Python overhead is part of its cost)
+        n = self.r.size
+        for name, value in (("no_guess", np.full(n, K.NO_GUESS)), ("zeros", np.zeros(n))):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "_norms", {})
+
+    def normalisation(self, air: "RotorAir") -> Normalisation:
+        """The coefficients' basis of this rotor at ``air`` (cached per tip speed and density)."""
+        key = (air.tip_speed, air.density)
+        norm = self._norms.get(key)
+        if norm is None:
+            if len(self._norms) > 64:
+                self._norms.clear()
+            norm = self._norms[key] = Normalisation(self.rotor.disk_area, air.tip_speed, air.density, self.radius)
+        return norm
 
     def check_section_range(self, reynolds, mach) -> None:
         """Warn (once per table, from coaxrotor.airfoils) where stations ask a tabulated section
@@ -235,8 +252,8 @@ def solve_stations(prep: PreparedRotor, air: RotorAir, theta: np.ndarray, lam_in
     form, tip, root, swirl, _, high_thrust, _ = settings._codes
     n = prep.r.size
     out = np.empty((K.N_OUT, n))
-    guess = lam_guess if lam_guess is not None else np.full(n, K.NO_GUESS)
-    vt = np.zeros(n) if vt_in is None else np.ascontiguousarray(vt_in, dtype=np.float64)
+    guess = lam_guess if lam_guess is not None else prep.no_guess
+    vt = prep.zeros if vt_in is None else np.ascontiguousarray(vt_in, dtype=np.float64)
     K.solve_rotor_stations(
         prep.r, prep.dr, prep.sigma, np.ascontiguousarray(theta, dtype=np.float64),
         np.ascontiguousarray(lam_in, dtype=np.float64), vt, prep.chord, float(prep.n_blades), prep.root_cutout,
@@ -260,25 +277,26 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: n
         message = msg
     elif msg != "converged":
         message = f"{message}; {msg}"
-    norm = Normalisation(prep.rotor.disk_area, air.tip_speed, air.density, prep.radius)
+    norm = prep.normalisation(air)
     prep.check_section_range(out[K.O_RE], out[K.O_MACH])
     out.setflags(write=False)
     lam_in = np.array(lam_in)
     theta = np.array(theta)
     lam_in.setflags(write=False)
     theta.setflags(write=False)
-    return RotorResult(
+    rows = out
+    return RotorResult.assemble(
         r=prep.r, dr=prep.dr,
-        inflow_ratio=out[K.O_LAM], incoming_inflow=lam_in, inflow_angle=out[K.O_PHI],
-        angle_of_attack=out[K.O_ALPHA], pitch=theta, cl=out[K.O_CL], cd=out[K.O_CD],
-        tip_loss_factor=out[K.O_F], swirl_factor=out[K.O_SWIRL], reynolds=out[K.O_RE],
-        mach=out[K.O_MACH], dCT_dr=out[K.O_DCT], dCQ_dr=out[K.O_DCQ],
-        dCP_profile_dr=out[K.O_DCP0], station_state=out[K.O_STATE].astype(np.int64),
+        inflow_ratio=rows[K.O_LAM], incoming_inflow=lam_in, inflow_angle=rows[K.O_PHI],
+        angle_of_attack=rows[K.O_ALPHA], pitch=theta, cl=rows[K.O_CL], cd=rows[K.O_CD],
+        tip_loss_factor=rows[K.O_F], swirl_factor=rows[K.O_SWIRL], reynolds=rows[K.O_RE],
+        mach=rows[K.O_MACH], dCT_dr=rows[K.O_DCT], dCQ_dr=rows[K.O_DCQ],
+        dCP_profile_dr=rows[K.O_DCP0], station_state=rows[K.O_STATE].astype(np.int64),
         CT=CT, CQ=CQ, CP_induced=CQ - CP0 - CPu, CP_profile=CP0, CP_useful=CPu,
         collective=float(collective), climb_ratio=air.climb_ratio, solidity=prep.solidity,
         n_blades=prep.n_blades, normalisation=norm, converged=bool(converged), message=message,
         n_iterations=int(n_it if n_iterations is None else n_iterations),
-        residual=float(res if residual is None else residual), trim=trim, incoming_swirl=out[K.O_VT_IN],
+        residual=float(res if residual is None else residual), trim=trim, incoming_swirl=rows[K.O_VT_IN],
     )
 
 
@@ -300,6 +318,12 @@ class PreparedCoaxial:
     upper: PreparedRotor
     lower: PreparedRotor
 
+    def with_wake_contraction(self, wake_contraction: float | None) -> "PreparedCoaxial":
+        """The same prepared coaxial with another r_c (None: unchanged); the stations are shared."""
+        if wake_contraction is None or wake_contraction == self.coaxial.wake_contraction:
+            return self
+        return PreparedCoaxial(self.coaxial.with_wake_contraction(wake_contraction), self.upper, self.lower)
+
     def lower_to_upper(self) -> np.ndarray:
         """Influence matrix of the lower rotor's induced inflow on the upper rotor's stations."""
         from .interference import lower_to_upper_influence
@@ -319,13 +343,12 @@ def prepare_coaxial(coaxial, settings: BEMTSettings = BEMTSettings()) -> Prepare
 
 
 def lower_incoming_inflow(prep: PreparedCoaxial, upper_out: np.ndarray, climb_ratio: float,
-                          settings: BEMTSettings, wake_contraction: float | None = None,
-                          upper_incoming: np.ndarray | None = None):
+                          settings: BEMTSettings, upper_incoming: np.ndarray | None = None):
     """Axial and tangential velocity arriving at the lower rotor (Eqs. 18-19 as THEORY.md fixes
     them, or the developed slipstream; ``kernels.lower_incoming``); the upper rotor's own induced
     inflow is its total minus what arrives at it (``upper_incoming``, default lambda_inf).
     Returns (lam_in, vt_in, idx, w, inside, source_radius, r_c)."""
-    rc = prep.coaxial.wake_contraction if wake_contraction is None else wake_contraction
+    rc = prep.coaxial.wake_contraction
     base = climb_ratio if upper_incoming is None else upper_incoming
     lam_iu = upper_out[K.O_LAM] - base
     codes = settings._codes
@@ -336,17 +359,14 @@ def lower_incoming_inflow(prep: PreparedCoaxial, upper_out: np.ndarray, climb_ra
 
 
 def solve_coaxial(coaxial, operating: OperatingPoint, collective_upper: float, collective_lower: float,
-                  settings: BEMTSettings = BEMTSettings(), *, wake_contraction: float | None = None) -> CoaxialResult:
-    """Coaxial rotor at fixed collectives [rad]: upper rotor by Eq. 15, lower by Eqs. 18-19.
-
-    ``wake_contraction`` overrides the geometry's r_c (e.g. a value taken from a free-wake run)."""
+                  settings: BEMTSettings = BEMTSettings()) -> CoaxialResult:
+    """Coaxial rotor at fixed collectives [rad]: upper rotor by Eq. 15, lower by Eqs. 18-19, with the
+    geometry's r_c (another r_c: ``coaxial.with_wake_contraction(rc)``)."""
     prep = prepare_coaxial(coaxial, settings)
     air = RotorAir(operating, prep.upper.radius)
     cu = _as_angle("collective_upper", collective_upper)
     cl_ = _as_angle("collective_lower", collective_lower)
-    if wake_contraction is not None:
-        in_range("wake_contraction", wake_contraction, 0.0, 1.0, low_open=True)
-    return _coaxial_from_angles(prep, air, cu, cl_, settings, wake_contraction)
+    return _coaxial_from_angles(prep, air, cu, cl_, settings)
 
 
 MUTUAL_TOLERANCE = 1e-13
@@ -364,8 +384,7 @@ class CoaxialStations:
         self.chain, self.wake_contraction, self.n_passes, self.coupling_residual = chain, wake_contraction, n_passes, resid
 
 
-def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, wake_contraction=None,
-                     guesses=None) -> CoaxialStations:
+def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None) -> CoaxialStations:
     """Station solutions of both rotors at fixed collectives: the upper rotor, then the lower rotor
     in the upper slipstream (axial and, with swirl, tangential). ``chain`` holds the slipstream's
     interpolation data for the trim Jacobian. With ``upper_inflow="isolated"`` one pass; with
@@ -383,7 +402,7 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, wake_contrac
         n_pass += 1
         out_u = solve_stations(prep.upper, air, th_u, lam_in_u, settings, g_u)
         lam_in_l, vt_in_l, idx, w, inside, _src, rc = lower_incoming_inflow(
-            prep, out_u, air.climb_ratio, settings, wake_contraction, lam_in_u if mutual else None)
+            prep, out_u, air.climb_ratio, settings, lam_in_u if mutual else None)
         out_l = solve_stations(prep.lower, air, th_l, lam_in_l, settings, g_l, vt_in_l)
         if not mutual:
             break
@@ -405,8 +424,8 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, wake_contrac
     return CoaxialStations(out_u, lam_in_u, out_l, lam_in_l, vt_in_l, (idx, w, inside), float(rc), n_pass, resid)
 
 
-def _coaxial_from_angles(prep, air, cu, cl_, settings, wake_contraction, trim=None, **kw) -> CoaxialResult:
-    cs = coaxial_stations(prep, air, cu, cl_, settings, wake_contraction)
+def _coaxial_from_angles(prep, air, cu, cl_, settings, trim=None, **kw) -> CoaxialResult:
+    cs = coaxial_stations(prep, air, cu, cl_, settings)
     n_pass, resid = cs.n_passes, cs.coupling_residual
     th_u = cu + prep.upper.twist
     th_l = cl_ + prep.lower.twist

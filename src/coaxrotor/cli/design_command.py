@@ -258,7 +258,7 @@ def _figures(case, res, start_design, out: Path):
     rows = []
     designs = []
     for label, co, style in (("start", start_design, dict(ls="--")), ("optimum", res.coaxial, dict())):
-        tr = trim_coaxial(co, c0.operating, c0.CT, "torque-balance", st, wake_contraction=c0.wake_contraction)
+        tr = trim_coaxial(co.with_wake_contraction(c0.wake_contraction), c0.operating, c0.CT, "torque-balance", st)
         r = tr.upper.r
         designs.append({"label": label, "style": style, "pitch_upper": tr.upper.pitch, "pitch_lower": tr.lower.pitch,
                         "chord_upper": co.upper.blade.chord_at(r) / R, "chord_lower": co.lower.blade.chord_at(r) / R,

@@ -26,7 +26,7 @@ import numpy as np
 from .._validation import InputError, choice
 from ..airfoils import AnalyticSection
 from ..bemt.presets import FIDELITIES, bemt_preset, fidelity_preset
-from ..geometry import Blade, CoaxialRotor, Rotor
+from ..geometry import DEFAULT_WAKE_CONTRACTION, Blade, CoaxialRotor, Rotor
 from ..operating import FT, Atmosphere, OperatingPoint
 
 INCH = 0.0254
@@ -182,7 +182,7 @@ def _best_rotor(number, wake_contraction, drag_level, section=None):
                         separation=SEPARATION[number], wake_contraction=wake_contraction)
 
 
-def harrington_rotor(number: int, fidelity: str = "paper", *, wake_contraction: float = 0.82,
+def harrington_rotor(number: int, fidelity: str = "paper", *, wake_contraction: float = DEFAULT_WAKE_CONTRACTION,
                      section=None, fit_drag_level: bool = True) -> CoaxialRotor:
     """Harrington coaxial rotor 1 or 2 as flown (upper clockwise seen from above, lower
     counter-clockwise). ``section`` overrides the section model (a model, a callable of r, or,

@@ -328,7 +328,7 @@ def ideal_coaxial(coaxial: CoaxialRotor, operating: OperatingPoint, CT: float, m
     def evaluate(ctu):
         tgt_u = design_targets(pu, air, ctu, lam_in_u, loading, settings)
         out_u, th_u, fl_u, it_u = _run_design(pu, air, tgt_u, lam_in_u, settings, guess["u"])
-        lam_in_l, _vt, idx, w, inside, _src, _rc = lower_incoming_inflow(prep, out_u, air.climb_ratio, settings, rc)
+        lam_in_l, _vt, idx, w, inside, _src, _rc = lower_incoming_inflow(prep, out_u, air.climb_ratio, settings)
         lam_in_l = np.array(lam_in_l)
         tgt_l = design_targets(pl, air, CT - ctu, lam_in_l, loading, settings)
         out_l, th_l, fl_l, it_l = _run_design(pl, air, tgt_l, lam_in_l, settings, guess["l"])

@@ -47,7 +47,7 @@ from .._validation import InputError, choice, finite_float, in_range, positive_i
 from ..airfoils import AnalyticSection
 from ..bemt import BEMTSettings
 from ..bemt.solver import RotorAir, prepare_coaxial
-from ..geometry import Blade, CoaxialRotor, Rotor
+from ..geometry import DEFAULT_WAKE_CONTRACTION, Blade, CoaxialRotor, Rotor
 from ..metrics import composite_efficiency, figure_of_merit_thrust_sharing, propulsive_efficiency
 from ..operating import OperatingPoint
 from .ideal import REFERENCE_RADIUS
@@ -75,7 +75,7 @@ class DesignCondition:
     operating: OperatingPoint
     metric: str = "FM"
     weight: float = 1.0
-    wake_contraction: float = 0.82
+    wake_contraction: float = DEFAULT_WAKE_CONTRACTION
 
     def __post_init__(self):
         if not isinstance(self.operating, OperatingPoint):
@@ -501,8 +501,8 @@ def condition_performance(coaxial: CoaxialRotor, condition: DesignCondition, set
     standard trim, with the condition's metric."""
     from ..trim import trim_coaxial
 
-    res = trim_coaxial(coaxial, condition.operating, condition.CT, "torque-balance", settings,
-                       wake_contraction=condition.wake_contraction)
+    res = trim_coaxial(coaxial.with_wake_contraction(condition.wake_contraction), condition.operating, condition.CT,
+                       "torque-balance", settings)
     li = res.climb_ratio
     fm = float(figure_of_merit_thrust_sharing(res.upper.CT, res.lower.CT, res.CP)) if li == 0 else math.nan
     eta = float(propulsive_efficiency(res.CT, res.CP, li))

@@ -61,7 +61,7 @@ class BalancedPoint:
 
 
 def torque_balanced(coaxial, operating: OperatingPoint, mean_collective: float,
-                    settings: BEMTSettings = BEMTSettings(), wake_contraction: float | None = None,
+                    settings: BEMTSettings = BEMTSettings(),
                     delta_guess: float = 0.0) -> BalancedPoint:
     """Solve the differential collective delta for CQu = CQl at the mean collective theta_0, with the
     trim driver (:func:`coaxrotor.controls.solve_scalar`): Newton on the relative imbalance with the
@@ -70,7 +70,7 @@ def torque_balanced(coaxial, operating: OperatingPoint, mean_collective: float,
     prep = prepare_coaxial(coaxial, settings)
     li = operating.climb_ratio(prep.upper.radius)
     air = RotorAir(operating, prep.upper.radius)
-    ev = CoaxialEvaluator(prep, air, settings, wake_contraction)
+    ev = CoaxialEvaluator(prep, air, settings)
     count = [0]
 
     def evaluate(d):
@@ -84,8 +84,7 @@ def torque_balanced(coaxial, operating: OperatingPoint, mean_collective: float,
     sol = solve_scalar(evaluate, min(max(delta_guess, -lim), lim), -lim, lim, max_step=math.radians(3.0),
                        scan_points=25, prefer=delta_guess)
     d = sol.x[0]
-    res = solve_coaxial(prep, operating, mean_collective + d, mean_collective - d, settings,
-                        wake_contraction=wake_contraction)
+    res = solve_coaxial(prep, operating, mean_collective + d, mean_collective - d, settings)
     if not sol.converged:
         return BalancedPoint(mean_collective, li, res, False,
                              f"no torque balance for a differential collective within +-{math.degrees(lim):.0f} deg "
@@ -99,13 +98,13 @@ def _imbalance(res) -> float:
 
 
 def balanced_sweep(coaxial, operating: OperatingPoint, mean_collectives: Sequence[float],
-                   settings: BEMTSettings = BEMTSettings(), wake_contraction: float | None = None) -> list[BalancedPoint]:
+                   settings: BEMTSettings = BEMTSettings()) -> list[BalancedPoint]:
     """Torque-balanced points over mean collectives at one operating point (continuation in delta)."""
     prep = prepare_coaxial(coaxial, settings)
     pts = []
     guess = 0.0
     for th in mean_collectives:
-        p = torque_balanced(prep, operating, float(th), settings, wake_contraction, guess)
+        p = torque_balanced(prep, operating, float(th), settings, guess)
         if p.torque_balanced:
             guess = p.result.upper.collective - float(th)
         pts.append(p)
@@ -175,7 +174,7 @@ def _stall_angles_for(coaxial: CoaxialRotor):
 
 def axial_map(coaxial: CoaxialRotor, operating_for: Callable[[float], OperatingPoint],
               mean_collectives: Sequence[float], climb_ratios: Sequence[float],
-              settings: BEMTSettings = BEMTSettings(), wake_contraction: float | None = None) -> AxialMap:
+              settings: BEMTSettings = BEMTSettings()) -> AxialMap:
     """Torque-balanced performance over mean collectives and tip speed ratios lambda_inf
     (``operating_for(lambda_inf)`` gives the operating point). Points with negative system thrust
     are marked (brake/windmill states are not propulsive)."""
@@ -193,7 +192,7 @@ def axial_map(coaxial: CoaxialRotor, operating_for: Callable[[float], OperatingP
         guess = 0.0
         for j, lam in enumerate(li):
             op = operating_for(float(lam))
-            p = torque_balanced(prep, op, float(t), settings, wake_contraction, guess)
+            p = torque_balanced(prep, op, float(t), settings, guess)
             msg[i, j] = p.message
             if not p.torque_balanced:
                 continue

@@ -148,8 +148,8 @@ def coaxial_sensitivities(prep: PreparedCoaxial, air: RotorAir, theta_u, chord_u
     g_u, g_l = (None, None) if guesses is None else guesses
     lam_in_u = np.full(pu.r.size, air.climb_ratio)
     out_u = solve_stations(pu, air, np.ascontiguousarray(theta_u, dtype=float), lam_in_u, settings, g_u)
-    lam_in_l, _vt, idx, w, inside, _src, _rc = lower_incoming_inflow(pc, out_u, air.climb_ratio, settings,
-                                                                     wake_contraction)
+    lam_in_l, _vt, idx, w, inside, _src, _rc = lower_incoming_inflow(
+        pc.with_wake_contraction(wake_contraction), out_u, air.climb_ratio, settings)
     lam_in_l = np.array(lam_in_l)
     out_l = solve_stations(pl, air, np.ascontiguousarray(theta_l, dtype=float), lam_in_l, settings, g_l)
     Pu = _partials(pu, air, theta_u, out_u, lam_in_u, settings)

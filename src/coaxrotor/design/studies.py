@@ -234,7 +234,8 @@ def harrington_study(ctx: _Ctx):
 # =============================================================================================
 def _hover_sweep(design_coaxial, settings, quick):
     th = np.radians(np.arange(4.0, 32.0, 1.0 if quick else 0.5))
-    pts = balanced_sweep(design_coaxial, mtr.hover_operating(), th, settings, mtr.HOVER_WAKE_CONTRACTION)
+    pts = balanced_sweep(design_coaxial.with_wake_contraction(mtr.HOVER_WAKE_CONTRACTION), mtr.hover_operating(), th,
+                         settings)
     rows = []
     for p in pts:
         r = p.result
@@ -384,7 +385,7 @@ def mtr_studies(ctx: _Ctx):
     # ---- axial flight of the hover optimum (Figs. 34-39) ----
     lam = _lambda_grid(ctx.quick)
     ths = _collective_grid(ctx.quick)
-    m_hov = axial_map(hov.coaxial, mtr.axial_operating, ths, lam, st, mtr.AXIAL_WAKE_CONTRACTION)
+    m_hov = axial_map(hov.coaxial.with_wake_contraction(mtr.AXIAL_WAKE_CONTRACTION), mtr.axial_operating, ths, lam, st)
     _map_figures(ctx, m_hov, (34, 35, 36, 37), "hover-optimum MTR rotor",
                  "Rotor designed for hover (Fig. 31).")
     upper_rotor = hov.coaxial.upper
@@ -421,7 +422,7 @@ def mtr_studies(ctx: _Ctx):
           ["r", "axial_upper_deg", "axial_lower_deg", "hover_upper_deg", "hover_lower_deg"],
           [[a, b, c, d, e] for a, b, c, d, e in zip(r, _deg(ax_d.pitch_upper), _deg(ax_d.pitch_lower),
                                                     _deg(hov.pitch_upper), _deg(hov.pitch_lower))], _params())
-    m_ax = axial_map(ax_d.coaxial, mtr.axial_operating, ths, lam, st, mtr.AXIAL_WAKE_CONTRACTION)
+    m_ax = axial_map(ax_d.coaxial.with_wake_contraction(mtr.AXIAL_WAKE_CONTRACTION), mtr.axial_operating, ths, lam, st)
     _map_figures(ctx, m_ax, (None, 43, 44, 45), "axial-flight-optimum MTR rotor",
                  f"Rotor designed for axial flight (CT = {mtr.AXIAL_CT}, lambda_inf = 0.5).")
     h46, a46 = _hover_sweep(ax_d.coaxial, st, ctx.quick)
@@ -483,7 +484,7 @@ def mtr_studies(ctx: _Ctx):
           f"ideal {fm_h[2]:.3f} - a small loss against the hover design, much better than the axial design.",
           ax.figure, ["design"] + h48, [["hybrid"] + list(x) for x in a48] + [["hover_ideal"] + list(x) for x in a48h]
           + [["axial_ideal"] + list(x) for x in a48a], _params())
-    m_hy = axial_map(hy.coaxial, mtr.axial_operating, ths, lam, st, mtr.AXIAL_WAKE_CONTRACTION)
+    m_hy = axial_map(hy.coaxial.with_wake_contraction(mtr.AXIAL_WAKE_CONTRACTION), mtr.axial_operating, ths, lam, st)
     _map_figures(ctx, m_hy, (None, 49, 50, 51), "hybrid-blade MTR rotor", "Hybrid blade of Fig. 47.")
     ctx.notes["hybrid_eta"] = float(np.nanmax(m_hy.eta))
     # Fig. 52: cl in hover for the tapers
@@ -576,7 +577,7 @@ def optimiser_study(ctx: _Ctx):
         c = conds[ci]
         designs, rows = [], []
         for label, co, style in (("hybrid 1:1", hy1.coaxial, dict(ls="--")), ("optimum A", res.coaxial, dict())):
-            tr = trim_coaxial(co, c.operating, c.CT, "torque-balance", st, wake_contraction=c.wake_contraction)
+            tr = trim_coaxial(co.with_wake_contraction(c.wake_contraction), c.operating, c.CT, "torque-balance", st)
             r = tr.upper.r
             R = co.radius
             cu, cl = co.upper.blade.chord_at(r) / R, co.lower.blade.chord_at(r) / R

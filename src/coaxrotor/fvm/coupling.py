@@ -36,5 +36,5 @@ def bemt_with_fvm_contraction(coaxial: CoaxialRotor, operating, target_CT: float
     rc, sol = fvm_wake_contraction(coaxial, operating, target_CT, fvm_settings)
     st = BEMTSettings() if bemt_settings is None else bemt_settings
     use = rc if (math.isfinite(rc) and 0.0 < rc <= 1.0) else None
-    bemt = trim_coaxial(coaxial, operating, target_CT, mode, st, wake_contraction=use)
+    bemt = trim_coaxial(coaxial.with_wake_contraction(use), operating, target_CT, mode, st)
     return bemt, sol
