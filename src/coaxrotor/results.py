@@ -59,8 +59,27 @@ class TrimInfo:
     method: str  # "newton" or "bracketing"
 
 
+class Dimensional:
+    """Thrust [N], power [W] and torque [N m] from the coefficients and their ``normalisation``
+    (one rotor, or a system's sums)."""
+
+    __slots__ = ()
+
+    @property
+    def thrust(self) -> float:
+        return self.CT * self.normalisation.thrust_unit
+
+    @property
+    def power(self) -> float:
+        return self.CP * self.normalisation.power_unit
+
+    @property
+    def torque(self) -> float:
+        return self.CQ * self.normalisation.torque_unit
+
+
 @dataclass(frozen=True)
-class RotorResult:
+class RotorResult(Dimensional):
     """One rotor's BEMT solution: spanwise distributions (arrays over stations) and totals.
 
     Coefficients are based on this rotor's disk area and tip speed (THEORY.md); CQ == CP.
@@ -124,18 +143,6 @@ class RotorResult:
         return self.CT / self.solidity
 
     @property
-    def thrust(self) -> float:
-        return self.CT * self.normalisation.thrust_unit
-
-    @property
-    def power(self) -> float:
-        return self.CP * self.normalisation.power_unit
-
-    @property
-    def torque(self) -> float:
-        return self.CQ * self.normalisation.torque_unit
-
-    @property
     def brake_fraction(self) -> float:
         """Fraction of the lifting span (by dr) in the brake/turbulent-wake or unconverged states."""
         bad = self.station_state >= 2
@@ -171,14 +178,20 @@ class RotorResult:
         }
 
 
-class RotorSystem:
+def _system_total(name: str, doc: str) -> property:
+    """A property summing one total over the rotors of a system."""
+    return property(lambda self: float(sum(getattr(r, name) for r in self.rotors)), doc=doc)
+
+
+class RotorSystem(Dimensional):
     """The one rotor-pair result family: system totals of one rotor or an upper/lower pair.
 
     Shared by the coaxial BEMT (:class:`CoaxialResult`, also the contra-rotating pair) and the
     free wake (:class:`coaxrotor.fvm.FVMSolution`); a subclass provides ``rotors`` (one, or upper
     then lower, each with CT, CQ, CP and solidity on ONE rotor's disk area), ``upper`` and
-    ``lower`` (a pair), ``climb_ratio`` and ``normalisation``. System coefficients are sums over the rotors: CT = CTu + CTl = CW. The
-    figures of merit are computed once, in :mod:`coaxrotor.metrics`."""
+    ``lower`` (a pair), ``climb_ratio`` and ``normalisation``. System coefficients are sums over
+    the rotors: CT = CTu + CTl = CW. The figures of merit are computed once, in
+    :mod:`coaxrotor.metrics`."""
 
     __slots__ = ()
 
@@ -186,21 +199,10 @@ class RotorSystem:
     def is_coaxial(self) -> bool:
         return len(self.rotors) == 2
 
-    @property
-    def CT(self) -> float:
-        return float(sum(r.CT for r in self.rotors))
-
-    @property
-    def CQ(self) -> float:
-        return float(sum(r.CQ for r in self.rotors))
-
-    @property
-    def CP(self) -> float:
-        return float(sum(r.CP for r in self.rotors))
-
-    @property
-    def solidity(self) -> float:
-        return float(sum(r.solidity for r in self.rotors))
+    CT = _system_total("CT", "System thrust coefficient CTu + CTl (one rotor's disk area).")
+    CQ = _system_total("CQ", "System torque coefficient CQu + CQl.")
+    CP = _system_total("CP", "System power coefficient CPu + CPl (= CQ).")
+    solidity = _system_total("solidity", "System solidity sigma_u + sigma_l.")
 
     @property
     def torque_imbalance(self) -> float:
@@ -234,15 +236,6 @@ class RotorSystem:
         """Propulsive efficiency of the system, CT lambda_inf / CP (Eq. 31); NaN at zero power."""
         return self.CT * self.climb_ratio / self.CP if self.CP != 0 else math.nan
 
-    @property
-    def thrust(self) -> float:
-        """System thrust [N]."""
-        return self.CT * self.normalisation.thrust_unit
-
-    @property
-    def power(self) -> float:
-        """System power [W]."""
-        return self.CP * self.normalisation.power_unit
 
 
 @dataclass(frozen=True)
