@@ -317,7 +317,8 @@ def _ad_split(line: str) -> list[str]:
 
 
 def read_aerodyn(path, **kwargs) -> TabulatedSection:
-    """Read an OpenFAST AeroDyn airfoil file (AirfoilInfo v1.0x; format: module docstring).
+    """Read an AeroDyn airfoil file: OpenFAST AirfoilInfo v1.0x (AeroDyn v15) or the older AeroDyn
+    v13 layout that QBlade and AirfoilPrep export (format: module docstring).
 
     Each table becomes one Reynolds number of the section (``Re`` is in millions in the file);
     Mach number is not part of the format (tables are taken at M = 0)."""
@@ -345,7 +346,10 @@ def read_aerodyn(path, **kwargs) -> TabulatedSection:
             break
         i += 1
     if n_tabs is None:
-        raise AirfoilFileError(path, None, "no 'NumTabs' line: not an AeroDyn airfoil file")
+        if _is_aerodyn13(lines):
+            return _read_aerodyn13(path, lines, **kwargs)
+        raise AirfoilFileError(path, None, "no 'NumTabs' line (AeroDyn v15) and no 'Number of airfoil tables' line "
+                               "(AeroDyn v13, QBlade exports): not an AeroDyn airfoil file")
     if n_tabs < 1:
         raise AirfoilFileError(path, i, f"NumTabs must be >= 1, found {n_tabs}")
     for it in range(n_tabs):
@@ -406,12 +410,162 @@ def read_aerodyn(path, **kwargs) -> TabulatedSection:
         raise AirfoilFileError(path, None, "several tables need positive Reynolds numbers")
     order = np.argsort(res)
     tables = [tables[k] for k in order]
-    return _section_from_polars(
-        [(t[0], 0.0, t[2][:, 0], t[2][:, 1], t[2][:, 2], t[2][:, 3] if t[2].shape[1] > 3 else None) for t in tables],
-        name=kwargs.pop("name", None) or Path(path).stem,
-        source=kwargs.pop("source", None) or f"AeroDyn airfoil file {Path(path).name}",
-        **kwargs,
-    )
+    return _checked_section(
+        path, [(t[0], 0.0, t[2][:, 0], t[2][:, 1], t[2][:, 2], t[2][:, 3] if t[2].shape[1] > 3 else None)
+               for t in tables], kwargs, f"AeroDyn airfoil file {Path(path).name}")
+
+# AeroDyn v13 (also QBlade's and AirfoilPrep's exports): two title lines, then
+# "<n> Number of airfoil tables in this file", and per table: a table ID (QBlade and AirfoilPrep
+# write the Reynolds number in millions there), ten scalar lines (stall angle, three unused, zero-lift
+# angle, Cn slope, Cn at +/- stall, alpha and value of minimum cd), rows "alpha cl cd [cm]" and
+# "EOT" ending the table.
+_AD13_COUNT = re.compile(r"^\s*(\d+)\s+.*number\s+of\s+airfoil\s+tables", re.IGNORECASE)
+
+
+def _is_aerodyn13(lines) -> bool:
+    return any(_AD13_COUNT.match(line) for line in lines[:6])
+
+
+def _read_aerodyn13(path, lines, **kwargs) -> TabulatedSection:
+    i = next(k for k, line in enumerate(lines[:6]) if _AD13_COUNT.match(line))
+    n_tabs = int(_AD13_COUNT.match(lines[i]).group(1))
+    if n_tabs < 1:
+        raise AirfoilFileError(path, i + 1, f"the number of airfoil tables must be >= 1, found {n_tabs}")
+    i += 1
+    tables = []
+    for it in range(n_tabs):
+        scalars = []
+        while len(scalars) < 11:
+            if i >= len(lines):
+                raise AirfoilFileError(path, len(lines), f"table {it + 1} of {n_tabs}: the file ends inside the "
+                                       "table header (a table ID and ten scalar lines)")
+            toks = lines[i].split()
+            if toks:
+                try:
+                    scalars.append((_float(toks[0]), i + 1))
+                except ValueError:
+                    raise AirfoilFileError(path, i + 1, f"table {it + 1}: header line {len(scalars) + 1} of 11 must "
+                                           f"start with a number, found {lines[i].strip()[:60]!r}") from None
+            i += 1
+        rows = []
+        while True:
+            if i >= len(lines):
+                raise AirfoilFileError(path, len(lines), f"table {it + 1}: no 'EOT' line ending the table")
+            s = lines[i].strip()
+            i += 1
+            if not s or s[0] in "!#":
+                continue
+            if s.upper().startswith("EOT"):
+                break
+            try:
+                vals = [_float(t) for t in s.split()]
+            except ValueError:
+                raise AirfoilFileError(path, i, f"table {it + 1}: expected a row of numbers (alpha, cl, cd[, cm]) "
+                                       f"or 'EOT', found {s[:60]!r}") from None
+            if len(vals) < 3:
+                raise AirfoilFileError(path, i, f"table {it + 1}: a row needs at least alpha, cl and cd")
+            _check_row(path, i, vals[:4], rows, f"table {it + 1}: ")
+            rows.append(vals[:4])
+        if len(rows) < 2:
+            raise AirfoilFileError(path, i, f"table {it + 1}: fewer than two rows")
+        width = min(len(r) for r in rows)
+        tables.append((scalars[0][0], scalars[0][1], np.array([r[:width] for r in rows])))
+    ids = [t[0] for t in tables]
+    # the table ID is the Reynolds number in millions where the IDs differ; one table: Re unknown
+    by_re = len(tables) > 1 and len(set(ids)) == len(ids) and min(ids) > 0
+    if len(tables) > 1 and not by_re:
+        raise AirfoilFileError(path, tables[0][1], "several tables need distinct positive table IDs (the Reynolds "
+                               f"number in millions); found {ids}")
+    tables.sort(key=lambda t: t[0])
+    polars = [((t[0] * 1e6 if by_re else kwargs.pop("reynolds", 0.0)), 0.0, t[2][:, 0], t[2][:, 1], t[2][:, 2],
+               t[2][:, 3] if t[2].shape[1] > 3 else None) for t in tables]
+    return _checked_section(path, polars, kwargs, f"AeroDyn v13 airfoil file {Path(path).name}")
+
+
+# ================================================================================================
+# row checks and data checks shared by the readers
+# ================================================================================================
+class AirfoilDataWarning(UserWarning):
+    """A table that loads but looks suspect (padding rows, spikes, an implausible lift slope)."""
+
+
+def _check_row(path, lineno, vals, rows, what="", increasing=True):
+    if not all(math.isfinite(v) for v in vals):
+        raise AirfoilFileError(path, lineno, f"{what}non-finite value")
+    if not -180.0 - 1e-6 <= vals[0] <= 180.0 + 1e-6:
+        raise AirfoilFileError(path, lineno, f"{what}angle {vals[0]:g} deg outside [-180, 180]")
+    if increasing and rows and vals[0] <= rows[-1][0]:
+        raise AirfoilFileError(path, lineno, f"{what}angles must increase ({vals[0]:g} deg follows {rows[-1][0]:g} deg)")
+
+
+def polar_findings(alpha_deg, cl, cd) -> list[str]:
+    """What looks suspect in one polar (alpha [deg], cl, cd), each finding with its numbers:
+
+    * padding rows: a run of four or more rows with the same cl (e.g. cl held constant below
+      -9 deg) or a cd that is implausibly low broadside (cd < 0.3 at 45-135 deg, e.g.
+      cd 0.09 at 90 deg where a flat plate has about 1.2-2);
+    * cd spikes: a point with cd over three times both neighbours' mean within |alpha| <= 20 deg;
+    * an implausible lift slope: dcl/dalpha near the zero-lift angle outside 3-8 per radian (thin
+      airfoil theory: 2 pi);
+    * negative drag.
+    The readers warn with these (:class:`AirfoilDataWarning`); ``coaxrotor.airfoils.formats`` users
+    can call it on any table."""
+    a = np.asarray(alpha_deg, dtype=float)
+    cl = np.asarray(cl, dtype=float)
+    cd = np.asarray(cd, dtype=float)
+    out = []
+    if np.any(cd < 0):
+        k = int(np.argmin(cd))
+        out.append(f"negative drag (cd = {cd[k]:.4g} at {a[k]:g} deg)")
+    # runs of equal cl outside the attached range
+    run_start = 0
+    for k in range(1, a.size + 1):
+        if k == a.size or cl[k] != cl[run_start]:
+            n = k - run_start
+            if n >= 4 and (abs(a[run_start]) > 5 or abs(a[k - 1]) > 5):
+                out.append(f"padding rows: cl = {cl[run_start]:.4g} held over {n} rows from {a[run_start]:g} to "
+                           f"{a[k - 1]:g} deg")
+            run_start = k
+    far = (np.abs(a) >= 45.0) & (np.abs(a) <= 135.0)
+    if np.any(far & (cd < 0.3)):
+        k = int(np.nonzero(far & (cd < 0.3))[0][np.argmax(np.abs(a[far & (cd < 0.3)]))])
+        out.append(f"padding rows: cd = {cd[k]:.4g} at {a[k]:g} deg (a flat plate has cd about 1.2-2 at 90 deg; "
+                   "the table's post-stall rows look filled in rather than measured)")
+    for k in range(1, a.size - 1):
+        if abs(a[k]) <= 20.0:
+            ref = 0.5 * (cd[k - 1] + cd[k + 1])
+            if ref > 0 and cd[k] > 3.0 * ref:
+                out.append(f"cd spike: {cd[k]:.4g} at {a[k]:g} deg against {cd[k - 1]:.4g} and {cd[k + 1]:.4g} beside it")
+    attached = np.abs(a) <= 6.0
+    if attached.sum() >= 3:
+        slope = float(np.polyfit(np.radians(a[attached]), cl[attached], 1)[0])
+        if not 3.0 <= slope <= 8.0:
+            out.append(f"implausible lift slope: dcl/dalpha = {slope:.3g} per rad over |alpha| <= 6 deg "
+                       "(expected 3-8; thin-airfoil theory gives 2 pi; are the angles in degrees?)")
+    return out
+
+
+def _warn_findings(path, label, polars):
+    import warnings
+
+    for re_, m, a, l, d, _ in polars:
+        for f in polar_findings(a, l, d):
+            where = f" (Re = {re_:.3g}, M = {m:g})" if (len(polars) > 1) else ""
+            warnings.warn(f"{path}: {label}{where}: {f}", AirfoilDataWarning, stacklevel=4)
+
+
+def _checked_section(path, polars, kwargs, default_source) -> TabulatedSection:
+    """Section from polars with the data checks; errors name the file."""
+    _warn_findings(path, Path(path).name, polars)
+    try:
+        return _section_from_polars(
+            polars,
+            name=kwargs.pop("name", None) or Path(path).stem,
+            source=kwargs.pop("source", None) or default_source,
+            **kwargs,
+        )
+    except ValueError as exc:
+        raise AirfoilFileError(path, None, str(exc)) from None
 
 
 def _section_from_polars(polars, **kwargs) -> TabulatedSection:
@@ -448,8 +602,58 @@ _XF_RE = re.compile(r"Re\s*=\s*([0-9.]+)\s*e\s*([-+]?\d+)", re.IGNORECASE)
 _XF_MACH = re.compile(r"Mach\s*=\s*([0-9.]+)", re.IGNORECASE)
 
 
+_DB_RE = re.compile(r"^\s*reynolds\s+number\s*[,;:\t]\s*([0-9.eE+-]+)\s*$", re.IGNORECASE)
+_DB_MACH = re.compile(r"^\s*mach\s*[,;:\t]\s*([0-9.eE+-]+)\s*$", re.IGNORECASE)
+
+
+def _read_database_polar(path, lines):
+    """The online airfoil database's polar export: "key,value" lines (Reynolds number, Ncrit,
+    Mach, ...), then a header "Alpha,Cl,Cd,Cdp,Cm,Top_Xtr,Bot_Xtr" and comma-separated rows."""
+    re_val = mach = None
+    for i, line in enumerate(lines):
+        mr, mm = _DB_RE.match(line), _DB_MACH.match(line)
+        try:
+            if mr:
+                re_val = _float(mr.group(1))
+            elif mm:
+                mach = _float(mm.group(1))
+        except ValueError:
+            raise AirfoilFileError(path, i + 1, f"cannot read the number in {line.strip()!r}") from None
+        cols = [c.strip().lower() for c in line.split(",")]
+        if cols and cols[0] == "alpha" and "cl" in cols and "cd" in cols:
+            header = i
+            break
+    else:
+        raise AirfoilFileError(path, None, "no column line 'Alpha,Cl,Cd,...' after the polar's key,value lines")
+    icl, icd = cols.index("cl"), cols.index("cd")
+    icm = cols.index("cm") if "cm" in cols else None
+    rows = {}
+    for i in range(header + 1, len(lines)):
+        s = lines[i].strip()
+        if not s:
+            continue
+        try:
+            vals = [_float(t) for t in s.split(",")]
+        except ValueError:
+            raise AirfoilFileError(path, i + 1, f"expected comma-separated numbers, found {s[:60]!r}") from None
+        if len(vals) < len(cols):
+            raise AirfoilFileError(path, i + 1, f"row has {len(vals)} numbers, the header names {len(cols)} columns")
+        row = [vals[0], vals[icl], vals[icd], vals[icm] if icm is not None else 0.0]
+        _check_row(path, i + 1, row, [], "", increasing=False)
+        rows[vals[0]] = tuple(row[1:])
+    if re_val is None:
+        raise AirfoilFileError(path, None, "no 'Reynolds number,<value>' line")
+    if len(rows) < 2:
+        raise AirfoilFileError(path, None, f"fewer than two polar points ({len(rows)})")
+    a = np.array(sorted(rows))
+    v = np.array([rows[k] for k in a])
+    return re_val, (mach or 0.0), a, v[:, 0], v[:, 1], v[:, 2]
+
+
 def _read_xfoil_one(path):
     lines = _read_lines(path)
+    if any(_DB_RE.match(line) for line in lines[:15]):
+        return _read_database_polar(path, lines)
     re_val = mach = None
     header = None
     for i, line in enumerate(lines):
@@ -513,15 +717,83 @@ def read_xfoil(paths, **kwargs) -> TabulatedSection:
     if len(set(keys)) != len(keys):
         raise AirfoilFileError(paths[keys.index(next(k for k in keys if keys.count(k) > 1))], None,
                                "two polars at the same Reynolds and Mach number")
-    try:
-        return _section_from_polars(
-            polars,
-            name=kwargs.pop("name", None) or Path(paths[0]).stem,
-            source=kwargs.pop("source", None) or "XFOIL polars " + ", ".join(Path(p).name for p in paths),
-            **kwargs,
-        )
-    except ValueError as exc:
-        raise AirfoilFileError(", ".join(str(p) for p in paths), None, str(exc)) from None
+    return _checked_section(", ".join(str(p) for p in paths), polars,
+                            {"name": Path(paths[0]).stem, **kwargs},
+                            "XFOIL polars " + ", ".join(Path(p).name for p in paths))
+
+
+# ================================================================================================
+# plain tables: alpha, cl, cd (, cm) with any delimiter and an optional header
+# ================================================================================================
+_PLAIN_NAMES = {
+    "alpha": ("alpha", "alpha_deg", "alpha(deg)", "alpha[deg]", "aoa", "aoa_deg", "aoa(deg)", "angle", "a"),
+    "cl": ("cl", "c_l", "lift"),
+    "cd": ("cd", "c_d", "drag"),
+    "cm": ("cm", "c_m", "moment"),
+}
+
+
+def _split_plain(line: str, delimiter):
+    if delimiter is None:
+        return line.split()
+    return [t.strip() for t in line.split(delimiter)]
+
+
+def read_plain_table(path, *, delimiter: str | None = None, reynolds: float = 0.0, mach: float = 0.0,
+                     alpha_unit: str = "deg", **kwargs) -> TabulatedSection:
+    """A plain polar table: columns alpha, cl, cd and optionally cm, separated by commas,
+    semicolons, tabs or spaces (detected from the first data line unless ``delimiter`` is given),
+    with an optional header line naming the columns (alpha/aoa, cl, cd, cm in any order and case;
+    without one the order is alpha, cl, cd[, cm]). Lines starting with ``#``, ``!`` or ``%`` are
+    comments. ``alpha_unit``: "deg" (default) or "rad". ``reynolds``/``mach``: the polar's
+    conditions (0: unknown/incompressible)."""
+    if alpha_unit not in ("deg", "rad"):
+        raise AirfoilFileError(path, None, f"alpha_unit must be 'deg' or 'rad', found {alpha_unit!r}")
+    lines = _read_lines(path)
+    header = None
+    rows = []
+    for i, line in enumerate(lines):
+        s = line.strip()
+        if not s or s[0] in "#!%":
+            continue
+        if delimiter is None and not rows and header is None:
+            for cand in (",", ";", "\t"):
+                if cand in s:
+                    delimiter = cand
+                    break
+        toks = [t for t in _split_plain(s, delimiter) if t != ""] if delimiter is None else _split_plain(s, delimiter)
+        try:
+            vals = [_float(t) for t in toks if t != ""]
+        except ValueError:
+            if header is None and not rows:
+                names = [t.strip().strip('"').lower() for t in toks]
+                idx = {}
+                for key, aliases in _PLAIN_NAMES.items():
+                    hit = [k for k, n in enumerate(names) if n in aliases]
+                    if hit:
+                        idx[key] = hit[0]
+                missing = [k for k in ("alpha", "cl", "cd") if k not in idx]
+                if missing:
+                    raise AirfoilFileError(path, i + 1, f"the header names no column for {missing} (found {names}); "
+                                           "expected alpha (or aoa), cl, cd and optionally cm") from None
+                header = idx
+                continue
+            raise AirfoilFileError(path, i + 1, f"expected a row of numbers, found {s[:60]!r}") from None
+        cols = header or {"alpha": 0, "cl": 1, "cd": 2, **({"cm": 3} if len(vals) > 3 else {})}
+        need = max(cols.values()) + 1
+        if len(vals) < need:
+            raise AirfoilFileError(path, i + 1, f"row has {len(vals)} numbers, {need} expected")
+        row = [vals[cols["alpha"]], vals[cols["cl"]], vals[cols["cd"]], vals[cols["cm"]] if "cm" in cols else 0.0]
+        if alpha_unit == "rad":
+            row[0] = math.degrees(row[0])
+        _check_row(path, i + 1, row, rows)
+        rows.append(row)
+    if len(rows) < 2:
+        raise AirfoilFileError(path, None, f"fewer than two rows of alpha, cl, cd ({len(rows)})")
+    t = np.array(rows)
+    has_cm = header is not None and "cm" in header or header is None and t.shape[1] > 3
+    return _checked_section(path, [(reynolds, mach, t[:, 0], t[:, 1], t[:, 2], t[:, 3] if has_cm else None)],
+                            kwargs, f"plain polar table {Path(path).name}")
 
 
 # ================================================================================================
@@ -631,19 +903,36 @@ def read_table_csv(path, **kwargs) -> TabulatedSection:
         raise AirfoilFileError(path, None, str(exc)) from None
 
 
-def read_table(path, **kwargs) -> TabulatedSection:
-    """Read a table, choosing the reader from the extension (.c81, .csv, .dat/.txt: AeroDyn if it
-    has a NumTabs line, else XFOIL)."""
+def detect_format(path) -> str:
+    """The format of an airfoil table file from its content (the extension only breaks ties):
+    "c81", "aerodyn" (v15 or v13/QBlade), "xfoil" (XFOIL/XFLR5 polars and the online airfoil
+    database's exports), "csv" (this package's own) or "plain"."""
     p = Path(path)
-    ext = p.suffix.lower()
-    if ext == ".c81":
-        return read_c81(p, **kwargs)
-    if ext == ".csv":
-        return read_table_csv(p, **kwargs)
-    text = "\n".join(_read_lines(p))
-    if re.search(r"\bNumTabs\b", text):
-        return read_aerodyn(p, **kwargs)
-    return read_xfoil(p, **kwargs)
+    lines = _read_lines(p)
+    text = "\n".join(lines[:40])
+    if re.search(r"\bNumTabs\b", "\n".join(lines)) or _is_aerodyn13(lines):
+        return "aerodyn"
+    if _XF_RE.search(text) and _XF_MACH.search(text) or any(_DB_RE.match(line) for line in lines[:15]):
+        return "xfoil"
+    first = next((line for line in lines if line.strip() and not line.lstrip().startswith("#")), "")
+    if "alpha_deg" in first.lower() and "," in first:
+        return "csv"
+    if p.suffix.lower() == ".c81":
+        return "c81"
+    try:
+        _c81_counts(first, p)
+        return "c81"
+    except AirfoilFileError:
+        return "plain"
+
+
+def read_table(path, **kwargs) -> TabulatedSection:
+    """Read an airfoil table of any supported format (:func:`detect_format`): C81, AeroDyn v15 and
+    v13 (QBlade exports), XFOIL and online-database polars, this package's CSV, or a plain
+    alpha / cl / cd (/ cm) table with any delimiter."""
+    readers = {"c81": read_c81, "aerodyn": read_aerodyn, "xfoil": read_xfoil, "csv": read_table_csv,
+               "plain": read_plain_table}
+    return readers[detect_format(path)](Path(path), **kwargs)
 
 
 __all__: Iterable[str] = (
@@ -655,4 +944,8 @@ __all__: Iterable[str] = (
     "read_table_csv",
     "write_table_csv",
     "read_table",
+    "read_plain_table",
+    "detect_format",
+    "polar_findings",
+    "AirfoilDataWarning",
 )
