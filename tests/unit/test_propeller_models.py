@@ -140,3 +140,19 @@ def test_lift_scale_scales_about_the_zero_lift_angle():
         section_model("e63", lift_scale=2.0)
     with pytest.raises(InputError):
         PropellerPhysics(lift_scale=0.1)
+
+
+def test_measured_propeller_data_are_packaged_with_their_sources(tmp_path, monkeypatch):
+    """An installed wheel has the measured data (UIUC, NACA Report 658) without the shared folder;
+    model predictions of others are not packaged."""
+    from coaxrotor.propeller import reference as ref
+
+    monkeypatch.setenv(ref.ENV_VAR, str(tmp_path / "absent"))
+    for name in sorted(ref.PACKAGED):
+        p = ref.packaged_file(name)
+        assert p is not None and p.is_file() and "data/propellers" in p.as_posix(), name
+        assert p.read_text(encoding="utf-8").startswith("# source:"), name
+        assert ref.reference_file(name) == p
+    assert ref.packaged_file(ref.NACA747_CURVES) is None and ref.packaged_file(ref.APC10X7E_DATA) is None
+    pts = ref.read_propeller_measurements(ref.reference_file(ref.NACA658_DATA))
+    assert len(pts) > 20

@@ -1,12 +1,15 @@
-"""Measured propeller data: where the shared reference files are, and readers for them.
+"""Measured propeller data: packaged measurements, the shared reference folder, and readers.
 
-The validation data of issue 6 live outside the package, in ``shared/validation/reference/`` beside
-the repository (``../shared`` relative to the repository root); they are read from there, never
-copied into the project. :func:`reference_dir` finds the folder (environment variable
+The measured data of the propeller validation (the UIUC propeller database runs of the APC 10x7 SF
+and 4.2x4, NACA Report 658's propeller 5868-9 and their geometries) ship with the package, in
+``coaxrotor/data/propellers/``, each file with its source lines unchanged (:data:`PACKAGED`): an
+installed wheel reproduces the propeller validation and figures. Model predictions of other
+projects (and second-hand curves) are not packaged: they stay in ``shared/validation/reference/``
+beside the repository, read only by optional comparisons. :func:`reference_file` returns the
+packaged copy of a packaged name, else looks in :func:`reference_dir` (environment variable
 ``COAXROTOR_REFERENCE_DIR`` first, then ``<repo>/../shared/validation/reference`` and
 ``<repo>/shared/validation/reference`` for the source checkout, then the same beside the working
-directory, for an installed package run from the repository root) and returns None when it is absent, so callers (tests,
-``coaxrotor reproduce``) can skip cleanly.
+directory) and returns None (or raises) when it is absent, so callers can skip cleanly.
 
 Readers return plain frozen records in the propeller convention (J, CT_prop, CP_prop, rpm); file
 problems raise :class:`coaxrotor.io.measurements.DataFileError` naming the file, the row and the
@@ -42,6 +45,20 @@ APC10X7E_PITCH = "flowunsteady_apc10x7_pitchdist.csv"
 
 RPM_COLUMNS = ("rpm", "rpm_nominal", "RPM")
 
+# measured data packaged with their source lines (coaxrotor/data/propellers/)
+PACKAGED = frozenset({
+    UIUC_APC10X7SF_AXIAL, UIUC_APC10X7SF_GEOMETRY, UIUC_APC10X7SF_STATIC, UIUC_APC42X4_AXIAL,
+    UIUC_APC42X4_GEOMETRY, "uiuc_apc4.2x4_static_ct_cp.csv", NACA658_DATA, NACA658_GEOMETRY,
+})
+
+
+def packaged_file(name: str) -> Path | None:
+    """The packaged copy of a measured-data file, or None if ``name`` is not packaged."""
+    if name not in PACKAGED:
+        return None
+    p = Path(__file__).resolve().parents[1] / "data" / "propellers" / name
+    return p if p.is_file() else None
+
 
 def _repo_root() -> Path:
     # src/coaxrotor/propeller/reference.py -> parents[3] is the repository root
@@ -69,7 +86,11 @@ def reference_dir(required: bool = False) -> Path | None:
 
 
 def reference_file(name: str, required: bool = True) -> Path | None:
-    """Path of one shared reference file (None, or FileNotFoundError if ``required``, when absent)."""
+    """Path of one reference file: the packaged copy of measured data, else the shared folder's
+    file (None, or FileNotFoundError if ``required``, when absent)."""
+    packaged = packaged_file(name)
+    if packaged is not None:
+        return packaged
     d = reference_dir(required=required)
     if d is None:
         return None

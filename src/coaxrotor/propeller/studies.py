@@ -38,7 +38,7 @@ CONTRA_SEPARATION = 0.2  # z/R of the contra-rotating pair (an assumption; Repor
 
 
 def data_available() -> bool:
-    return ref.reference_dir() is not None and all(ref.reference_file(f, required=False) for _, f in VALIDATION_SETS)
+    return all(ref.reference_file(f, required=False) for _, f in VALIDATION_SETS)
 
 
 def validation_comparisons(physics: PropellerPhysics = PropellerPhysics(), names=None) -> dict[str, PropellerComparison]:
