@@ -43,11 +43,25 @@ def _show(value: Any) -> str:
     return text
 
 
+def _not_a_real_number(value: Any) -> bool:
+    """True for values that float() would accept but that are not real numbers: strings, bytes,
+    booleans and complex numbers (so ``radius="3"`` or ``n_blades=True`` is an input error)."""
+    if isinstance(value, (str, bytes, bool, np.bool_, complex, np.complexfloating)):
+        return True
+    if isinstance(value, np.ndarray):
+        return value.ndim != 0 or value.dtype.kind not in "iuf"
+    return False
+
+
 def finite_float(field: str, value: Any) -> float:
+    if _not_a_real_number(value):
+        raise InputError(field, value, "a real number (not a string, boolean or complex)")
     try:
         out = float(value)
     except (TypeError, ValueError):
         raise InputError(field, value, "a real number") from None
+    except OverflowError:
+        raise InputError(field, value, "a finite number (too large for a float)") from None
     if not math.isfinite(out):
         raise InputError(field, value, "a finite number (not NaN or infinite)")
     return out
@@ -78,21 +92,43 @@ def in_range(field: str, value: Any, low: float, high: float, *, low_open=False,
     return out
 
 
-def positive_int(field: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        if isinstance(value, float) and value.is_integer():
+def positive_int(field: str, value: Any, maximum: int | None = None, what: str = "") -> int:
+    """A whole number >= 1 (a float with an integral value, e.g. 2.0, is returned as the int 2;
+    callers store the returned int). ``maximum``: a limit on the size, ``what`` says why."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, (float, np.floating)) and math.isfinite(value) and float(value).is_integer():
             value = int(value)
         else:
             raise InputError(field, value, "a whole number >= 1")
     if value < 1:
         raise InputError(field, value, "a whole number >= 1")
+    if maximum is not None and value > maximum:
+        raise InputError(field, value, f"at most {maximum:,}" + (f" ({what})" if what else ""))
     return int(value)
 
 
+def limited(field: str, value: Any, low: float, high: float, unit: str = "", why: str = "") -> float:
+    """A finite number inside the physical limits [low, high] (a value outside can only be a
+    mistake); the message quotes the limits in ``unit`` and says ``why``."""
+    out = finite_float(field, value)
+    if not low <= out <= high:
+        u = f" {unit}" if unit else ""
+        raise InputError(field, value, f"a value in [{low:g}, {high:g}]{u}" + (f" ({why})" if why else ""))
+    return out
+
+
 def finite_array(field: str, value: Any, *, ndim: int = 1) -> np.ndarray:
+    if isinstance(value, (str, bytes)):
+        raise InputError(field, value, "an array of real numbers (not a string)")
+    try:
+        raw = np.asarray(value)
+    except (TypeError, ValueError):
+        raise InputError(field, value, "an array of real numbers") from None
+    if raw.dtype.kind in "USbcV" or (raw.dtype.kind == "O" and any(_not_a_real_number(v) for v in raw.ravel())):
+        raise InputError(field, value, "an array of real numbers (not strings, booleans or complex)")
     try:
         arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(field, value, "an array of real numbers") from None
     if arr.ndim != ndim:
         raise InputError(field, value, f"a {ndim}-D array")

@@ -21,7 +21,7 @@ from typing import Any, Callable, Sequence, Union
 
 import numpy as np
 
-from ._validation import InputError, choice, finite_array, in_range, non_negative, positive, positive_int
+from ._validation import InputError, choice, finite_array, finite_float, in_range, limited, non_negative, positive_int
 from .airfoils import AnalyticSection, SectionModel
 
 # r_c of the upper wake at the lower rotor when a coaxial does not give one: the paper's hover
@@ -31,6 +31,11 @@ DEFAULT_WAKE_CONTRACTION = 0.82
 Distribution = Union[float, Callable[[np.ndarray], np.ndarray], Sequence[float], np.ndarray]
 
 ROTATIONS = ("counterclockwise", "clockwise")
+
+# physical limits on the planform: a value outside can only be a mistake (units, a typo)
+MIN_RADIUS, MAX_RADIUS = 1e-3, 1e3  # tip radius [m]: a 1 mm micro rotor to a 1 km one
+MAX_BLADES = 100  # blades per rotor
+MAX_CHORD_OVER_RADIUS = 1.0  # chord / R over the lifting span
 
 
 def _eval_distribution(name: str, value: Any, stations: np.ndarray | None, r: np.ndarray) -> np.ndarray:
@@ -76,9 +81,14 @@ class Blade:
     thickness: Distribution | None = None
 
     def __post_init__(self):
-        positive("radius", self.radius)
-        positive_int("n_blades", self.n_blades)
-        in_range("root_cutout", self.root_cutout, 0.0, 1.0, high_open=True)
+        object.__setattr__(self, "radius", limited("radius", self.radius, MIN_RADIUS, MAX_RADIUS, "m",
+                                                   "the tip radius of a rotor"))
+        object.__setattr__(self, "n_blades", positive_int("n_blades", self.n_blades, MAX_BLADES, "blades per rotor"))
+        object.__setattr__(self, "root_cutout", in_range("root_cutout", self.root_cutout, 0.0, 1.0, high_open=True))
+        for name in ("chord", "twist", "thickness"):
+            v = getattr(self, name)
+            if v is not None and not callable(v) and np.ndim(v) == 0:
+                object.__setattr__(self, name, finite_float(name, v))  # a number: a real one, stored as float
         st = None
         arrays = [
             (n, v)
@@ -115,6 +125,9 @@ class Blade:
         c = self.chord_at(r)
         if np.any(c <= 0.0):
             raise InputError("chord", self.chord, "a positive chord over the blade span")
+        if np.any(c >= MAX_CHORD_OVER_RADIUS * self.radius):
+            raise InputError("chord", self.chord, f"a chord below the radius R = {self.radius:g} m over the blade "
+                             f"span (chord/R < {MAX_CHORD_OVER_RADIUS:g}; the largest is {float(np.max(c)) / self.radius:.3g})")
         self.twist_at(r)
 
     # distributions ---------------------------------------------------------------------------

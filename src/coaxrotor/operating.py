@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ._validation import InputError, finite_float, in_range, positive
+from ._validation import InputError, finite_float, in_range, limited, positive
 
 # ISA sea level (ICAO Doc 7488)
 SEA_LEVEL_TEMPERATURE = 288.15  # K
@@ -15,6 +15,13 @@ GAMMA_AIR = 1.4
 LAPSE_RATE = 0.0065  # K/m, troposphere
 GRAVITY = 9.80665
 FT = 0.3048  # m per foot
+
+# physical limits on the operating state: a value outside can only be a mistake (units, a typo)
+DEFAULT_MAX_TIP_MACH = 1.5  # tip speed over the speed of sound; OperatingPoint(max_tip_mach=...) overrides it
+MAX_CLIMB_RATIO = 3.0  # |V| / (Omega R): a propeller at J = 3 pi (climb) or a rotor in a dive (descent)
+MAX_DENSITY = 2000.0  # [kg/m^3] (water: 1000)
+MAX_VISCOSITY = 1.0  # [Pa s]
+SPEED_OF_SOUND_LIMITS = (1.0, 1.0e4)  # [m/s]
 
 
 @dataclass(frozen=True)
@@ -27,8 +34,10 @@ class Atmosphere:
 
     def __post_init__(self):
         positive("density", self.density)
+        limited("density", self.density, 0.0, MAX_DENSITY, "kg/m^3")
         positive("viscosity", self.viscosity)
-        positive("speed_of_sound", self.speed_of_sound)
+        limited("viscosity", self.viscosity, 0.0, MAX_VISCOSITY, "Pa s")
+        limited("speed_of_sound", self.speed_of_sound, *SPEED_OF_SOUND_LIMITS, "m/s")
 
     @classmethod
     def isa(cls, altitude: float = 0.0, temperature_offset: float = 0.0) -> "Atmosphere":
@@ -59,25 +68,50 @@ class OperatingPoint:
     Exactly one of ``tip_speed`` [m/s] (Omega R) or ``rotor_speed`` [rad/s] (Omega) is given; the
     other follows from the rotor radius (:meth:`rotor_speed_for`, :meth:`tip_speed_for`).
     ``climb_speed`` V_inf [m/s] is the axial speed, positive in climb (flow down through the disk).
+
+    Physical limits (a value outside can only be a mistake): the tip Mach number at most
+    ``max_tip_mach`` (default 1.5; raise it explicitly for a supersonic-tip study), and
+    |climb_speed| at most 3 times the tip speed (when ``rotor_speed`` is given, the radius is not
+    known here: at most 3 times the largest allowed tip speed).
     """
 
     tip_speed: float | None = None
     rotor_speed: float | None = None
     climb_speed: float = 0.0
     atmosphere: Atmosphere = Atmosphere()
+    max_tip_mach: float = DEFAULT_MAX_TIP_MACH
 
     def __post_init__(self):
         if (self.tip_speed is None) == (self.rotor_speed is None):
             raise InputError(
                 "tip_speed/rotor_speed", (self.tip_speed, self.rotor_speed), "exactly one of the two to be given"
             )
-        if self.tip_speed is not None:
-            positive("tip_speed", self.tip_speed)
-        if self.rotor_speed is not None:
-            positive("rotor_speed", self.rotor_speed)
-        finite_float("climb_speed", self.climb_speed)
         if not isinstance(self.atmosphere, Atmosphere):
             raise InputError("atmosphere", self.atmosphere, "a coaxrotor.Atmosphere")
+        in_range("max_tip_mach", self.max_tip_mach, 0.0, 10.0, low_open=True)
+        a = self.atmosphere.speed_of_sound
+        v_max = self.max_tip_mach * a  # the largest tip speed allowed
+        if self.tip_speed is not None:
+            positive("tip_speed", self.tip_speed)
+            if self.tip_speed > v_max:
+                raise InputError("tip_speed", self.tip_speed,
+                                 f"a tip speed of at most Mach {self.max_tip_mach:g} = {v_max:.4g} m/s (got Mach "
+                                 f"{self.tip_speed / a:.3g}; set max_tip_mach to allow more)")
+        if self.rotor_speed is not None:
+            positive("rotor_speed", self.rotor_speed)
+            from .geometry import MIN_RADIUS
+
+            if self.rotor_speed > v_max / MIN_RADIUS:
+                raise InputError("rotor_speed", self.rotor_speed,
+                                 f"at most {v_max / MIN_RADIUS:.4g} rad/s (Mach {self.max_tip_mach:g} at the tip of "
+                                 f"the smallest rotor, R = {MIN_RADIUS:g} m)")
+        climb = finite_float("climb_speed", self.climb_speed)
+        v_tip = self.tip_speed if self.tip_speed is not None else v_max
+        if abs(climb) > MAX_CLIMB_RATIO * v_tip:
+            raise InputError("climb_speed", self.climb_speed,
+                             f"|climb_speed| at most {MAX_CLIMB_RATIO:g} times the "
+                             + (f"tip speed ({MAX_CLIMB_RATIO * v_tip:.4g} m/s)" if self.tip_speed is not None else
+                                f"largest allowed tip speed ({MAX_CLIMB_RATIO * v_tip:.4g} m/s)"))
 
     def rotor_speed_for(self, radius: float) -> float:
         """Omega [rad/s] for a rotor of this radius."""

@@ -96,7 +96,7 @@ DESIGN_KEYS = {"start", "hybrid_weight", "n_twist", "n_chord", "twist_limit_deg"
                "condition"}
 CONDITION_KEYS = {"name", "CT", "metric", "weight", "wake_contraction"}
 OPERATING_KEYS = {"tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed", "climb_speed", "climb_ratio",
-                  "altitude", "density", "viscosity", "speed_of_sound"}
+                  "altitude", "density", "viscosity", "speed_of_sound", "max_tip_mach"}
 TOP_KEYS = {"case", "blade", "coaxial", "solver", "design"}
 
 
@@ -115,71 +115,72 @@ def add_parser(subparsers):
 def load_design_case(path):
     """Parse a design case: returns a dict with template, settings, conditions, options and the raw tables."""
     from .._validation import InputError
-    from ..bemt import BEMTSettings
     from ..design.optimize import DesignCondition, Parameterisation
     from ..geometry import CoaxialRotor, Rotor
-    from ..io.case import CaseError, parse_blade, check_keys, parse_number, parse_operating, read_toml
-    from ..operating import OperatingPoint
+    from ..io.case import (MAX_CT, CaseError, _err, check_keys, operating_point, parse_blade, parse_number,
+                           parse_solver, read_toml, table_of)
+    from ..operating import FT
 
     path = str(path)
     raw = read_toml(path)
     check_keys(path, raw, TOP_KEYS, "")
-    case_t = raw.get("case", {})
+    case_t = table_of(path, raw, "case")
     check_keys(path, case_t, {"name", "type"}, "case.")
     if case_t.get("type", "coaxial") != "coaxial":
         raise CaseError(f"{path}: case.type = {case_t.get('type')!r}: expected \"coaxial\" for a design case")
     blade_t = raw.get("blade")
     if not isinstance(blade_t, dict):
         raise CaseError(f"{path}: missing table [blade] (the planform family and section of both rotors)")
-    blade = parse_blade(path, "blade.", blade_t)
-    co_t = raw.get("coaxial", {})
-    check_keys(path, co_t, {"separation", "separation_ft"}, "coaxial.")
-    from ..operating import FT
+    from ..io.case import BLADE_KEYS
 
-    sep = float(parse_number(path, "coaxial.separation", co_t["separation"])) if "separation" in co_t else \
-        float(parse_number(path, "coaxial.separation_ft", co_t.get("separation_ft", 0.0))) * FT
-    solver_t = raw.get("solver", {})
-    check_keys(path, solver_t, {"form", "tip_loss", "root_loss", "lower_inflow", "n_stations", "spacing"}, "solver.")
-    try:
-        settings = BEMTSettings(**solver_t)
-        template = CoaxialRotor(Rotor(blade, "clockwise"), Rotor(blade, "counterclockwise"), separation=sep)
-    except InputError as e:
-        raise CaseError(f"{path}: solver.{e.field} = {e.shown}: expected {e.expected}") from None
+    check_keys(path, blade_t, BLADE_KEYS, "blade.")
+    blade = parse_blade(path, "blade.", blade_t)
+    co_t = table_of(path, raw, "coaxial")
+    check_keys(path, co_t, {"separation", "separation_ft"}, "coaxial.")
+    r_max = 100 * blade.radius
+    sep = float(parse_number(path, "coaxial.separation", co_t["separation"], low=0.0, high=r_max, unit="m")) \
+        if "separation" in co_t else float(parse_number(path, "coaxial.separation_ft", co_t.get("separation_ft", 0.0),
+                                                         low=0.0, high=float(f"{r_max / FT:.4g}"), unit="ft")) * FT
+    solver_t = table_of(path, raw, "solver")
+    settings = parse_solver(path, solver_t, "paper",
+                            allowed={"form", "tip_loss", "root_loss", "lower_inflow", "n_stations", "spacing"})
+    template = CoaxialRotor(Rotor(blade, "clockwise"), Rotor(blade, "counterclockwise"), separation=sep)
     d = raw.get("design")
     if not isinstance(d, dict):
         raise CaseError(f"{path}: missing table [design] (and [[design.condition]] tables)")
     check_keys(path, d, DESIGN_KEYS, "design.")
     conds_t = d.get("condition")
-    if not isinstance(conds_t, list) or not conds_t:
+    if not isinstance(conds_t, list) or not conds_t or not all(isinstance(c, dict) for c in conds_t):
         raise CaseError(f"{path}: at least one [[design.condition]] table is required")
     conditions = []
     names = set()
     for i, c in enumerate(conds_t):
         where = f"design.condition[{i}]."
         check_keys(path, c, CONDITION_KEYS | OPERATING_KEYS, where)
-        name = str(c.get("name", f"condition{i + 1}"))
-        if name in names or not name.replace("_", "").replace("-", "").isalnum():
+        name = c.get("name", f"condition{i + 1}")
+        if not isinstance(name, str) or name in names or not name.replace("_", "").replace("-", "").isalnum():
             raise CaseError(f"{path}: {where}name = {name!r}: expected a unique name of letters, digits, - or _")
         names.add(name)
         if "CT" not in c:
             raise CaseError(f"{path}: missing key '{where}CT' (required system thrust coefficient)")
-        op_t = {k: v for k, v in c.items() if k in OPERATING_KEYS}
-        kw, atm = parse_operating(path, {k: v for k, v in op_t.items() if k not in ("climb_speed", "climb_ratio")})
-        tip = kw["tip_speed"] if "tip_speed" in kw else kw["rotor_speed"] * blade.radius
-        if "climb_speed" in op_t and "climb_ratio" in op_t:
-            raise CaseError(f"{path}: {where}: give climb_speed or climb_ratio, not both")
-        climb = float(parse_number(path, where + "climb_speed", op_t.get("climb_speed", 0.0)))
-        if "climb_ratio" in op_t:
-            climb = float(parse_number(path, where + "climb_ratio", op_t["climb_ratio"])) * tip
+        ct = float(parse_number(path, where + "CT", c["CT"]))
+        if not 0 < ct <= MAX_CT:
+            raise _err(path, where + "CT", c["CT"], f"a positive system thrust coefficient of at most {MAX_CT:g}")
+        weight = float(parse_number(path, where + "weight", c.get("weight", 1.0)))
+        if weight <= 0:
+            raise _err(path, where + "weight", c["weight"], "a positive weight of this condition in the objective")
+        rc = float(parse_number(path, where + "wake_contraction", c.get("wake_contraction", 0.82)))
+        if not 0 < rc <= 1:
+            raise _err(path, where + "wake_contraction", c["wake_contraction"], "a number in (0, 1]")
+        metric = c.get("metric", "FM")
+        if metric not in ("FM", "eta", "composite"):
+            raise _err(path, where + "metric", metric, '"FM", "eta" or "composite"')
+        op = operating_point(path, {k: v for k, v in c.items() if k in OPERATING_KEYS}, blade.radius, where)
         try:
-            op = OperatingPoint(climb_speed=climb, atmosphere=atm, **kw)
-            conditions.append(DesignCondition(name, float(parse_number(path, where + "CT", c["CT"])), op,
-                                              c.get("metric", "FM"),
-                                              float(parse_number(path, where + "weight", c.get("weight", 1.0))),
-                                              float(parse_number(path, where + "wake_contraction",
-                                                            c.get("wake_contraction", 0.82)))))
+            conditions.append(DesignCondition(name, ct, op, metric, weight, rc))
         except InputError as e:
-            raise CaseError(f"{path}: {where}{e.field} = {e.shown}: expected {e.expected}") from None
+            field = e.field.split(": ", 1)[-1]
+            raise CaseError(f"{path}: {where}{field} = {e.shown}: expected {e.expected}") from None
 
     def num(key, default, **kw):
         return float(parse_number(path, "design." + key, d.get(key, default), **kw))
@@ -190,10 +191,22 @@ def load_design_case(path):
             raise CaseError(f"{path}: design.{key} = {v!r}: expected true or false")
         return v
 
+    n_twist = int(num("n_twist", 8, integer=True, low=4, high=50, unit="coefficients"))
+    n_chord = int(num("n_chord", 6, integer=True, low=4, high=50, unit="coefficients"))
+    twist_limit = num("twist_limit_deg", 60.0)
+    if not 0 < twist_limit <= 90:
+        raise _err(path, "design.twist_limit_deg", d["twist_limit_deg"], "a number in (0, 90] deg")
+    chord_min = num("chord_min", 0.4)
+    chord_max = num("chord_max", 2.5)
+    for key, v in (("chord_min", chord_min), ("chord_max", chord_max)):
+        if not 0 < v <= 10:
+            raise _err(path, "design." + key, d[key], "a number in (0, 10] (times the reference chord)")
+    if chord_max <= chord_min:
+        raise _err(path, "design.chord_max", d.get("chord_max", chord_max), f"a value above design.chord_min = "
+                   f"{chord_min:g}")
     try:
-        par = Parameterisation(n_twist=int(num("n_twist", 8, integer=True)), n_chord=int(num("n_chord", 6, integer=True)),
-                               twist_limit=math.radians(num("twist_limit_deg", 60.0)),
-                               chord_min=num("chord_min", 0.4), chord_max=num("chord_max", 2.5),
+        par = Parameterisation(n_twist=n_twist, n_chord=n_chord, twist_limit=math.radians(twist_limit),
+                               chord_min=chord_min, chord_max=chord_max,
                                solidity_split=flag("solidity_split", True),
                                monotone_chord=flag("monotone_chord", True))
     except InputError as e:
@@ -201,11 +214,13 @@ def load_design_case(path):
     start = d.get("start", "hybrid")
     if start not in ("hybrid", "ideal", "template"):
         raise CaseError(f"{path}: design.start = {start!r}: expected \"hybrid\", \"ideal\" or \"template\"")
-    opts = {"start": start, "hybrid_weight": num("hybrid_weight", 0.5), "cl_margin": num("cl_margin", 0.1),
-            "cl_max": num("cl_max", 0.0) if "cl_max" in d else None,
-            "solidity": num("solidity", 0.0, positive=True) if "solidity" in d else None,
+    hybrid_weight = num("hybrid_weight", 0.5, low=0.0, high=1.0, unit="(the weight of the hover ideal)")
+    cl_margin = num("cl_margin", 0.1, low=0.0, high=1.0, unit="(a margin below cl_max)")
+    opts = {"start": start, "hybrid_weight": hybrid_weight, "cl_margin": cl_margin,
+            "cl_max": num("cl_max", 0.0, positive=True, high=10.0) if "cl_max" in d else None,
+            "solidity": num("solidity", 0.0, positive=True, high=1.0) if "solidity" in d else None,
             "require_improvement": flag("require_improvement", True),
-            "max_iterations": int(num("max_iterations", 300, positive=True, integer=True))}
+            "max_iterations": int(num("max_iterations", 300, positive=True, integer=True, low=1, high=100_000))}
     return {"path": path, "name": str(case_t.get("name", Path(path).stem)), "template": template,
             "settings": settings, "conditions": tuple(conditions), "parameterisation": par, "options": opts,
             "raw": raw, "raw_conditions": conds_t}
@@ -241,14 +256,14 @@ def _case_file_text(case, res, cond_index) -> str:
     return head + tomli_w.dumps(doc)
 
 
-def _figures(case, res, start_design, out: Path):
+def _figures(case, res, start_design, outputs):
     import matplotlib
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from ..io.writers import save_figure
+    from ..io.writers import figure_png
     from ..plotting.design import design_comparison
     from ..trim import trim_coaxial
 
@@ -272,7 +287,7 @@ def _figures(case, res, start_design, out: Path):
     if getattr(sec, "cl_max", None) is not None and sec.cl_max < 5:
         lim = [(sec.cl_max, f"Cl_max = {sec.cl_max:g}"), (sec.cl_max - case["options"]["cl_margin"], "limit used")]
     fig = design_comparison(r, designs, lim, f"{case['name']}: start vs optimum (pitch and cl at {c0.name})", c0.name)
-    save_figure(fig, out / "design_geometry.png")
+    outputs.add_bytes("design_geometry.png", figure_png(fig))
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     if res.history:
@@ -286,13 +301,13 @@ def _figures(case, res, start_design, out: Path):
     ax.set_ylabel("objective (weighted metric)", color="tab:blue")
     ax.set_title(f"{case['name']}: optimiser history", fontsize=10)
     ax.grid(True, alpha=0.3)
-    save_figure(fig, out / "design_history.png")
+    outputs.add_bytes("design_history.png", figure_png(fig))
     plt.close(fig)
     return rows
 
 
 def cmd_design(args) -> int:
-    from ..io.writers import atomic_write_text, provenance_lines, write_csv
+    from ..io.writers import atomic_write_text, provenance_lines
     from .main import UserError
 
     if args.init:
@@ -305,8 +320,12 @@ def cmd_design(args) -> int:
     if not args.case:
         raise UserError("give a design case file (or --init PATH to write an example)")
     from ..design.optimize import optimise, starting_design
+    from ..io.writers import OutputSet, csv_text
+    from .main import output_folder
 
     case = load_design_case(args.case)
+    p = Path(case["path"])
+    out = output_folder(args.out, p, "_design")
     o = case["options"]
     print(f"{case['name']}: starting design '{o['start']}'", flush=True)
     start = starting_design(case["template"], case["conditions"], case["settings"], o["start"], o["hybrid_weight"])
@@ -332,8 +351,6 @@ def cmd_design(args) -> int:
     finally:
         if bar is not None:
             bar.close()
-    out = Path(args.out) if args.out else Path(case["path"]).with_suffix("").with_name(Path(case["path"]).stem + "_design")
-    out.mkdir(parents=True, exist_ok=True)
     # table
     print(f"{'condition':>10s} {'metric':>9s} {'start':>9s} {'optimum':>9s} {'gain':>9s}  {'FM30':>7s} {'eta':>7s} "
           f"{'eta_c':>7s} {'stall margin [deg] start/opt':>28s}")
@@ -352,19 +369,22 @@ def cmd_design(args) -> int:
           f"lower {res.coaxial.lower.solidity:.4f}")
     case_text = Path(case["path"]).read_text(encoding="utf-8")
     prov = provenance_lines(case_text, extra={"result": res.message})
-    write_csv(out / "comparison.csv", ["condition", "design", "metric", "value", "CT", "CT_upper", "CT_lower", "CP",
-                                       "torque_imbalance_rel", "FM30", "eta", "eta_composite", "collective_upper_deg",
-                                       "collective_lower_deg", "min_stall_margin_deg", "converged", "message"],
-              crow, prov)
-    geo_rows = _figures(case, res, start, out)
-    write_csv(out / "blade.csv", ["design", "r", f"pitch_upper_deg_at_{case['conditions'][0].name}",
-                                  f"pitch_lower_deg_at_{case['conditions'][0].name}", "chord_upper_m", "chord_lower_m",
-                                  "cl_upper", "cl_lower"], geo_rows, prov)
-    for i, c in enumerate(case["conditions"]):
-        text = _case_file_text(case, res, i)
-        atomic_write_text(out / f"designed_{c.name}.toml", text)
-        if i == 0:
-            atomic_write_text(out / "designed.toml", text)
+    with OutputSet(out, "design", {"case": str(case["path"]), "result": res.message}) as outputs:
+        outputs.add_text("comparison.csv", csv_text(
+            ["condition", "design", "metric", "value", "CT", "CT_upper", "CT_lower", "CP", "torque_imbalance_rel",
+             "FM30", "eta", "eta_composite", "collective_upper_deg", "collective_lower_deg", "min_stall_margin_deg",
+             "converged", "message"], crow, prov))
+        geo_rows = _figures(case, res, start, outputs)
+        outputs.add_text("blade.csv", csv_text(
+            ["design", "r", f"pitch_upper_deg_at_{case['conditions'][0].name}",
+             f"pitch_lower_deg_at_{case['conditions'][0].name}", "chord_upper_m", "chord_lower_m", "cl_upper",
+             "cl_lower"], geo_rows, prov))
+        for i, c in enumerate(case["conditions"]):
+            text = _case_file_text(case, res, i)
+            outputs.add_text(f"designed_{c.name}.toml", text)
+            if i == 0:
+                outputs.add_text("designed.toml", text)
+        outputs.commit()
     print(f"wrote {out}/designed.toml (run it with `coaxrotor run`), designed_<condition>.toml, blade.csv, "
           "comparison.csv, design_geometry.png, design_history.png")
     if not res.feasible:

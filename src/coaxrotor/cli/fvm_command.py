@@ -12,19 +12,94 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+# problem size of a free-wake run: wake markers held at once (the geometry is stored several times
+# over by the integrators, and the Biot-Savart cost per step grows with its square)
+MAX_WAKE_MARKERS = 500_000
+BYTES_PER_MARKER = 3 * 8  # x, y, z doubles
+
+
+def _deg_expected(expected: str) -> str:
+    """An InputError's expectation with the radian numbers in it quoted in degrees."""
+    import re
+
+    def conv(m):
+        return f"{math.degrees(float(m.group(0))):.6g}"
+
+    return re.sub(r"(?<![\w.])-?\d+(\.\d+)?(e[-+]?\d+)?(?![\w.])", conv, expected) + " deg"
+
+
+def _user_key(table: dict, name: str) -> str:
+    """The key of the [fvm] table that gave the FVMSettings field ``name``."""
+    for k in (name, name + "_deg"):
+        if k in table:
+            return k
+    return name
+
+
 def fvm_settings_from_table(path: str, table: dict):
     """FVMSettings from a case file's [fvm] table (:meth:`FVMSettings.from_mapping`); errors as one
-    line naming the file and the key."""
+    line naming the file and the key as the user wrote it (angles given in degrees quoted in
+    degrees), and a conflict with a default the user did not write says so."""
     from .._validation import InputError
     from ..fvm import FVMSettings
-    from ..io.case import CaseError
+    from ..io.case import CaseError, _err, _field_types, check_setting_types
 
+    if not isinstance(table, dict):
+        raise CaseError(f"{path}: fvm = {table!r}: expected a table ([fvm] with keys)")
+    types = _field_types(FVMSettings)
+    for k, v in table.items():
+        if k == "quick":
+            if not isinstance(v, bool):
+                raise _err(path, "fvm.quick", v, "true or false")
+            continue
+        name = k[:-4] if k.endswith("_deg") and k[:-4] in FVMSettings.ANGLE_FIELDS else k
+        if name == "collective_limits":
+            if not isinstance(v, list) or len(v) != 2 or any(isinstance(x, bool) or not isinstance(x, (int, float))
+                                                               for x in v):
+                raise _err(path, f"fvm.{k}", v, "[min, max]" + (" in deg" if k.endswith("_deg") else " in rad"))
+            continue
+    check_setting_types(path, "fvm.", {k: v for k, v in table.items() if k != "quick" and
+                                       not k.startswith("collective_limits")}, types)
+    for k, v in table.items():
+        if k in ("wake_revolutions", "free_wake_revolutions", "max_revolutions", "min_revolutions") and v > 10_000:
+            raise _err(path, f"fvm.{k}", v, "at most 10,000 revolutions")
     try:
         return FVMSettings.from_mapping(table)
     except InputError as e:
-        raise CaseError(f"{path}: fvm.{e.field} = {e.shown}: expected {e.expected}") from None
+        user = _user_key(table, e.field)
+        if user not in table and e.field in ("free_wake_revolutions", "max_revolutions", "min_revolutions"):
+            # a default the user did not write conflicts with a key the user did write
+            default = getattr(FVMSettings.quick() if table.get("quick") else FVMSettings(), e.field)
+            culprit = {"free_wake_revolutions": "wake_revolutions", "max_revolutions": "min_revolutions",
+                       "min_revolutions": "max_revolutions"}[e.field]
+            if culprit in table:
+                raise CaseError(f"{path}: fvm.{culprit} = {table[culprit]!r} conflicts with the default "
+                                f"{e.field} = {default!r}: expected {e.field} {e.expected.replace('a number ', '')}; "
+                                f"set fvm.{e.field} too") from None
+        if user.endswith("_deg"):
+            raise CaseError(f"{path}: fvm.{user} = {table[user]!r}: expected {_deg_expected(e.expected)}") from None
+        value = table.get(user, e.value)
+        raise CaseError(f"{path}: fvm.{user} = {value!r}: expected {e.expected}") from None
     except (TypeError, ValueError) as e:
         raise CaseError(f"{path}: fvm: {e}") from None
+
+
+def check_fvm_size(path: str, case, settings, table: dict):
+    """Reject a free-wake problem too large to hold (estimated before anything is allocated)."""
+    from ..io.case import CaseError
+
+    rotors = [case.rotor.upper, case.rotor.lower] if case.kind == "coaxial" else [case.rotor]
+    filaments = sum(r.n_blades for r in rotors) * (settings.trailed_filaments + 1)  # + the root vortex
+    per_filament = settings.steps_per_revolution * settings.wake_revolutions + 1
+    markers = int(filaments * per_filament)
+    if markers > MAX_WAKE_MARKERS:
+        key = next((k for k in ("wake_revolutions", "azimuth_step_deg", "azimuth_step", "trailed_filaments")
+                    if k in table), "wake_revolutions")
+        gib = markers * BYTES_PER_MARKER / 2**30
+        raise CaseError(f"{path}: fvm.{key} = {table.get(key, getattr(settings, key, ''))!r}: the wake would hold "
+                        f"{markers:,} markers ({filaments} filaments x {per_filament:,.0f}; {gib:.2g} GiB per copy of "
+                        f"its geometry): expected at most {MAX_WAKE_MARKERS:,} (fewer wake_revolutions or a larger "
+                        "azimuth step)")
 
 
 def cmd_fvm(args) -> int:
@@ -32,14 +107,20 @@ def cmd_fvm(args) -> int:
 
     from ..fvm import solve_fvm, trim_fvm
     from ..fvm.export import write_wake_vtk
-    from ..io.case import load_case
-    from ..io.writers import provenance_lines, write_csv
+    from ..io.case import CaseError, load_case
+    from ..io.writers import OutputSet, csv_text, provenance_lines
+    from .main import output_folder
     from dataclasses import replace
 
     case = load_case(args.case)
-    settings = fvm_settings_from_table(case.path, case.raw.get("fvm", {}))
+    table = case.raw.get("fvm", {})
+    settings = fvm_settings_from_table(case.path, table)
     if args.azimuth_step_deg is not None:
+        if not 0.5 <= args.azimuth_step_deg <= 30.0:
+            raise CaseError(f"--azimuth-step-deg {args.azimuth_step_deg:g}: expected a value in [0.5, 30] deg")
         settings = replace(settings, azimuth_step=math.radians(args.azimuth_step_deg))
+    check_fvm_size(case.path, case, settings, table)
+    out = output_folder(args.out, case.path, "_fvm")
     coax = case.kind == "coaxial"
     spec = case.run
     jobs = ([("thrust", ct) for ct in spec.CT] if spec.mode == "thrust"
@@ -76,18 +157,20 @@ def cmd_fvm(args) -> int:
     for row in rows:
         print(f"  point {row[0]}: converged={row[1]} CT={row[2]:.5f} CP={row[3]:.6f} "
               f"r_c={row[10]:.3f} revolutions={row[11]}  {row[12]}")
-    out = Path(args.out) if args.out else Path(case.path).with_suffix("").with_name(Path(case.path).stem + "_fvm")
     prov = provenance_lines(Path(case.path).read_text(encoding="utf-8"))
-    write_csv(out / "points.csv", header, rows, prov)
-    write_csv(out / "spanwise.csv", ["point", "rotor", "r", "inflow_ratio", "dCT_dr", "dCQ_dr", "cl", "alpha",
-                                     "circulation"], srows, prov)
     n_vtk = 0
-    if not args.no_vtk:
-        for i, r in enumerate(results):
-            if r.wake is not None:
-                write_wake_vtk(r.wake, out / f"wake_{i}.vtp")
-                n_vtk += 1
-    print(f"wrote {out / 'points.csv'}, {out / 'spanwise.csv'}" + (f" and {n_vtk} VTK wake file(s)" if n_vtk else ""))
+    with OutputSet(out, "fvm", {"case": str(case.path), "points": len(results)}) as outputs:
+        outputs.add_text("points.csv", csv_text(header, rows, prov))
+        outputs.add_text("spanwise.csv", csv_text(["point", "rotor", "r", "inflow_ratio", "dCT_dr", "dCQ_dr", "cl",
+                                                   "alpha", "circulation"], srows, prov))
+        if not args.no_vtk:
+            for i, r in enumerate(results):
+                if r.wake is not None:
+                    outputs.add_file(f"wake_{i}.vtp", lambda tmp, w=r.wake: write_wake_vtk(w, tmp))
+                    n_vtk += 1
+        outputs.commit()
+    print(f"wrote {out / 'points.csv'}, {out / 'spanwise.csv'}" + (f", {n_vtk} VTK wake file(s)" if n_vtk else "")
+          + f" and {out / 'run.json'} (the manifest)")
     return 0
 
 

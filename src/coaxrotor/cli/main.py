@@ -1,7 +1,10 @@
 """The `coaxrotor` command: one small function per subcommand, on the public API only.
 
-Errors a user can fix (a malformed case or data file, an invalid value) print one line on stderr
-and exit with status 2; nothing is written in that case.
+Errors a user can fix (a malformed case or data file, an invalid value, an unusable ``--out``)
+print one line on stderr and exit with status 2; they are found before any computation and nothing
+is written in that case. Ctrl-C (or SIGTERM) prints one line and exits with status 130 (143),
+leaving no temporary file. A command's output files are written as one set with a manifest
+(``run.json``) written last (:class:`coaxrotor.io.writers.OutputSet`).
 """
 
 from __future__ import annotations
@@ -15,6 +18,9 @@ from pathlib import Path
 from .._validation import InputError
 
 EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+SPANWISE_LIMIT = 200  # `run` writes the spanwise table for at most this many points unless asked
+PROGRESS_MIN_POINTS = 20  # `run` shows a progress bar for sweeps of at least this many points
 
 
 class UserError(Exception):
@@ -23,7 +29,10 @@ class UserError(Exception):
 
 # ---------------------------------------------------------------------------------------------
 def cmd_reproduce(args) -> int:
+    from ..io.writers import check_output_folder
     from ..reproduce import reproduce
+
+    check_output_folder(args.out)
 
     def progress(msg):
         print(msg, file=sys.stderr, flush=True)
@@ -47,7 +56,14 @@ def cmd_init(args) -> int:
     return 0
 
 
-def _run_points(case):
+def progress_bar(total: int, desc: str, disable: bool = False):
+    """The progress bar of the long commands (tqdm on stderr, as `coaxrotor fvm` shows it)."""
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, unit="pt", file=sys.stderr, leave=False, disable=disable)
+
+
+def _run_points(case, quiet: bool = False):
     from ..bemt import solve_coaxial, solve_rotor
     from ..bemt.solver import prepare_coaxial, prepare_rotor
     from ..trim import trim_coaxial, trim_rotor
@@ -57,19 +73,20 @@ def _run_points(case):
     if case.kind == "single":
         prep = prepare_rotor(case.rotor, case.settings)
         if spec.mode == "thrust":
-            for ct in spec.CT:
-                results.append(trim_rotor(prep, case.operating, ct, case.settings))
+            jobs = [lambda ct=ct: trim_rotor(prep, case.operating, ct, case.settings) for ct in spec.CT]
         else:
-            for c in spec.collective:
-                results.append(solve_rotor(prep, case.operating, c, case.settings))
+            jobs = [lambda c=c: solve_rotor(prep, case.operating, c, case.settings) for c in spec.collective]
     else:
         prep = prepare_coaxial(case.rotor, case.settings)
         if spec.mode == "thrust":
-            for ct in spec.CT:
-                results.append(trim_coaxial(prep, case.operating, ct, spec.trim, case.settings))
+            jobs = [lambda ct=ct: trim_coaxial(prep, case.operating, ct, spec.trim, case.settings) for ct in spec.CT]
         else:
-            for cu, cl in zip(spec.collective, spec.collective_lower):
-                results.append(solve_coaxial(prep, case.operating, cu, cl, case.settings))
+            jobs = [lambda cu=cu, cl=cl: solve_coaxial(prep, case.operating, cu, cl, case.settings)
+                    for cu, cl in zip(spec.collective, spec.collective_lower)]
+    with progress_bar(len(jobs), "points", disable=quiet or len(jobs) < PROGRESS_MIN_POINTS) as bar:
+        for job in jobs:
+            results.append(job())
+            bar.update(1)
     return results
 
 
@@ -119,8 +136,9 @@ def _spanwise_rows(case, results):
     return header, rows
 
 
-def _sweep_dataset(case, results, header, rows, case_text):
-    """The sweep as an xarray Dataset: totals over 'point', spanwise arrays over (point, rotor, station)."""
+def _sweep_dataset(case, results, header, rows, case_text, spanwise: bool = True):
+    """The sweep as an xarray Dataset: totals over 'point', spanwise arrays over (point, rotor, station)
+    (left out with ``spanwise=False``)."""
     import numpy as np
     import xarray as xr
 
@@ -140,36 +158,39 @@ def _sweep_dataset(case, results, header, rows, case_text):
         per.append([r] if case.kind == "single" else [r.upper, r.lower])
     ds = ds.assign_coords(point=np.arange(len(rows)), rotor=rotors, station=np.arange(per[0][0].r.size))
     ds["r"] = (("rotor", "station"), np.array([rr.r for rr in per[0]]))
-    for c in cols:
-        ds[c] = (("point", "rotor", "station"), np.array([[getattr(rr, c) for rr in p] for p in per]))
+    if spanwise:
+        for c in cols:
+            ds[c] = (("point", "rotor", "station"), np.array([[getattr(rr, c) for rr in p] for p in per]))
     ds.attrs.update({"coaxrotor_version": __version__, "case": case_text,
                      "normalisation": "coefficients on one rotor's disk area; CP = CQ; angles in rad"})
     return ds
 
 
 def _write_netcdf(path, ds):
-    import os
-    import tempfile
-
-    path = Path(path)
+    """Write the dataset to ``path`` (an OutputSet temporary)."""
     ds = ds.copy()
     ds["message"] = ds["message"].astype(str)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name, suffix=".tmp")
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine="scipy")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    ds.to_netcdf(path, engine="scipy")
+
+
+def output_folder(args_out, case_path, suffix: str = "") -> Path:
+    """The output folder (``--out`` or the case file's name without .toml, plus ``suffix``),
+    checked before any computation."""
+    from ..io.writers import check_output_folder
+
+    p = Path(case_path)
+    out = Path(args_out) if args_out else p.with_name(p.stem + suffix)
+    return check_output_folder(out)
 
 
 def cmd_run(args) -> int:
     from ..io.case import load_case
-    from ..io.writers import provenance_lines, write_csv
+    from ..io.writers import OutputSet, csv_text, provenance_lines
 
     case = load_case(args.case, preset=args.preset)
-    results = _run_points(case)
+    out = output_folder(args.out, case.path)
+    limit = SPANWISE_LIMIT if args.spanwise_limit is None else args.spanwise_limit
+    results = _run_points(case, quiet=args.quiet)
     header, rows = _point_rows(case, results)
     # table on stdout
     show = [h for h in header if h not in ("thrust_N", "power_W")]
@@ -189,16 +210,26 @@ def cmd_run(args) -> int:
             else:
                 cells.append(f"{v:>12}")
         print("  ".join(cells))
-    out = Path(args.out) if args.out else Path(case.path).with_suffix("")
     case_text = Path(case.path).read_text(encoding="utf-8")
     prov = provenance_lines(case_text)
-    sh, srows = _spanwise_rows(case, results)
-    # both files are rendered before either is written; each write is atomic
-    data = _sweep_dataset(case, results, header, rows, case_text)
-    write_csv(out / "points.csv", header, rows, prov)
-    write_csv(out / "spanwise.csv", sh, srows, prov)
-    _write_netcdf(out / "sweep.nc", data)
-    print(f"wrote {out / 'points.csv'}, {out / 'spanwise.csv'} and {out / 'sweep.nc'}")
+    spanwise = len(results) <= limit
+    data = _sweep_dataset(case, results, header, rows, case_text, spanwise=spanwise)
+    names = ["points.csv"]
+    with OutputSet(out, "run", {"case": str(case.path), "points": len(results)}) as outputs:
+        outputs.add_text("points.csv", csv_text(header, rows, prov))
+        if spanwise:
+            sh, srows = _spanwise_rows(case, results)
+            outputs.add_text("spanwise.csv", csv_text(sh, srows, prov))
+            names.append("spanwise.csv")
+        outputs.add_file("sweep.nc", lambda tmp: _write_netcdf(tmp, data))
+        names.append("sweep.nc")
+        outputs.commit()
+    print(f"wrote {', '.join(str(out / n) for n in names)} and {out / 'run.json'} (the manifest)")
+    if not spanwise:
+        n_rows = len(results) * (1 if case.kind == "single" else 2) * case.settings.n_stations
+        print(f"spanwise.csv and the spanwise arrays of sweep.nc not written: {len(results):,} points is more than "
+              f"--spanwise-limit {limit:,} ({n_rows:,} rows, about {n_rows * 280 / 1e6:.0f} MB); "
+              f"give --spanwise-limit {len(results)} to write them")
     n_bad = sum(1 for r in results if not r.converged)
     if n_bad:
         print(f"{n_bad} of {len(results)} point(s) did not converge (see the message column)", file=sys.stderr)
@@ -219,29 +250,56 @@ def _is_propeller_file(path) -> bool:
     return False
 
 
+BUILTIN_ROTORS = ("harrington-1", "harrington-2")
+
+
+def _check_data_file(path):
+    """Reject a missing, empty or non-text data file at once (before importing the models)."""
+    p = Path(path)
+    if not p.exists():
+        raise UserError(f"--data {path}: file not found")
+    if p.is_dir():
+        raise UserError(f"--data {path}: is a folder, not a CSV file")
+    if p.stat().st_size == 0:
+        raise UserError(f"--data {path}: the file is empty (expected a header line and data rows)")
+
+
 def cmd_validate(args) -> int:
-    from ..analysis import compare_with_measurements
-    from ..bemt.presets import bemt_preset
-    from ..data import harrington as H
-    from ..io.case import load_case
     from ..io.measurements import read_measurements
 
+    _check_data_file(args.data)
     if _is_propeller_file(args.data):
         from . import propeller_command
 
         return propeller_command.validate(args)
+    skipped = []
+    points = read_measurements(args.data, skipped=skipped)  # a bad file is rejected before the model is built
+    builtin = args.rotor in BUILTIN_ROTORS
+    if not builtin:
+        p = Path(args.rotor)
+        if not p.is_file():
+            raise UserError(f"--rotor {args.rotor}: not a built-in rotor ({', '.join(BUILTIN_ROTORS)}) and no such case "
+                            "file" + (" (a folder)" if p.is_dir() else ""))
+        from ..io.case import load_case
 
-    if args.rotor in ("harrington-1", "harrington-2"):
-        number = int(args.rotor[-1])
-        model = H.harrington_rotor(number, args.fidelity)
-        settings = bemt_preset(args.preset) if args.preset else H.bemt_settings(args.fidelity)
-    else:
         case = load_case(args.rotor, preset=args.preset)
         if case.kind != "coaxial":
             raise UserError(f"{args.rotor}: validate needs a coaxial case (case.type = \"coaxial\"); the single-rotor "
                             "points are run on its upper rotor alone")
+    if skipped:
+        lines = ", ".join(str(n) for n in skipped[:10]) + (", ..." if len(skipped) > 10 else "")
+        print(f"coaxrotor validate: note: skipped {len(skipped)} of {len(skipped) + len(points)} row(s) of {args.data} "
+              f"with CT <= 0 (line {lines}): a trim needs a positive thrust", file=sys.stderr)
+    from ..analysis import compare_with_measurements
+    from ..bemt.presets import bemt_preset
+
+    if builtin:
+        from ..data import harrington as H
+
+        model = H.harrington_rotor(int(args.rotor[-1]), args.fidelity)
+        settings = bemt_preset(args.preset) if args.preset else H.bemt_settings(args.fidelity)
+    else:
         model, settings = case.rotor, case.settings
-    points = read_measurements(args.data)
     cmp = compare_with_measurements(model, points, settings)
     if args.json:
         obj = {
@@ -297,6 +355,11 @@ def build_parser() -> argparse.ArgumentParser:
     u.add_argument("--out", help="output folder (default: the case file's name without .toml)")
     u.add_argument("--preset", choices=tuple(PRESETS), metavar="NAME",
                    help=preset_help + ": replaces the case file's solver.preset; its other [solver] keys still apply")
+    u.add_argument("--spanwise-limit", type=int, default=None, metavar="N",
+                   help=f"write spanwise.csv (and the spanwise arrays of sweep.nc) only for runs of at most N points "
+                        f"(default {SPANWISE_LIMIT}; large sweeps write the totals only)")
+    u.add_argument("--quiet", action="store_true", help="no progress bar (shown for sweeps of "
+                   f"{PROGRESS_MIN_POINTS} points or more)")
     u.set_defaults(func=cmd_run)
     v = sub.add_parser("validate", help="compare the model with measured CT-CP points (rotor or propeller format)")
     v.add_argument("--rotor", required=True,
@@ -318,7 +381,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-OPTIONAL_COMMANDS = ("fvm_command", "design_command")  # modules of this package providing add_parser(sub)
+OPTIONAL_COMMANDS = ("fvm_command", "design_command", "sweep_command")  # modules of this package providing add_parser(sub)
 
 
 def _add_optional_commands(sub):
@@ -337,6 +400,10 @@ def _add_optional_commands(sub):
         mod.add_parser(sub)
 
 
+def _one_line(e) -> str:
+    return " ".join(str(e).split())
+
+
 def main(argv=None) -> int:
     from ..io.case import CaseError
     from ..io.measurements import DataFileError
@@ -346,12 +413,25 @@ def main(argv=None) -> int:
     try:
         return int(args.func(args) or 0)
     except (UserError, CaseError, DataFileError, InputError) as e:
-        print(f"coaxrotor {args.command}: error: {e}", file=sys.stderr)
+        print(f"coaxrotor {args.command}: error: {_one_line(e)}", file=sys.stderr)
         return EXIT_USAGE
     except OSError as e:
-        print(f"coaxrotor {args.command}: error: {e}", file=sys.stderr)
+        print(f"coaxrotor {args.command}: error: {_one_line(e)}", file=sys.stderr)
         return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"coaxrotor {args.command}: interrupted; no output written for the unfinished set", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _terminate(signum, frame):  # SIGTERM: unwind like Ctrl-C, so temporaries are removed
+    raise SystemExit(128 + signum)
 
 
 def entry_point():  # console script
+    import signal
+
+    try:
+        signal.signal(signal.SIGTERM, _terminate)
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not the main thread / platform
+        pass
     sys.exit(main())

@@ -7,8 +7,6 @@ Keys mirror the dataclass fields; SI units unless the key carries a suffix (``_d
 
 from __future__ import annotations
 
-import dataclasses
-
 import math
 import sys
 from dataclasses import dataclass, field, fields, replace
@@ -82,6 +80,7 @@ tip_speed_ft_s = 500.0       # Omega R: give one of tip_speed [m/s], tip_speed_f
 climb_speed = 0.0            # axial (climb) speed [m/s] (default 0); or climb_ratio = V/(Omega R)
 altitude = 0.0               # ISA altitude [m] (default 0); or density [kg/m^3] with optional
                              # viscosity [Pa s] and speed_of_sound [m/s]
+# max_tip_mach = 1.5         # limit on the tip Mach number (default 1.5; raise it for a supersonic-tip study)
 
 [solver]                     # coaxrotor.BEMTSettings fields (docs/theory.md)
 # preset = "paper"           # named physics preset (`coaxrotor presets` lists them; default "paper"):
@@ -149,36 +148,96 @@ class Case:
     raw: dict = field(default_factory=dict)
 
 
+# problem-size and physical limits of a case file (a value outside can only be a mistake; the
+# messages state the size)
+MAX_STATIONS = 10_000  # solver.n_stations: annuli per rotor
+MAX_POINTS = 100_000  # run.CT / run.collective_deg: points per run
+MAX_CT = 0.2  # run.CT: system thrust coefficient on one rotor's disk area (rotorcraft convention)
+MAX_TWIST_DEG = 90.0  # |twist_deg| along the span
+COLLECTIVE_LIMIT_DEG = 90.0  # |collective_deg| (the BEMT's range)
+
+
 def _err(path, key, value, expected):
-    return CaseError(f"{path}: {key} = {value!r}: expected {expected}")
+    return CaseError(f"{path}: {key} = {_shown(value)}: expected {expected}")
+
+
+def _shown(value):
+    from .._validation import _show
+
+    return _show(value)
+
+
+class Keys:
+    """Dotted key names as the user wrote them: ``Keys("upper.", {"radius": "blade."})("radius")``
+    is ``"blade.radius"`` (a key inherited from [blade]), other keys take the table's prefix."""
+
+    def __init__(self, prefix: str, origins: dict | None = None, missing: str | None = None):
+        self.prefix = prefix
+        self.origins = dict(origins or {})
+        self.missing_prefix = prefix if missing is None else missing
+
+    def __call__(self, key: str) -> str:
+        return self.origins.get(key, self.prefix) + key
+
+    def missing(self, key: str) -> str:
+        """The name of a required key that no table gives (where to add it)."""
+        return self.missing_prefix + key
+
+
+def _keys(where) -> Keys:
+    return where if isinstance(where, Keys) else Keys(where)
+
+
+def table_of(path, parent: dict, name: str, where: str = "") -> dict:
+    """``parent[name]`` as a table (missing: empty); anything else is a :class:`CaseError`."""
+    t = parent.get(name, {})
+    if not isinstance(t, dict):
+        raise CaseError(f"{path}: {where}{name} = {_shown(t)}: expected a table ([{where}{name}] with keys)")
+    return t
 
 
 def check_keys(path, table: dict, allowed: set, where: str):
     """Raise :class:`CaseError` naming the file and the first key of ``table`` not in ``allowed``
     (``where``: the table's dotted prefix, e.g. ``"blade."``). Shared by the case-file readers."""
+    if not isinstance(table, dict):
+        raise CaseError(f"{path}: {where.rstrip('.') or 'the file'} = {_shown(table)}: expected a table")
     for k in table:
         if k not in allowed:
             raise CaseError(f"{path}: unknown key '{where}{k}' (allowed: {', '.join(sorted(allowed))})")
 
 
-def parse_number(path, key, value, *, positive=False, integer=False):
-    """``value`` as a finite number (optionally positive or integral), else a :class:`CaseError`
-    naming the file, the key and what was expected."""
+def parse_number(path, key, value, *, positive=False, integer=False, low=None, high=None, unit=""):
+    """``value`` as a finite number (optionally positive, integral or inside [low, high], quoted in
+    ``unit``), else a :class:`CaseError` naming the file, the key and what was expected."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise _err(path, key, value, "a number")
-    if not math.isfinite(value):
+    try:
+        finite = math.isfinite(value)
+    except OverflowError:
+        finite = False
+    if not finite:
         raise _err(path, key, value, "a finite number")
     if positive and value <= 0:
         raise _err(path, key, value, "a positive number")
     if integer and int(value) != value:
         raise _err(path, key, value, "a whole number")
+    if (low is not None and value < low) or (high is not None and value > high):
+        u = f" {unit}" if unit else ""
+        if low is None:
+            raise _err(path, key, value, f"a value of at most {high:g}{u}")
+        if high is None:
+            raise _err(path, key, value, f"a value of at least {low:g}{u}")
+        raise _err(path, key, value, f"a value in [{low:g}, {high:g}]{u}")
     return value
 
 
-def _num_or_list(path, key, value, scale=1.0):
+def _num_or_list(path, key, value, scale=1.0, **limits):
     if isinstance(value, list):
-        return np.array([parse_number(path, f"{key}[{i}]", v) for i, v in enumerate(value)], dtype=float) * scale
-    return float(parse_number(path, key, value)) * scale
+        if not value:
+            raise _err(path, key, value, "a number or a non-empty list of numbers")
+        return np.array([parse_number(path, f"{key}[{i}]", v, **limits) for i, v in enumerate(value)],
+                        dtype=float) * scale
+    return float(parse_number(path, key, value, **limits)) * scale
 
 
 def _table_section(path, where, table: dict, model: str):
@@ -187,98 +246,151 @@ def _table_section(path, where, table: dict, model: str):
     relative path is taken from the case file's folder)."""
     from .. import airfoils as A
 
-    check_keys(path, table, TABLE_SECTION_KEYS[model], where)
-    scale = float(parse_number(path, where + "drag_scale", table.get("drag_scale", 1.0), positive=True))
+    key = _keys(where)
+    for k in table:
+        if k not in TABLE_SECTION_KEYS[model]:
+            raise CaseError(f"{path}: unknown key '{key(k)}' (allowed with model = {model!r}: "
+                            f"{', '.join(sorted(TABLE_SECTION_KEYS[model]))})")
+    scale = float(parse_number(path, key("drag_scale"), table.get("drag_scale", 1.0), positive=True))
     try:
         if model == "naca0012":
             return replace(A.naca0012(), drag_scale=scale)
         if model == "naca4":
             if "thickness" not in table:
-                raise CaseError(f"{path}: missing key '{where}thickness' (t/c: a number or a list at '{where}stations')")
-            fam = A.naca4_family(table.get("transition", "tripped"))
+                raise CaseError(f"{path}: missing key '{key('thickness')}' (t/c: a number or a list at "
+                                f"'{key('stations')}')")
+            tr = table.get("transition", "tripped")
+            if tr not in ("tripped", "free"):
+                raise _err(path, key("transition"), tr, '"tripped" or "free"')
+            fam = A.naca4_family(tr)
             tc = table["thickness"]
             if isinstance(tc, list):
                 st = table.get("stations")
-                if st is None or len(st) != len(tc):
-                    raise _err(path, where + "stations", st, f"{len(tc)} r values, one per thickness")
+                if not isinstance(st, list) or len(st) != len(tc):
+                    raise _err(path, key("stations"), st, f"{len(tc)} r values, one per thickness")
+                st = _num_or_list(path, key("stations"), st, low=0.0, high=1.0)
+                tc = _num_or_list(path, key("thickness"), tc, low=0.01, high=1.0)
                 return A.sections_by_thickness(fam, (np.asarray(st, float), np.asarray(tc, float)), scale)
-            return fam.at(float(parse_number(path, where + "thickness", tc, positive=True)), scale)
+            return fam.at(float(parse_number(path, key("thickness"), tc, low=0.01, high=1.0)), scale)
         if "file" not in table:
-            raise CaseError(f"{path}: missing key '{where}file' (a C81, AeroDyn, XFOIL or CSV table)")
+            raise CaseError(f"{path}: missing key '{key('file')}' (a C81, AeroDyn, XFOIL or CSV table)")
+        if not isinstance(table["file"], str):
+            raise _err(path, key("file"), table["file"], "a file name (a string)")
         f = Path(table["file"])
         if not f.is_absolute():
             f = Path(path).parent / f
         return replace(A.read_table(f), drag_scale=scale)
     except (InputError, A.AirfoilFileError) as e:
-        raise CaseError(f"{path}: {where}: {e}") from None
-    except (OSError, TypeError) as e:
-        raise CaseError(f"{path}: {where}: {e}") from None
+        raise CaseError(f"{path}: {key('model').rsplit('.', 1)[0]}: {e}") from None
+    except UnicodeDecodeError as e:
+        raise CaseError(f"{path}: {key('file')}: the table file is not text ({e.reason} at byte {e.start})") from None
+    except (OSError, TypeError, ValueError) as e:
+        raise CaseError(f"{path}: {key('model').rsplit('.', 1)[0]}: {' '.join(str(e).split())}") from None
 
 
 def _section(path, where, table: dict):
+    key = _keys(where)
+    if not isinstance(table, dict):
+        raise _err(path, key.prefix.rstrip("."), table, f'a table [{key.prefix.rstrip(".")}] (model = "analytic", ...)')
     model = table.get("model", "analytic")
+    if not isinstance(model, str):
+        raise _err(path, key("model"), model, '"analytic", "naca0012", "naca4" or "table"')
     if model in TABLE_SECTION_KEYS:
-        return _table_section(path, where, table, model)
-    check_keys(path, table, SECTION_KEYS, where)
+        return _table_section(path, key, table, model)
+    for k in table:
+        if k not in SECTION_KEYS:
+            raise CaseError(f"{path}: unknown key '{key(k)}' (allowed: {', '.join(sorted(SECTION_KEYS))})")
     if model != "analytic":
-        raise _err(path, f"{where}model", model, '"analytic", "naca0012", "naca4" or "table"')
+        raise _err(path, key("model"), model, '"analytic", "naca0012", "naca4" or "table"')
     kw = {}
     for k, v in table.items():
         if k == "model":
             continue
         if k == "zero_lift_angle_deg":
-            kw["zero_lift_angle"] = math.radians(parse_number(path, where + k, v))
+            kw["zero_lift_angle"] = math.radians(parse_number(path, key(k), v, low=-90.0, high=90.0, unit="deg"))
         elif k in ("stall", "compressibility", "drag_rise"):
+            if not isinstance(v, str):
+                raise _err(path, key(k), v, "a name (a string)")
             kw[k] = v
         else:
-            kw[k] = float(parse_number(path, where + k, v))
+            kw[k] = float(parse_number(path, key(k), v))
     try:
         return AnalyticSection(**kw)
     except InputError as e:
-        raise CaseError(f"{path}: {where}{e.field} = {e.shown}: expected {e.expected}") from None
+        user = "zero_lift_angle_deg" if e.field == "zero_lift_angle" else e.field
+        value = table.get(user, e.value)
+        raise CaseError(f"{path}: {key(user)} = {_shown(value)}: expected {e.expected}") from None
+    except (TypeError, ValueError) as e:
+        raise CaseError(f"{path}: {key('model').rsplit('.', 1)[0]}: {e}") from None
 
 
-def parse_blade(path, where, table: dict):
-    """A :class:`~coaxrotor.Blade` from a case file's blade table (SI or ``_ft``/``_deg`` keys)."""
+# Blade fields -> the case-file keys that give them (the first present is the user's)
+_BLADE_FIELD_KEYS = {"radius": ("radius", "radius_ft"), "chord": ("chord", "chord_in"), "twist": ("twist_deg",),
+                     "n_blades": ("n_blades",), "root_cutout": ("root_cutout",), "stations": ("stations",),
+                     "section": ("section",), "thickness": ("section",)}
+
+
+def parse_blade(path, where, table: dict, origins: dict | None = None):
+    """A :class:`~coaxrotor.Blade` from a case file's blade table (SI or ``_ft``/``_deg`` keys).
+    ``origins`` maps keys inherited from another table to that table's prefix (``{"radius":
+    "blade."}``), so errors name the key where the user wrote it."""
+    from ..geometry import MAX_BLADES, MAX_RADIUS, MIN_RADIUS
+
+    key = where if isinstance(where, Keys) else Keys(where, origins)
     if "radius" in table and "radius_ft" in table:
-        raise _err(path, where + "radius_ft", table["radius_ft"], "only one of radius / radius_ft")
-    for req in ("n_blades",):
-        if req not in table:
-            raise CaseError(f"{path}: missing key '{where}{req}'")
+        raise _err(path, key("radius_ft"), table["radius_ft"], f"only one of {key('radius')} / radius_ft")
+    if "chord" in table and "chord_in" in table:
+        raise _err(path, key("chord_in"), table["chord_in"], f"only one of {key('chord')} / chord_in")
+    if "n_blades" not in table:
+        raise CaseError(f"{path}: missing key '{key.missing('n_blades')}' (blades per rotor)")
     if "radius" not in table and "radius_ft" not in table:
-        raise CaseError(f"{path}: missing key '{where}radius' (tip radius in m, or radius_ft)")
+        raise CaseError(f"{path}: missing key '{key.missing('radius')}' (tip radius in m, or radius_ft)")
     if "chord" not in table and "chord_in" not in table:
-        raise CaseError(f"{path}: missing key '{where}chord' (chord in m, or chord_in)")
-    radius = float(parse_number(path, where + "radius", table["radius"], positive=True)) if "radius" in table else \
-        float(parse_number(path, where + "radius_ft", table["radius_ft"], positive=True)) * FT
-    n_blades = table["n_blades"]
-    parse_number(path, where + "n_blades", n_blades, integer=True)
-    chord = _num_or_list(path, where + "chord", table["chord"]) if "chord" in table else \
-        _num_or_list(path, where + "chord_in", table["chord_in"], 0.0254)
-    twist = _num_or_list(path, where + "twist_deg", table.get("twist_deg", 0.0), math.pi / 180.0)
+        raise CaseError(f"{path}: missing key '{key.missing('chord')}' (chord in m, or chord_in)")
+    if "radius" in table:
+        radius = float(parse_number(path, key("radius"), table["radius"], low=MIN_RADIUS, high=MAX_RADIUS, unit="m"))
+    else:
+        radius = float(parse_number(path, key("radius_ft"), table["radius_ft"], low=round(MIN_RADIUS / FT, 5),
+                                    high=round(MAX_RADIUS / FT), unit="ft")) * FT
+    n_blades = parse_number(path, key("n_blades"), table["n_blades"], integer=True, low=1, high=MAX_BLADES,
+                            unit="blades per rotor")
+    chord = _num_or_list(path, key("chord"), table["chord"]) if "chord" in table else \
+        _num_or_list(path, key("chord_in"), table["chord_in"], 0.0254)
+    twist = _num_or_list(path, key("twist_deg"), table.get("twist_deg", 0.0), math.pi / 180.0,
+                         low=-MAX_TWIST_DEG, high=MAX_TWIST_DEG, unit="deg")
     stations = table.get("stations")
     if stations is not None:
-        stations = _num_or_list(path, where + "stations", stations)
-    section = _section(path, where + "section.", table.get("section", {}))
+        stations = _num_or_list(path, key("stations"), stations)
+    sec_where = Keys(key("section") + ".", {k: v + "section." for k, v in key.origins.get("_section", {}).items()})
+    section = _section(path, sec_where, table.get("section", {}))
+    root_cutout = float(parse_number(path, key("root_cutout"), table.get("root_cutout", 0.0)))
     try:
-        return Blade(radius=radius, n_blades=int(n_blades), chord=chord, twist=twist,
-                     root_cutout=float(parse_number(path, where + "root_cutout", table.get("root_cutout", 0.0))),
+        return Blade(radius=radius, n_blades=int(n_blades), chord=chord, twist=twist, root_cutout=root_cutout,
                      section=section, stations=stations)
     except InputError as e:
-        raise CaseError(f"{path}: {where}{e.field} = {e.shown}: expected {e.expected}") from None
+        names = _BLADE_FIELD_KEYS.get(e.field, (e.field,))
+        user = next((n for n in names if n in table), names[0])
+        value = table.get(user, e.value)
+        raise CaseError(f"{path}: {key(user)} = {_shown(value)}: expected {e.expected}") from None
 
 
-def parse_operating(path, table: dict):
-    """An :class:`~coaxrotor.OperatingPoint` from a case file's ``[operating]`` table."""
-    allowed = {"tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed", "climb_speed", "climb_ratio",
-               "altitude", "density", "viscosity", "speed_of_sound"}
-    check_keys(path, table, allowed, "operating.")
+OPERATING_KEYS = {"tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed", "climb_speed", "climb_ratio",
+                  "altitude", "density", "viscosity", "speed_of_sound", "max_tip_mach"}
+
+
+def parse_operating(path, table: dict, where: str = "operating."):
+    """The rotor speed and the atmosphere of a case file's ``[operating]`` table: ``(kw, atm)`` with
+    ``kw`` holding ``tip_speed`` or ``rotor_speed`` [SI]. See :func:`operating_point` for the
+    whole operating state (climb and the physical limits, which need the radius)."""
+    from ..operating import MAX_DENSITY, MAX_VISCOSITY, SPEED_OF_SOUND_LIMITS
+
+    check_keys(path, table, OPERATING_KEYS, where)
     given = [k for k in ("tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed") if k in table]
     if len(given) != 1:
-        raise CaseError(f"{path}: operating: give exactly one of tip_speed, tip_speed_ft_s, rotor_speed_rpm, rotor_speed "
-                        f"(found {given or 'none'})")
+        raise CaseError(f"{path}: {where.rstrip('.')}: give exactly one of tip_speed, tip_speed_ft_s, rotor_speed_rpm, "
+                        f"rotor_speed (found {given or 'none'})")
     k = given[0]
-    v = float(parse_number(path, "operating." + k, table[k], positive=True))
+    v = float(parse_number(path, where + k, table[k], positive=True))
     kw = {}
     if k == "tip_speed":
         kw["tip_speed"] = v
@@ -290,30 +402,197 @@ def parse_operating(path, table: dict):
         kw["rotor_speed"] = v
     if "density" in table:
         if "altitude" in table:
-            raise CaseError(f"{path}: operating: give altitude or density, not both")
-        atm = Atmosphere(density=float(parse_number(path, "operating.density", table["density"], positive=True)),
-                         viscosity=float(parse_number(path, "operating.viscosity", table.get("viscosity", 1.7894e-5),
-                                                      positive=True)),
-                         speed_of_sound=float(parse_number(path, "operating.speed_of_sound",
-                                                           table.get("speed_of_sound", 340.294), positive=True)))
+            raise CaseError(f"{path}: {where.rstrip('.')}: give altitude or density, not both")
+        atm = Atmosphere(density=float(parse_number(path, where + "density", table["density"], positive=True,
+                                                    high=MAX_DENSITY, unit="kg/m^3")),
+                         viscosity=float(parse_number(path, where + "viscosity", table.get("viscosity", 1.7894e-5),
+                                                      positive=True, high=MAX_VISCOSITY, unit="Pa s")),
+                         speed_of_sound=float(parse_number(path, where + "speed_of_sound",
+                                                           table.get("speed_of_sound", 340.294), positive=True,
+                                                           low=SPEED_OF_SOUND_LIMITS[0], high=SPEED_OF_SOUND_LIMITS[1],
+                                                           unit="m/s")))
     else:
+        for extra in ("viscosity", "speed_of_sound"):
+            if extra in table:
+                raise CaseError(f"{path}: {where}{extra} is used with {where}density only (not with altitude)")
         try:
-            atm = Atmosphere.isa(float(parse_number(path, "operating.altitude", table.get("altitude", 0.0))))
+            atm = Atmosphere.isa(float(parse_number(path, where + "altitude", table.get("altitude", 0.0))))
         except InputError as e:
-            raise CaseError(f"{path}: operating.{e.field} = {e.shown}: expected {e.expected}") from None
+            raise CaseError(f"{path}: {where}{e.field} = {e.shown}: expected {e.expected} m") from None
     return kw, atm
 
 
+def operating_point(path, table: dict, radius: float, where: str = "operating.") -> OperatingPoint:
+    """The :class:`~coaxrotor.OperatingPoint` of an ``[operating]`` table for a rotor of this radius,
+    with the physical limits checked in the user's keys and units: tip Mach at most
+    ``max_tip_mach`` (default 1.5), |climb speed| at most 3 times the tip speed."""
+    from ..operating import DEFAULT_MAX_TIP_MACH, MAX_CLIMB_RATIO
+
+    kw, atm = parse_operating(path, table, where)
+    max_mach = float(parse_number(path, where + "max_tip_mach", table.get("max_tip_mach", DEFAULT_MAX_TIP_MACH),
+                                  positive=True, high=10.0))
+    tip_speed = kw["tip_speed"] if "tip_speed" in kw else kw["rotor_speed"] * radius
+    k = next(k for k in ("tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed") if k in table)
+    mach = tip_speed / atm.speed_of_sound
+    if mach > max_mach:
+        raise CaseError(f"{path}: {where}{k} = {_shown(table[k])}: the tip speed is {tip_speed:.4g} m/s, Mach "
+                        f"{mach:.3g}: expected at most Mach {max_mach:g} (set {where}max_tip_mach to allow more)")
+    if "climb_speed" in table and "climb_ratio" in table:
+        raise CaseError(f"{path}: {where.rstrip('.')}: give climb_speed or climb_ratio, not both")
+    if "climb_ratio" in table:
+        ratio = float(parse_number(path, where + "climb_ratio", table["climb_ratio"], low=-MAX_CLIMB_RATIO,
+                                   high=MAX_CLIMB_RATIO, unit="(V over the tip speed)"))
+        climb = ratio * tip_speed
+    else:
+        climb = float(parse_number(path, where + "climb_speed", table.get("climb_speed", 0.0)))
+        if abs(climb) > MAX_CLIMB_RATIO * tip_speed:
+            raise _err(path, where + "climb_speed", table["climb_speed"],
+                       f"|climb_speed| at most {MAX_CLIMB_RATIO:g} times the tip speed, "
+                       f"{MAX_CLIMB_RATIO * tip_speed:.4g} m/s (a climb or descent faster than that is not a rotor state)")
+    try:
+        return OperatingPoint(climb_speed=climb, atmosphere=atm, max_tip_mach=max_mach, **kw)
+    except InputError as e:
+        raise CaseError(f"{path}: {where.rstrip('.')}: {e}") from None
+
+
 def read_toml(path) -> dict:
-    """The TOML document of a case file; a missing or malformed file raises :class:`CaseError`."""
+    """The TOML document of a case file; a missing, unreadable or malformed file raises
+    :class:`CaseError` (one line naming the file, and the line of a bad byte or syntax error)."""
     path = str(path)
     try:
         with open(path, "rb") as fh:
-            return tomllib.load(fh)
+            data = fh.read()
     except FileNotFoundError:
         raise CaseError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise CaseError(f"{path}: is a folder, not a case file") from None
+    except OSError as e:
+        raise CaseError(f"{path}: cannot read the file ({e.strerror})") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        col = e.start - (data.rfind(b"\n", 0, e.start) + 1) + 1
+        raise CaseError(f"{path}: not UTF-8 text: byte 0x{data[e.start]:02x} at offset {e.start} (line {line}, "
+                        f"column {col}); save the file as UTF-8") from None
+    if "\x00" in text:
+        off = text.index("\x00")
+        raise CaseError(f"{path}: not a text file: a NUL character at offset {off} (line {text.count(chr(10), 0, off) + 1})")
+    try:
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise CaseError(f"{path}: not valid TOML ({e})") from None
+        raise CaseError(f"{path}: not valid TOML ({' '.join(str(e).split())})") from None
+    except RecursionError:
+        raise CaseError(f"{path}: not valid TOML (nested too deeply)") from None
+
+
+def _field_types(cls) -> dict:
+    """The type each field of a settings dataclass takes in a case file, from its default."""
+    out = {}
+    for f in fields(cls):
+        d = f.default
+        if isinstance(d, bool):
+            out[f.name] = "bool"
+        elif isinstance(d, int):
+            out[f.name] = "int"
+        elif isinstance(d, float):
+            out[f.name] = "float"
+        elif isinstance(d, str):
+            out[f.name] = "str"
+        else:
+            out[f.name] = "any"
+    return out
+
+
+def check_setting_types(path, where: str, table: dict, types: dict):
+    """Each key's value of the type its setting takes (true/false, a whole number, a number, a
+    name): a one-line :class:`CaseError` otherwise, before the settings object sees it."""
+    for k, v in table.items():
+        t = types.get(k[:-4] if k.endswith("_deg") else k, "any")
+        if k.endswith("_deg") and t in ("int", "float"):
+            t = "float"
+        if t == "bool" and not isinstance(v, bool):
+            raise _err(path, where + k, v, "true or false")
+        if t == "int":
+            parse_number(path, where + k, v, integer=True, positive=True)
+        if t == "float":
+            parse_number(path, where + k, v)
+        if t == "str" and not isinstance(v, str):
+            raise _err(path, where + k, v, "a name (a string)")
+
+
+def parse_solver(path, solver_t: dict, preset: str | None = None, allowed: set | None = None,
+                 where: str = "solver.") -> BEMTSettings:
+    """The BEMT settings of a ``[solver]`` table: its ``preset`` (or ``preset`` here) with the
+    other keys overriding it; types, names and the problem size checked with the user's keys."""
+    names = {f.name for f in fields(BEMTSettings)}
+    check_keys(path, solver_t, (allowed if allowed is not None else names | {"preset"}), where)
+    opts = {k: v for k, v in solver_t.items() if k != "preset"}
+    check_setting_types(path, where, opts, _field_types(BEMTSettings))
+    if "n_stations" in opts:
+        n = opts["n_stations"]
+        if n > MAX_STATIONS:
+            raise _err(path, where + "n_stations", n, f"at most {MAX_STATIONS:,} annuli per rotor ({n:,} would hold "
+                       f"{n / MAX_STATIONS:.3g} times more; 100-400 are converged for the loads)")
+        if n < 4:
+            raise _err(path, where + "n_stations", n, "at least 4 annuli per rotor")
+    name = preset if preset is not None else solver_t.get("preset", "paper")
+    if name not in PRESETS:
+        raise _err(path, where + "preset", name, "one of " + ", ".join(repr(p) for p in PRESETS))
+    try:
+        return bemt_preset(name, **opts)
+    except InputError as e:
+        value = solver_t.get(e.field, e.value)
+        raise CaseError(f"{path}: {where}{e.field} = {_shown(value)}: expected {e.expected}") from None
+    except (TypeError, ValueError) as e:
+        raise CaseError(f"{path}: {where.rstrip('.')}: {e}") from None
+
+
+def parse_run(path, run_t: dict, kind: str) -> RunSpec:
+    """The ``[run]`` table: thrust targets (each in (0, 0.2]) or collectives (in [-90, 90] deg)."""
+    check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg"}, "run.")
+    mode = run_t.get("mode", "thrust")
+    if mode not in ("thrust", "collective"):
+        raise _err(path, "run.mode", mode, '"thrust" or "collective"')
+    trim = run_t.get("trim", "torque-balance")
+    if trim not in ("torque-balance", "equal-thrust"):
+        raise _err(path, "run.trim", trim, '"torque-balance" or "equal-thrust"')
+
+    def as_tuple(key, scale=1.0, **limits):
+        v = run_t.get(key)
+        if v is None:
+            return ()
+        if isinstance(v, list) and len(v) > MAX_POINTS:
+            raise _err(path, "run." + key, v, f"at most {MAX_POINTS:,} points per run (got {len(v):,}); split the sweep")
+        arr = np.atleast_1d(_num_or_list(path, "run." + key, v, scale, **limits))
+        return tuple(float(x) for x in arr)
+
+    if mode == "thrust":
+        v = run_t.get("CT")
+        for i, ct in enumerate(v if isinstance(v, list) else [v] if v is not None else []):
+            k = f"run.CT[{i}]" if isinstance(v, list) else "run.CT"
+            parse_number(path, k, ct)
+            if ct <= 0:
+                raise _err(path, k, ct, "a positive thrust coefficient (a trim to zero or negative thrust is not "
+                           "supported; use mode = \"collective\" for a windmilling rotor)")
+            if ct > MAX_CT:
+                raise _err(path, k, ct, f"a thrust coefficient of at most {MAX_CT:g} (CT = T / (rho pi R^2 (Omega R)^2) "
+                           "on one rotor's disk; a propeller's T / (rho n^2 D^4) is 7.75 times larger)")
+        cts = as_tuple("CT")
+        if not cts:
+            raise CaseError(f"{path}: run.CT is required with mode = \"thrust\"")
+        return RunSpec("thrust", CT=cts, trim=trim)
+    lim = dict(low=-COLLECTIVE_LIMIT_DEG, high=COLLECTIVE_LIMIT_DEG, unit="deg")
+    cols = as_tuple("collective_deg", math.pi / 180, **lim)
+    if not cols:
+        raise CaseError(f"{path}: run.collective_deg is required with mode = \"collective\"")
+    if "collective_lower_deg" in run_t and kind == "single":
+        raise CaseError(f"{path}: run.collective_lower_deg is for a coaxial (case.type = \"coaxial\")")
+    lows = as_tuple("collective_lower_deg", math.pi / 180, **lim) or cols
+    if len(lows) != len(cols):
+        raise _err(path, "run.collective_lower_deg", run_t.get("collective_lower_deg"),
+                   f"{len(cols)} values, one per collective_deg")
+    return RunSpec("collective", collective=cols, collective_lower=lows, trim=trim)
 
 
 def load_case(path, preset: str | None = None) -> Case:
@@ -324,92 +603,80 @@ def load_case(path, preset: str | None = None) -> Case:
     path = str(path)
     raw = read_toml(path)
     check_keys(path, raw, TOP_KEYS, "")
-    case_t = raw.get("case", {})
+    case_t = table_of(path, raw, "case")
     check_keys(path, case_t, {"name", "type"}, "case.")
     kind = case_t.get("type", "coaxial")
     if kind not in ("single", "coaxial"):
         raise _err(path, "case.type", kind, '"single" or "coaxial"')
-    blade_t = raw.get("blade", {})
+    if not isinstance(case_t.get("name", ""), str):
+        raise _err(path, "case.name", case_t["name"], "a text (a string)")
+    blade_t = table_of(path, raw, "blade")
     check_keys(path, blade_t, BLADE_KEYS, "blade.")
+    if "section" in blade_t:
+        table_of(path, blade_t, "section", "blade.")
+
+    def merged_blade(name):
+        t = table_of(path, raw, name)
+        check_keys(path, t, ROTOR_KEYS, f"{name}.")
+        if "rotation" in t and t["rotation"] not in ("clockwise", "counterclockwise"):
+            raise _err(path, f"{name}.rotation", t["rotation"], '"clockwise" or "counterclockwise"')
+        own = {k: v for k, v in t.items() if k != "rotation"}
+        merged = {**blade_t, **own}
+        origins = {k: "blade." for k in blade_t if k not in own}
+        if "section" in own:
+            table_of(path, own, "section", f"{name}.")
+        if "section" in blade_t and "section" in own:
+            merged["section"] = {**blade_t["section"], **own["section"]}
+            origins["_section"] = {k: "blade." for k in blade_t["section"] if k not in own["section"]}
+        return t, parse_blade(path, Keys(f"{name}.", origins, missing="blade."), merged)
+
     if kind == "single":
-        single_t = raw.get("single", {})
-        check_keys(path, single_t, ROTOR_KEYS, "single.")
-        merged = {**blade_t, **{k: v for k, v in single_t.items() if k != "rotation"}}
-        blade = parse_blade(path, "blade.", merged)
+        for other in ("upper", "lower"):
+            if other in raw:
+                raise CaseError(f"{path}: [{other}] is for a coaxial (case.type = \"coaxial\"); a single rotor "
+                                "takes [blade] and [single]")
+        single_t, blade = merged_blade("single")
         rotor = Rotor(blade, rotation=single_t.get("rotation", "counterclockwise"))
     else:
+        if "single" in raw:
+            raise CaseError(f"{path}: [single] is for case.type = \"single\"; a coaxial takes [blade], [upper] "
+                            "and [lower]")
         rotors = []
         for name, default_rot in (("upper", "clockwise"), ("lower", "counterclockwise")):
-            t = raw.get(name, {})
-            check_keys(path, t, ROTOR_KEYS, f"{name}.")
-            merged = {**blade_t, **{k: v for k, v in t.items() if k != "rotation"}}
-            if "section" in blade_t and "section" in t:
-                merged["section"] = {**blade_t["section"], **t["section"]}
-            blade = parse_blade(path, f"{name}." if name in raw else "blade.", merged)
-            try:
-                rotors.append(Rotor(blade, rotation=t.get("rotation", default_rot)))
-            except InputError as e:
-                raise CaseError(f"{path}: {name}.{e.field} = {e.shown}: expected {e.expected}") from None
-        co_t = raw.get("coaxial", {})
+            t, blade = merged_blade(name)
+            rotors.append(Rotor(blade, rotation=t.get("rotation", default_rot)))
+        co_t = table_of(path, raw, "coaxial")
         check_keys(path, co_t, {"separation", "separation_ft", "wake_contraction", "index_angle_deg"}, "coaxial.")
-        sep = co_t.get("separation", None)
-        sep = float(parse_number(path, "coaxial.separation", sep)) if sep is not None else \
-            float(parse_number(path, "coaxial.separation_ft", co_t.get("separation_ft", 0.0))) * FT
+        if "separation" in co_t and "separation_ft" in co_t:
+            raise _err(path, "coaxial.separation_ft", co_t["separation_ft"], "only one of coaxial.separation / "
+                       "separation_ft")
+        r = rotors[0].radius
+        if "separation" in co_t:
+            sep = float(parse_number(path, "coaxial.separation", co_t["separation"], low=0.0, high=100 * r, unit="m"))
+        else:
+            sep = float(parse_number(path, "coaxial.separation_ft", co_t.get("separation_ft", 0.0), low=0.0,
+                                     high=float(f"{100 * r / FT:.4g}"), unit="ft")) * FT
+        rc = float(parse_number(path, "coaxial.wake_contraction", co_t.get("wake_contraction", 0.82)))
+        if not 0.0 < rc <= 1.0:
+            raise _err(path, "coaxial.wake_contraction", co_t["wake_contraction"], "a number in (0, 1] (r_c = the "
+                       "upper wake's radius at the lower rotor over R)")
+        index = float(parse_number(path, "coaxial.index_angle_deg", co_t.get("index_angle_deg", 0.0), low=-360.0,
+                                   high=360.0, unit="deg"))
+        if rotors[0].rotation == rotors[1].rotation:
+            where = "lower.rotation" if "rotation" in table_of(path, raw, "lower") else "upper.rotation"
+            raise _err(path, where, rotors[1].rotation if where == "lower.rotation" else rotors[0].rotation,
+                       "opposite rotations for the upper and lower rotors (a coaxial is contra-rotating)")
+        if not math.isclose(rotors[0].radius, rotors[1].radius, rel_tol=1e-9):
+            raise CaseError(f"{path}: lower.radius: the lower rotor's radius {rotors[1].radius:g} m differs from the "
+                            f"upper's {rotors[0].radius:g} m: expected one radius (coefficients use one rotor's disk area)")
         try:
-            rotor = CoaxialRotor(rotors[0], rotors[1], separation=sep,
-                                 wake_contraction=float(parse_number(path, "coaxial.wake_contraction",
-                                                                       co_t.get("wake_contraction", 0.82))),
-                                 index_angle=math.radians(parse_number(path, "coaxial.index_angle_deg",
-                                                                        co_t.get("index_angle_deg", 0.0))))
-        except InputError as e:
-            raise CaseError(f"{path}: coaxial/{e.field} = {e.shown}: expected {e.expected}") from None
-    op_t = raw.get("operating", {})
-    kw, atm = parse_operating(path, op_t)
-    radius = rotor.radius
-    tip_speed = kw["tip_speed"] if "tip_speed" in kw else kw["rotor_speed"] * radius
-    if "climb_speed" in op_t and "climb_ratio" in op_t:
-        raise CaseError(f"{path}: operating: give climb_speed or climb_ratio, not both")
-    climb = float(parse_number(path, "operating.climb_speed", op_t.get("climb_speed", 0.0)))
-    if "climb_ratio" in op_t:
-        climb = float(parse_number(path, "operating.climb_ratio", op_t["climb_ratio"])) * tip_speed
-    operating = OperatingPoint(climb_speed=climb, atmosphere=atm, **kw)
-    solver_t = raw.get("solver", {})
-    check_keys(path, solver_t, {f.name for f in fields(BEMTSettings)} | {"preset"}, "solver.")
-    solver_opts = {k: v for k, v in solver_t.items() if k != "preset"}
-    try:
-        settings = bemt_preset(preset if preset is not None else solver_t.get("preset", "paper"), **solver_opts)
-    except InputError as e:
-        raise CaseError(f"{path}: solver.{e.field} = {e.shown}: expected {e.expected}") from None
-    except TypeError as e:
-        raise CaseError(f"{path}: solver: {e}") from None
-    run_t = raw.get("run", {})
-    check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg"}, "run.")
-    mode = run_t.get("mode", "thrust")
-    if mode not in ("thrust", "collective"):
-        raise _err(path, "run.mode", mode, '"thrust" or "collective"')
-    trim = run_t.get("trim", "torque-balance")
-    if trim not in ("torque-balance", "equal-thrust"):
-        raise _err(path, "run.trim", trim, '"torque-balance" or "equal-thrust"')
-
-    def as_tuple(key, scale=1.0):
-        v = run_t.get(key)
-        if v is None:
-            return ()
-        arr = np.atleast_1d(_num_or_list(path, "run." + key, v, scale))
-        return tuple(float(x) for x in arr)
-
-    if mode == "thrust":
-        cts = as_tuple("CT")
-        if not cts:
-            raise CaseError(f"{path}: run.CT is required with mode = \"thrust\"")
-        spec = RunSpec("thrust", CT=cts, trim=trim)
-    else:
-        cols = as_tuple("collective_deg", math.pi / 180)
-        if not cols:
-            raise CaseError(f"{path}: run.collective_deg is required with mode = \"collective\"")
-        lows = as_tuple("collective_lower_deg", math.pi / 180) or cols
-        if len(lows) != len(cols):
-            raise _err(path, "run.collective_lower_deg", run_t.get("collective_lower_deg"),
-                       f"{len(cols)} values, one per collective_deg")
-        spec = RunSpec("collective", collective=cols, collective_lower=lows, trim=trim)
+            rotor = CoaxialRotor(rotors[0], rotors[1], separation=sep, wake_contraction=rc,
+                                 index_angle=math.radians(index))
+        except InputError as e:  # pragma: no cover - the checks above come first
+            raise CaseError(f"{path}: coaxial: {e}") from None
+    operating = operating_point(path, table_of(path, raw, "operating"), rotor.radius)
+    settings = parse_solver(path, table_of(path, raw, "solver"), preset)
+    spec = parse_run(path, table_of(path, raw, "run"), kind)
+    if "fvm" in raw:
+        table_of(path, raw, "fvm")
     return Case(path, str(case_t.get("name", Path(path).stem)), kind, rotor, operating, settings, spec, raw)

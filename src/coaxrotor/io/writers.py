@@ -1,5 +1,17 @@
 """Writers that never leave a half-written file: each file is written to a temporary name in the
-same folder and renamed into place (os.replace is atomic on POSIX and Windows)."""
+same folder and renamed into place (os.replace is atomic on POSIX and Windows). Files are created
+with the permissions the user's umask gives (0666 & ~umask), like any other program's.
+
+A command's outputs are one set (:class:`OutputSet`): every file is first written as a hidden
+temporary (``.NAME.<pid>-<random>.tmp``) in the output folder; when all are written, the previous
+manifest ``run.json`` is removed, the files are renamed into place, files the previous manifest
+listed that this run did not write are removed, and the new ``run.json`` (the files, their sizes and
+SHA-256, the command, the version and the time) is written LAST. A folder whose ``run.json`` is
+missing holds no complete set; one that has it holds exactly the files it lists, from one run. The
+commit holds an exclusive lock on the folder (POSIX), so concurrent runs into one folder cannot mix
+their files; a failed or interrupted run removes its temporaries, and temporaries left by a killed
+process (its pid no longer running) are removed by the next run into the folder.
+"""
 
 from __future__ import annotations
 
@@ -7,8 +19,10 @@ import csv
 import datetime as _dt
 import io
 import json
+import hashlib
 import os
-import tempfile
+import re
+import secrets
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -31,11 +45,64 @@ def atomic_write_text(path, text: str) -> Path:
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
+MANIFEST = "run.json"
+_TMP_RE = re.compile(r"^\..+\.(\d+)-[0-9a-f]{8}\.tmp(\.\w+)?$")
+
+
+def file_mode() -> int:
+    """The mode a new file gets from the user's umask: 0666 & ~umask."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def _temporary(folder: Path, name: str, suffix: str = "") -> tuple[int, Path]:
+    """Create ``.NAME.<pid>-<random>.tmp[suffix]`` in ``folder`` (exclusive), mode from the umask."""
+    for _ in range(100):
+        tmp = folder / f".{name}.{os.getpid()}-{secrets.token_hex(4)}.tmp{suffix}"
+        try:
+            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), file_mode())
+        except FileExistsError:
+            continue
+        return fd, tmp
+    raise FileExistsError(f"{folder}: cannot create a temporary file for {name}")  # pragma: no cover
+
+
+def _pid_running(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):
+        return True  # someone else's process, or cannot tell: keep its files
+    return True
+
+
+def remove_stale_temporaries(folder) -> int:
+    """Remove the temporaries (``.NAME.<pid>-<random>.tmp``) left in ``folder`` by processes that
+    no longer run (a killed run). Returns how many were removed."""
+    folder = Path(folder)
+    n = 0
+    if not folder.is_dir():
+        return 0
+    for p in folder.iterdir():
+        m = _TMP_RE.match(p.name)
+        if m and not _pid_running(int(m.group(1))):
+            try:
+                p.unlink()
+                n += 1
+            except OSError:
+                pass
+    return n
+
+
 def atomic_write_bytes(path, data: bytes) -> Path:
     """Write to a temporary file in the same folder, then rename it into place."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name, suffix=".tmp")
+    fd, tmp = _temporary(path.parent, path.name)
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
@@ -45,6 +112,176 @@ def atomic_write_bytes(path, data: bytes) -> Path:
             os.unlink(tmp)
         raise
     return path
+
+
+def check_output_folder(path, what: str = "--out") -> Path:
+    """Check, before any computation, that ``path`` can be an output folder: not an existing file,
+    under a writable existing folder. Raises :class:`OutputError` (a one-line message) otherwise."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise OutputError(f"{what} {path}: exists and is not a folder")
+    p = path
+    while not p.exists():
+        if p.parent == p:
+            break
+        p = p.parent
+    if p.exists() and not p.is_dir():
+        raise OutputError(f"{what} {path}: {p} is a file, not a folder")
+    if p.exists() and not os.access(p, os.W_OK | os.X_OK):
+        raise OutputError(f"{what} {path}: {p} is not writable")
+    return path
+
+
+class OutputError(OSError):
+    """An output folder that cannot be used (an existing file, not writable)."""
+
+
+class _FolderLock:
+    """An exclusive lock on a folder (flock on the folder itself; a no-op where unsupported)."""
+
+    def __init__(self, folder: Path):
+        self.folder = folder
+        self.fd = None
+
+    def __enter__(self):
+        try:
+            import fcntl
+
+            self.fd = os.open(self.folder, os.O_RDONLY)
+            fcntl.flock(self.fd, fcntl.LOCK_EX)
+        except (ImportError, OSError):
+            if self.fd is not None:
+                os.close(self.fd)
+            self.fd = None
+        return self
+
+    def __exit__(self, *exc):
+        if self.fd is not None:
+            import fcntl
+
+            fcntl.flock(self.fd, fcntl.LOCK_UN)
+            os.close(self.fd)
+            self.fd = None
+        return False
+
+
+class OutputSet:
+    """The output files of one run, written as temporaries and committed together with a manifest
+    (``run.json``) written last; see the module docstring. Use as a context manager: leaving it
+    with an exception (an error, Ctrl-C, a SIGTERM turned into SystemExit) removes the temporaries
+    and, if this set created the folder and it is empty, the folder.
+
+    >>> with OutputSet(out, "run") as s:
+    ...     s.add_text("points.csv", text)
+    ...     s.add_file("sweep.nc", lambda tmp: ds.to_netcdf(tmp))
+    ...     s.commit()
+    """
+
+    def __init__(self, folder, command: str, info: dict | None = None):
+        self.folder = Path(folder)
+        self.command = command
+        self.info = dict(info or {})
+        self.staged: dict[str, Path] = {}
+        self.digests: dict[str, str] = {}
+        self.created_folder = False
+        self.committed = False
+
+    def _prepare(self):
+        if not self.folder.exists():
+            self.folder.mkdir(parents=True, exist_ok=True)
+            self.created_folder = True
+        remove_stale_temporaries(self.folder)
+
+    def _check_name(self, name: str):
+        if name == MANIFEST or "/" in name or "\\" in name or name.startswith("."):
+            raise ValueError(f"output file name {name!r}")
+        if name in self.staged:
+            raise ValueError(f"output file {name!r} added twice")
+
+    def add_bytes(self, name: str, data: bytes) -> None:
+        self._check_name(name)
+        self._prepare()
+        fd, tmp = _temporary(self.folder, name)
+        self.staged[name] = tmp
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        self.digests[name] = hashlib.sha256(data).hexdigest()
+
+    def add_text(self, name: str, text: str) -> None:
+        self.add_bytes(name, text.encode("utf-8"))
+
+    def add_file(self, name: str, write) -> None:
+        """``write(tmp_path)`` writes the file (a library writer); the temporary keeps the name's
+        suffix (``.tmp.vtp``) for writers that pick the format from it."""
+        self._check_name(name)
+        self._prepare()
+        fd, tmp = _temporary(self.folder, name, Path(name).suffix)
+        os.close(fd)
+        self.staged[name] = tmp
+        written = write(tmp)
+        if isinstance(written, (str, os.PathLike)) and Path(written) != tmp and Path(written).exists():
+            os.replace(written, tmp)
+        os.chmod(tmp, file_mode())
+        h = hashlib.sha256()
+        with open(tmp, "rb") as fh:
+            for chunk in iter(lambda: fh.read(1 << 20), b""):
+                h.update(chunk)
+        self.digests[name] = h.hexdigest()
+
+    def commit(self) -> list[Path]:
+        """Rename every file into place and write the manifest last (under the folder lock)."""
+        self._prepare()
+        now = _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat()
+        manifest_path = self.folder / MANIFEST
+        with _FolderLock(self.folder):
+            old = []
+            try:
+                old = [f["name"] for f in json.loads(manifest_path.read_text(encoding="utf-8")).get("files", [])]
+            except (OSError, ValueError, TypeError, AttributeError, KeyError):
+                old = []
+            if manifest_path.exists():
+                manifest_path.unlink()
+            out = []
+            files = []
+            for name, tmp in self.staged.items():
+                target = self.folder / name
+                size = tmp.stat().st_size
+                os.replace(tmp, target)
+                out.append(target)
+                files.append({"name": name, "bytes": size, "sha256": self.digests[name]})
+            for name in old:
+                if isinstance(name, str) and name not in self.staged and "/" not in name and name != MANIFEST:
+                    try:
+                        (self.folder / name).unlink()
+                    except OSError:
+                        pass
+            doc = {"coaxrotor_version": __version__, "command": self.command, "written_at": now,
+                   "complete": True, **self.info, "files": files}
+            atomic_write_text(manifest_path, json.dumps(doc, indent=1) + "\n")
+        self.committed = True
+        self.staged = {}
+        return out
+
+    def abort(self) -> None:
+        for tmp in self.staged.values():
+            try:
+                tmp.unlink()
+            except OSError:
+                pass
+        self.staged = {}
+        if self.created_folder:
+            try:
+                self.folder.rmdir()  # only if empty
+            except OSError:
+                pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        if not self.committed:
+            self.abort()
+        return False
 
 
 def csv_text(header: Sequence[str], rows: Iterable[Sequence], comments: Sequence[str] = ()) -> str:
@@ -80,8 +317,13 @@ def write_json(path, obj) -> Path:
     return atomic_write_text(path, json.dumps(obj, indent=2, default=float) + "\n")
 
 
-def save_figure(fig, path) -> Path:
-    """Render a matplotlib figure to PNG bytes, then write atomically."""
+def figure_png(fig) -> bytes:
+    """A matplotlib figure rendered as PNG bytes."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=130, bbox_inches="tight")
-    return atomic_write_bytes(path, buf.getvalue())
+    return buf.getvalue()
+
+
+def save_figure(fig, path) -> Path:
+    """Render a matplotlib figure to PNG bytes, then write atomically."""
+    return atomic_write_bytes(path, figure_png(fig))
