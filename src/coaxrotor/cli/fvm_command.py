@@ -61,7 +61,7 @@ def fvm_settings_from_table(path: str, table: dict):
     check_setting_types(path, "fvm.", {k: v for k, v in table.items() if k != "quick" and
                                        not k.startswith("collective_limits")}, types)
     for k, v in table.items():
-        if k in ("wake_revolutions", "free_wake_revolutions", "max_revolutions", "min_revolutions") and v > 10_000:
+        if k in ("max_revolutions", "min_revolutions") and v > 10_000:  # the wake length: check_fvm_size
             raise _err(path, f"fvm.{k}", v, "at most 10,000 revolutions")
     try:
         return FVMSettings.from_mapping(table)
