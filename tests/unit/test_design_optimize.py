@@ -82,3 +82,22 @@ def test_exported_design_reproduces_the_optimiser(setup):
     # the exported blade's chord is the spline at the design stations
     r = res.geometry.r
     np.testing.assert_allclose(res.coaxial.upper.blade.chord_at(r), res.geometry.chord_upper, rtol=1e-9)
+
+
+def test_multistart_on_the_sweep_engine_ranks_the_results(setup):
+    """optimise_multistart runs optimise from each start (here in-process; the same tasks go to Dask
+    with scheduler=None or an address) and returns them best first, each equal to a direct call."""
+    from coaxrotor.design.optimize import optimise_multistart
+
+    template, conds, start = setup
+    par = Parameterisation(n_twist=5, n_chord=4)
+    other = starting_design(template, conds, ST, "ideal")
+    res = optimise_multistart(template, conds, [start, other], ST, par, max_iterations=20)
+    assert len(res) == 2
+    assert res[0].feasible >= res[1].feasible
+    if res[0].feasible and res[1].feasible:
+        assert res[0].objective >= res[1].objective
+    direct = optimise(template, conds, start, ST, par, max_iterations=20)
+    assert any(r.objective == direct.objective for r in res)
+    with pytest.raises(InputError, match="starts"):
+        optimise_multistart(template, conds, [], ST, par)

@@ -615,6 +615,30 @@ def optimise(template: CoaxialRotor, conditions: Sequence[DesignCondition], star
                               time.perf_counter() - t0, np.array(x_best))
 
 
+def _optimise_task(shared, start):
+    template, conditions, settings, parameterisation, kwargs = shared
+    return optimise(template, conditions, start, settings, parameterisation, **kwargs)
+
+
+def optimise_multistart(template: CoaxialRotor, conditions: Sequence[DesignCondition], starts: Sequence[CoaxialRotor],
+                        settings: BEMTSettings = BEMTSettings(), parameterisation: Parameterisation = Parameterisation(),
+                        *, scheduler: str | None = "synchronous", workers: int | None = None, client=None,
+                        **kwargs) -> tuple[OptimisationResult, ...]:
+    """:func:`optimise` from several starting designs, scheduled on the sweep engine
+    (:func:`coaxrotor.sweep.runner.map_tasks`: in this process by default, ``scheduler=None`` a local
+    Dask cluster, an address a cluster, or ``client``). Returns the results best first: feasible
+    before infeasible, then by objective. ``kwargs`` go to :func:`optimise` (not ``progress``)."""
+    from ..sweep.runner import map_tasks
+
+    if not starts:
+        raise InputError("starts", starts, "at least one starting design")
+    kwargs.pop("progress", None)
+    found = []
+    map_tasks(_optimise_task, list(starts), found.append, scheduler=scheduler, workers=workers, client=client,
+              shared=(template, tuple(conditions), settings, parameterisation, kwargs))
+    return tuple(sorted(found, key=lambda r: (not r.feasible, -r.objective if math.isfinite(r.objective) else math.inf)))
+
+
 def _worst(prob: Problem, ev) -> str:
     eq, ineq = ev[2], ev[4]
     names = []

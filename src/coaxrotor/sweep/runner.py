@@ -133,11 +133,7 @@ def run_sweep(spec: SweepSpec, out_dir, *, scheduler: str | None = None, workers
 
     label = "synchronous"
     try:
-        if client is None and (scheduler == "synchronous" or not pending):
-            for k in pending:
-                finished(evaluate_chunk(spec, k))
-        else:
-            label = _run_dask(spec, pending, finished, scheduler, workers, client)
+        label = _run_dask(spec, pending, finished, scheduler, workers, client)
     finally:
         if bar is not None:
             bar.close()
@@ -155,6 +151,22 @@ def run_sweep(spec: SweepSpec, out_dir, *, scheduler: str | None = None, workers
 
 
 def _run_dask(spec, pending, finished, scheduler, workers, client=None) -> str:
+    return map_tasks(evaluate_chunk, pending, finished, scheduler=scheduler, workers=workers, client=client,
+                     shared=spec)
+
+
+def map_tasks(fn, items, on_result, *, scheduler=None, workers=None, client=None, shared=None) -> str:
+    """The sweep engine's scheduling, for any task: ``fn(shared, item)`` for each item on Dask (a
+    local cluster by default, ``scheduler`` an address, or ``client``), at most two tasks per worker
+    in flight, ``on_result(result)`` called here as each finishes (in completion order).
+    ``scheduler="synchronous"`` runs them in this process, in order. Returns a label of the
+    scheduler used. Serves :func:`run_sweep` (chunks) and the optimiser's multi-start
+    (:func:`coaxrotor.design.optimize.optimise_multistart`)."""
+    items = list(items)
+    if client is None and (scheduler == "synchronous" or not items):
+        for it in items:
+            on_result(fn(shared, it))
+        return "synchronous"
     from distributed import Client, LocalCluster, as_completed
 
     given = client is not None
@@ -174,16 +186,16 @@ def _run_dask(spec, pending, finished, scheduler, workers, client=None) -> str:
         label = f"dask scheduler {scheduler}, {n} worker(s)"
     try:
         window = 2 * n
-        queue = list(pending)
-        spec_f = client.scatter(spec, broadcast=True)
-        futures = [client.submit(evaluate_chunk, spec_f, k, pure=False) for k in queue[:window]]
+        queue = list(items)
+        shared_f = client.scatter(shared, broadcast=True)
+        futures = [client.submit(fn, shared_f, it, pure=False) for it in queue[:window]]
         queue = queue[window:]
         ac = as_completed(futures)
         for fut in ac:
-            finished(fut.result())
+            on_result(fut.result())
             fut.release()
             if queue:
-                ac.add(client.submit(evaluate_chunk, spec_f, queue.pop(0), pure=False))
+                ac.add(client.submit(fn, shared_f, queue.pop(0), pure=False))
     finally:
         if not given:
             client.close()
