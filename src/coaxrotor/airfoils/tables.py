@@ -332,7 +332,9 @@ def _check_range(obj, label, mach_range, re_grid, reynolds, mach, re_exp, stackl
             lo, hi = float(re_grid[0]), float(re_grid[-1])
             how = (
                 f"cl and cm are held at the nearest tabulated Reynolds number and cd is scaled by "
-                f"(Re_edge/Re)^{re_exp:g}"
+                f"(Re_edge/Re)^{re_exp:g} at every angle, post-stall included (reynolds_drag_exponent = 0 holds "
+                "cd instead)" if re_exp > 0 else
+                "cl, cd and cm are held at the nearest tabulated Reynolds number (reynolds_drag_exponent = 0)"
             )
             if r.max() > hi * (1 + 1e-9) and "re-high" not in warned:
                 warned.add("re-high")
