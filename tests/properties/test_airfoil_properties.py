@@ -43,8 +43,10 @@ def test_analytic_models_are_finite_and_continuous(section, mach, reynolds):
     h, c = _jumps(section, reynolds, mach)
     for f in (c.cl, c.cd, c.cm):
         assert np.all(np.isfinite(f))
-        # Lipschitz bound: slopes of these models are below ~30 per radian
-        assert np.max(np.abs(np.diff(f))) < 40 * h
+        # Lipschitz bound: no jump; slopes stay within a few times the compressible lift slope
+        # (a / sqrt(1 - M^2) steepens towards the cap; the stall corner adds its own rounding)
+        bound = max(40.0, 3.0 * section.lift_slope / math.sqrt(max(1.0 - min(mach, section.mach_cap) ** 2, 1e-3)))
+        assert np.max(np.abs(np.diff(f))) < bound * h
     assert np.all(c.cd > 0)
     seam = section.evaluate(np.array([math.pi - 1e-10, -math.pi]), reynolds, mach)
     assert abs(seam.cl[0] - seam.cl[1]) < 1e-6 and abs(seam.cd[0] - seam.cd[1]) < 1e-6

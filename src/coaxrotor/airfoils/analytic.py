@@ -156,6 +156,14 @@ class AnalyticSection:
         in_range("korn_kappa", self.korn_kappa, 0.5, 1.2)
         in_range("thickness", self.thickness, 0.0, 0.5)
         non_negative("reynolds_ref", self.reynolds_ref)
+        # the attached drag polar d0 + d1 a + d2 a^2 must not go negative over the attached range
+        lo, hi = self.cl_min / self.lift_slope, self.cl_max / self.lift_slope
+        cands = [lo, hi] + ([min(max(-self.d1 / (2 * self.d2), lo), hi)] if self.d2 > 0 else [])
+        worst = min(cands, key=lambda a: self.d0 + self.d1 * a + self.d2 * a * a)
+        cd_min = self.d0 + self.d1 * worst + self.d2 * worst * worst
+        if cd_min < 0.0:
+            raise InputError("d1", self.d1, f"a drag polar d0 + d1 alpha + d2 alpha^2 that stays >= 0 in the attached "
+                             f"range (it reaches {cd_min:.4g} at alpha = {math.degrees(worst):.2f} deg)")
         in_range("reynolds_exponent", self.reynolds_exponent, 0.0, 1.0)
         finite_float("cm0", self.cm0)
         if self.stall != "clip":
