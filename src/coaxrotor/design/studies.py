@@ -128,12 +128,25 @@ def harrington_study(ctx: _Ctx):
                   (base.upper.r, getattr(base.upper, attr), "baseline upper", dict(color=U, **bs)),
                   (base.lower.r, getattr(base.lower, attr), "baseline lower", dict(color=L, **bs))]
         ylim = None
+        values = np.concatenate([np.asarray(c[1], dtype=float) for c in curves])
+        values = values[np.isfinite(values)]
         if attr == "cl":
-            ylim = (0, 2.0)
+            # the ideal's cl rises as 1/r towards the root: keep the scale readable, say what is off it,
+            # and show the baseline's negative lift inboard and at the wake boundary
+            top = min(float(values.max()), 2.5) * 1.08
+            ylim = (min(0.0, float(values.min())) - 0.05, top)
         if attr == "inflow_ratio":
-            ylim = (0, max(float(np.max(opt.lower.inflow_ratio[r < 0.95])), 0.05) * 1.3)
+            inner = np.concatenate([np.asarray(c[1], dtype=float)[np.asarray(c[0]) < 0.95] for c in curves])
+            ylim = (min(0.0, float(np.nanmin(inner))), max(float(np.nanmax(inner)), 0.05) * 1.15)
         spanwise_curves(curves, ylabel, f"Fig. {num}: {title} (Harrington rotor 2)", ax, ylim=ylim,
                         vlines=[(0.82, "r_c = 0.82")])
+        if attr == "cl" and values.max() > ylim[1]:
+            off = r[np.asarray(opt.upper.cl) > ylim[1]]
+            ax.annotate(f"optimum cl off scale inboard of r = {off.max():.2f}\n(ideal loading: cl ~ 1/r; "
+                        f"up to {values.max():.1f})", xy=(off.max(), ylim[1]), xytext=(0.25, 0.8 * ylim[1]),
+                        fontsize=7, arrowprops=dict(arrowstyle="->", lw=0.6))
+        if attr == "cl":
+            ax.axhline(0.0, color="k", lw=0.5)
         rows = [[x, a, b, c, d] for x, a, b, c, d in zip(r, getattr(opt.upper, attr), getattr(opt.lower, attr),
                                                          getattr(base.upper, attr), getattr(base.lower, attr))]
         _emit(ctx, num, title + " (Harrington rotor 2 baseline)", cap + note, ax.figure,
@@ -299,10 +312,9 @@ def _map_figures(ctx, m: "object", numbers, label, design_text):
         if num is None:
             continue
         plt = _plt()
-        fig, ax = plt.subplots(figsize=(6.4, 4.6))
+        fig, ax = plt.subplots(figsize=(7.6, 4.6))
         map_curves(m.climb_ratio, getattr(m, attr), m.mean_collective, ylabel,
-                   f"Fig. {num}: {what} vs tip speed ratio, {label}", ax, ylim=ylim,
-                   legend_loc="upper right" if attr == "CT" else "lower right")
+                   f"Fig. {num}: {what} vs tip speed ratio, {label}", ax, ylim=ylim, legend_loc="outside")
         if attr == "CT":
             ax.set_ylim(bottom=0)
         best = np.nanmax(m.eta) if np.any(np.isfinite(m.eta)) else math.nan
@@ -345,12 +357,20 @@ def mtr_studies(ctx: _Ctx):
     header, arr = _hover_sweep(hov.coaxial, st, ctx.quick)
     col = {h: i for i, h in enumerate(header)}
     fig, ax = new_axes()
-    fm_curves([(arr[:, col["CT"]], arr[:, col["FM30_system"]], "system, Eq. 30 (thrust sharing)", dict(color=S)),
-               (arr[:, col["CT"]], arr[:, col["FM23_system"]], "system, Eq. 23 (Coleman, system thrust)",
-                dict(color=S, ls="--")),
-               (arr[:, col["CT"]], arr[:, col["FM_upper"]], "upper rotor", dict(color=U)),
-               (arr[:, col["CT"]], arr[:, col["FM_lower"]], "lower rotor", dict(color=L))],
+    # up to the thrust maximum the curves are single-valued in CT; beyond it (stall) the system thrust
+    # wanders by a few percent while the power rises and the curves double back: drawn thin with
+    # markers so that the path (in collective order) reads as such
+    kmax = int(np.argmax(arr[:, col["CT"]]))
+    pre, post = arr[: kmax + 1], arr[kmax:]
+    specs = [("FM30_system", "system, Eq. 30 (thrust sharing)", dict(color=S)),
+             ("FM23_system", "system, Eq. 23 (Coleman, system thrust)", dict(color=S, ls="--")),
+             ("FM_upper", "upper rotor", dict(color=U)), ("FM_lower", "lower rotor", dict(color=L))]
+    fm_curves([(pre[:, col["CT"]], pre[:, col[k]], lab, sty) for k, lab, sty in specs],
               r"System thrust coefficient, $C_T$", "Fig. 32: FM vs CT, optimum hover MTR rotor", ax)
+    for j, (k, lab, sty) in enumerate(specs):
+        ax.plot(post[:, col["CT"]], post[:, col[k]], color=sty["color"], lw=0.6, marker=".", markersize=3,
+                label="beyond the thrust maximum (stall; collective rising)" if j == 0 else None)
+    ax.legend(fontsize=8, loc="lower right")
     ax.axvline(mtr.HOVER_CT, color="grey", lw=0.7, ls=":")
     fm30max = float(np.max(arr[:, col["FM30_system"]]))
     fm23max = float(np.max(arr[:, col["FM23_system"]]))
@@ -393,9 +413,9 @@ def mtr_studies(ctx: _Ctx):
     h_iso, rows_iso = iso.rows()
     for num, attr, ylabel, what, ylim in ((38, "CT", r"Thrust coefficient, $C_T$", "thrust", None),
                                           (39, "eta", r"Propulsive efficiency, $\eta$", "propulsive efficiency", (0, 1))):
-        fig, ax = plt.subplots(figsize=(6.4, 4.6))
+        fig, ax = plt.subplots(figsize=(7.6, 4.6))
         map_curves(lam, getattr(iso, attr), ths, ylabel, f"Fig. {num}: isolated upper rotor, {what}", ax, ylim=ylim,
-                   label_fmt=r"$\theta_{{0.75}}$ = {:.0f}$^\circ$", legend_loc="lower right" if attr == "eta" else "upper right")
+                   label_fmt=r"$\theta_{{0.75}}$ = {:.0f}$^\circ$", legend_loc="outside")
         if attr == "CT":
             ax.set_ylim(bottom=0)
         _emit(ctx, num, f"{what} vs tip speed ratio, isolated upper rotor of the hover-optimum MTR",
@@ -513,9 +533,9 @@ def mtr_studies(ctx: _Ctx):
           "mean, to stay below Cl_max at the root. The upper rotor runs at the higher cl and sets the stall margin.",
           ax.figure, ["taper_ratio", "r", "cl_upper", "cl_lower"], rows, _params())
     # Fig. 53: composite efficiency
-    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    fig, ax = plt.subplots(figsize=(7.6, 4.6))
     map_curves(m_hy.climb_ratio, m_hy.eta_composite, m_hy.mean_collective, r"Composite efficiency, $\eta_c$ (Eq. 35)",
-               "Fig. 53: composite efficiency, hybrid blade", ax, ylim=(0, 1), legend_loc="lower right")
+               "Fig. 53: composite efficiency, hybrid blade", ax, ylim=(0, 1), legend_loc="outside")
     h53, r53 = m_hy.rows()
     _emit(ctx, 53, "composite efficiency versus tip speed ratio for the coaxial rotor system with the hybrid blade",
           "Eq. 35 with Eqs. 36-37 on the torque-balanced map of Figs. 49-51 (ISA 20,000 ft, r_c = 0.95): it tends to the "
@@ -545,7 +565,7 @@ def optimiser_study(ctx: _Ctx):
     along a thrust schedule."""
     from ..plotting import COLORS, new_axes
     from ..plotting.design import design_comparison, efficiency_comparison
-    from .optimize import DesignCondition, Parameterisation, condition_performance, optimise
+    from .optimize import DesignCondition, Parameterisation, condition_performance, optimise, optimise_multistart
 
     plt = _plt()
     st = mtr.mtr_settings()
@@ -603,16 +623,29 @@ def optimiser_study(ctx: _Ctx):
                     ["design", "r", "pitch_upper_deg", "pitch_lower_deg", "chord_upper_over_R", "chord_lower_over_R",
                      "cl_upper", "cl_lower"], rows, extra)
     # Opt. 3: trade-off front
-    weights = (0.03, 0.5) if ctx.quick else (0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9)
-    front = []
+    # each weight optimised from both hybrid starts (the optimiser's multi-start: SLSQP is local, and
+    # one start alone leaves points that another start dominates); the front is the non-dominated set
+    # of every feasible optimum found, optima A and B included
+    weights = (0.03, 0.3) if ctx.quick else (0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9)
+    found = []
     for w in weights:
-        rr = optimise(template, mtr.two_point_conditions(w), hy1.coaxial, st, par, cl_margin=0.1, max_iterations=300)
+        for rr in optimise_multistart(template, mtr.two_point_conditions(w), [hy1.coaxial, hy2.coaxial], st, par,
+                                      cl_margin=0.1, max_iterations=300):
+            if rr.feasible:
+                found.append((w, rr.performance[0].value, rr.performance[1].value))
+    for rr, w in ((res, OPT_HOVER_WEIGHT), (res2, 0.3)):
         if rr.feasible:
-            front.append((w, rr.performance[0].value, rr.performance[1].value))
+            found.append((w, rr.performance[0].value, rr.performance[1].value))
+    front = sorted({(w, a, b) for w, a, b in found
+                    if not any(a2 >= a and b2 >= b and (a2 > a or b2 > b) for _, a2, b2 in found)},
+                   key=lambda t: t[2])
     fig, ax = new_axes()
+    if found:
+        fa = np.array(found)
+        ax.plot(fa[:, 2], fa[:, 1], ".", color="tab:gray", markersize=4, label="every optimum found (both starts)")
     if front:
         fr = np.array(front)
-        ax.plot(fr[:, 2], fr[:, 1], "o-", color=COLORS["coaxial"], label="optimiser front (weights on hover FM)")
+        ax.plot(fr[:, 2], fr[:, 1], "o-", color=COLORS["coaxial"], label="optimiser front: non-dominated optima")
         for w, fmv, etav in front:
             ax.annotate(f"{w:g}", (etav, fmv), fontsize=7, textcoords="offset points", xytext=(3, 3))
     rows = [["front", w, a, b, math.nan, math.nan] for w, a, b in front]
@@ -634,7 +667,8 @@ def optimiser_study(ctx: _Ctx):
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=6.5, loc="lower left")
     _emit_named(ctx, "Opt. 3", "opt03", "trade-off between hover FM and cruise efficiency",
-                "Each front point is an optimum for a weight on hover FM (annotated; 1 - weight on cruise eta), all "
+                "Each front point is a non-dominated optimum for a weight on hover FM (annotated; 1 - weight on cruise "
+                "eta), optimised from both hybrid starts (grey: every optimum found), all "
                 "stall-free in hover (alpha below the angle of cl = 1.55) at the same net solidity. The paper's "
                 "hybrid blades lie below the front but are stalled over a large part of the upper rotor in hover; "
                 "a stall-free hover costs cruise efficiency, which is why the optimum's cruise gain over the "
@@ -645,10 +679,10 @@ def optimiser_study(ctx: _Ctx):
     lam = np.round(np.arange(0.0, 0.6001, 0.05), 3)
     curves, rows = [], []
     sched = lambda l: mtr.HOVER_CT + (mtr.AXIAL_CT - mtr.HOVER_CT) * min(l / mtr.AXIAL_CLIMB_RATIO, 1.0)
-    for label, co, style in (("hybrid 1:1", hy1.coaxial, dict(color="tab:red", ls="--")),
-                             ("hybrid 2:1", hy2.coaxial, dict(color="tab:brown", ls="--")),
-                             ("optimum A", res.coaxial, dict(color="k")),
-                             ("optimum B", res2.coaxial, dict(color="k", ls=":"))):
+    for label, co, style in (("hybrid 1:1", hy1.coaxial, dict(color="tab:red", ls="--", marker="s", markersize=4)),
+                             ("hybrid 2:1", hy2.coaxial, dict(color="tab:orange", ls="--", marker="^", markersize=4)),
+                             ("optimum A", res.coaxial, dict(color="k", marker="o", markersize=4)),
+                             ("optimum B", res2.coaxial, dict(color="tab:blue", ls=":", marker="D", markersize=4))):
         vals = []
         for l in lam:
             c = DesignCondition("s", sched(float(l)), mtr.hover_operating() if l == 0 else mtr.axial_operating(float(l)),
@@ -657,9 +691,12 @@ def optimiser_study(ctx: _Ctx):
         curves.append((lam, np.array(vals), label, style))
         rows += [[label, float(l), sched(float(l)), v] for l, v in zip(lam, vals)]
     ctx.notes["composite_schedule"] = {c[2]: c[1] for c in curves}
-    fig, ax = new_axes()
+    fig, (ax, dax) = plt.subplots(2, 1, figsize=(6.6, 7.4), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
     efficiency_comparison(lam, curves, r"Composite efficiency $\eta_c$ (Eq. 35)",
-                          "Opt. 4: composite efficiency along the thrust schedule", ax, ylim=(0.5, 1.0))
+                          "Opt. 4: composite efficiency along the thrust schedule", ax, ylim=(0.5, 1.0),
+                          reference=0, diff_ax=dax)
+    ax.set_xlabel("")
+    fig.tight_layout()
     _emit_named(ctx, "Opt. 4", "opt04", "composite efficiency along a thrust schedule, hybrids vs optima",
                 "Torque-balanced at CT falling linearly from 0.016 (hover, r_c 0.82) to 0.008 at lambda_inf = 0.5 (r_c 0.95; "
                 "constant beyond). Mean over the schedule: " + ", ".join(

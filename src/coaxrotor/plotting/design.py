@@ -44,7 +44,8 @@ def collective_colors(n):
 
 def map_curves(x, values, collectives, ylabel, title=None, ax=None, xlabel=LAMBDA_LABEL, ylim=None,
                label_fmt=r"$\theta_0$ = {:.0f}$^\circ$", style=None, legend_loc="best"):
-    """One curve per collective: values[i, j] against x[j] (NaN gaps are left blank)."""
+    """One curve per collective: values[i, j] against x[j] (NaN gaps are left blank); ``legend_loc``
+    a matplotlib location or "outside" (beside the axes)."""
     ax = _ax(ax)
     cols = collective_colors(len(collectives))
     for i, th in enumerate(collectives):
@@ -57,7 +58,10 @@ def map_curves(x, values, collectives, ylabel, title=None, ax=None, xlabel=LAMBD
     ax.set_xlim(left=0)
     if ylim is not None:
         ax.set_ylim(*ylim)
-    ax.legend(fontsize=7, loc=legend_loc, ncol=2)
+    if legend_loc == "outside":  # beside the axes: never over the curves' peaks
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), ncol=1, borderaxespad=0.0)
+    else:
+        ax.legend(fontsize=7, loc=legend_loc, ncol=2)
     if title:
         ax.set_title(title, fontsize=10)
     return ax
@@ -86,8 +90,12 @@ def design_comparison(r, designs, cl_limit=None, title=None, condition="hover"):
         st = dict(d.get("style", {}))
         axes[0].plot(r, np.degrees(d["pitch_upper"]), label=f"{d['label']} upper", color=COLORS["upper"], **st)
         axes[0].plot(r, np.degrees(d["pitch_lower"]), label=f"{d['label']} lower", color=COLORS["lower"], **st)
-        axes[1].plot(r, d["chord_upper"], label=f"{d['label']} upper", color=COLORS["upper"], **st)
-        axes[1].plot(r, d["chord_lower"], label=f"{d['label']} lower", color=COLORS["lower"], **st)
+        if np.allclose(d["chord_upper"], d["chord_lower"], rtol=1e-9, atol=0.0):
+            # one planform for both rotors: one line, said so (two coincident lines hide each other)
+            axes[1].plot(r, d["chord_upper"], label=f"{d['label']} upper = lower", color="tab:purple", **st)
+        else:
+            axes[1].plot(r, d["chord_upper"], label=f"{d['label']} upper", color=COLORS["upper"], **st)
+            axes[1].plot(r, d["chord_lower"], label=f"{d['label']} lower", color=COLORS["lower"], **st)
         if "cl_upper" in d:
             rc = d.get("r_cl", r)
             axes[2].plot(rc, d["cl_upper"], label=f"{d['label']} upper", color=COLORS["upper"], **st)
@@ -110,10 +118,24 @@ def design_comparison(r, designs, cl_limit=None, title=None, condition="hover"):
     return fig
 
 
-def efficiency_comparison(x, curves, ylabel, title=None, ax=None, ylim=(0.0, 1.0)):
-    """Curves (x, y, label, style) of an efficiency against tip speed ratio."""
+def efficiency_comparison(x, curves, ylabel, title=None, ax=None, ylim=(0.0, 1.0), reference=None, diff_ax=None):
+    """Curves (x, y, label, style) of an efficiency against tip speed ratio. With ``reference`` (the
+    index of one curve) and ``diff_ax``, the differences to that curve are drawn there as well
+    (curves a few points apart are hard to tell apart on the full scale)."""
     ax = xy_curves([(xx, y, lab, st) for xx, y, lab, st in curves], (), _ax(ax), LAMBDA_LABEL, ylabel, title,
                    legend_loc="lower right")
     ax.set_ylim(*ylim)
     ax.set_xlim(left=0)
+    if reference is not None and diff_ax is not None:
+        ref = np.asarray(curves[reference][1], dtype=float)
+        for k, (xx, y, lab, st) in enumerate(curves):
+            if k != reference:
+                diff_ax.plot(xx, np.asarray(y, dtype=float) - ref, label=lab, **st)
+        diff_ax.axhline(0.0, color=curves[reference][3].get("color", "k"), lw=0.8,
+                        ls=curves[reference][3].get("ls", "-"), label=curves[reference][2])
+        diff_ax.set_ylabel(f"difference to {curves[reference][2]}")
+        diff_ax.set_xlabel(LAMBDA_LABEL)
+        diff_ax.grid(True, alpha=0.3)
+        diff_ax.set_xlim(left=0)
+        diff_ax.legend(fontsize=7, loc="best")
     return ax
