@@ -124,7 +124,9 @@ def figs_4_5(rep: Report):
             (cp_s_p, ct_s, r"Eq. 21 single, $\kappa$=1.1, $C_{d0}$=0.011", dict(color=COLORS["single"])),
             (cp_c_p, ct_c, r"Eq. 22 coaxial, $\kappa_{int}$=1.26", dict(color=COLORS["coaxial"])),
             (cp_s_f, ct_s, f"fit: $\\kappa$={fit.kappa:.3f}, $C_{{d0}}$={fit.cd0:.4f}", dict(color=COLORS["single"], ls="--")),
-            (cp_c_f, ct_c, f"fit: $\\kappa_{{int}}$={fit.kappa_int:.3f}", dict(color=COLORS["coaxial"], ls="--")),
+            (cp_c_f, ct_c, f"fit: $\\kappa_{{int}}$={fit.kappa_int:.3f} "
+             f"($\\times\\sqrt{{2}}$ = {fit.kappa_int * math.sqrt(2.0):.3f} vs two isolated rotors)",
+             dict(color=COLORS["coaxial"], ls="--")),
         ]
         pts = [(v[0], v[1], _set_label(k), MARKERS.get(k[1], "s"), _set_color(k)) for k, v in sets.items()]
         performance_polar(curves, pts, ax, f"Fig. {fig_no}: momentum theory vs Harrington rotor {rotor}")
@@ -140,7 +142,11 @@ def figs_4_5(rep: Report):
                      f"Eqs. 21-22 with the paper's kappa = 1.1, kappa_int = 1.26, Cd0 = 0.011 (solid) and with our "
                      f"least-squares fit to this rotor's data (dashed): kappa = {fit.kappa:.3f}, kappa_int = "
                      f"{fit.kappa_int:.3f}, Cd0 = {fit.cd0:.4f} (RMS CP error {100 * fit.rms_relative_error:.1f}%). "
-                     "kappa_int uses Eq. 22's printed normalisation (one rotor carrying W).",
+                     "kappa_int uses Eq. 22's printed normalisation (one rotor carrying W): a value below 1 does "
+                     "not mean that the coaxial beats two isolated rotors. Against two isolated rotors each carrying "
+                     f"W/2 (Table 1's base) the interference factor is sqrt 2 larger, {fit.kappa_int * math.sqrt(2.0):.3f} "
+                     "(a loss), and against one rotor of the same disk area carrying W it is "
+                     f"{fit.kappa_int:.3f}.",
                      png=f"fig{fig_no:02d}.png", csv=f"fig{fig_no:02d}.csv"))
         rep.notes.append(f"Fig. {fig_no} fit: kappa={fit.kappa:.3f}, kappa_int={fit.kappa_int:.3f}, Cd0={fit.cd0:.4f}")
 
