@@ -161,10 +161,34 @@ def find_brackets(f: Callable[[float], float], low: float, high: float, n: int =
     return found, (xs[: len(vals)], np.asarray(vals))
 
 
+class _NonFinite(Exception):
+    pass
+
+
 def bracketed_root(f: Callable[[float], float], a: float, b: float, xtol: float = 1e-13):
-    """Brent's method on a sign-change interval; returns (x, n_function_calls)."""
-    x, info = brentq(f, a, b, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=200, full_output=True)
-    return float(x), int(info.function_calls)
+    """Brent's method on a sign-change interval; returns (x, n_function_calls).
+
+    Never raises for the function's sake: where f at the ends does not change sign (a bracket
+    found on another evaluation of a path-dependent function) or f is not finite somewhere inside,
+    the finite sample with the smallest |f| is returned (the midpoint where there is none), so the
+    caller judges the residual at x and reports a trim that was not met."""
+    calls = [0]
+    best = [0.5 * (a + b), math.inf]
+
+    def fc(x):
+        calls[0] += 1
+        v = float(f(x))
+        if not math.isfinite(v):
+            raise _NonFinite
+        if abs(v) < best[1]:
+            best[0], best[1] = float(x), abs(v)
+        return v
+
+    try:
+        x = brentq(fc, a, b, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=200)
+    except (_NonFinite, ValueError, RuntimeError):
+        return float(best[0]), calls[0]
+    return float(x), calls[0]
 
 
 def solve_scalar(evaluate: Callable[[float], tuple], x0: float, low: float, high: float, *,

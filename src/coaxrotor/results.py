@@ -215,21 +215,45 @@ class RotorSystem(Dimensional):
         return self.upper.CT / self.lower.CT if self.lower.CT != 0 else math.inf
 
     @property
+    def extracts_energy(self) -> bool:
+        """True where a rotor of the system absorbs power from the flow (CP < 0, windmilling), the
+        system's total power is not positive, or in hover its power is below the ideal of one disk
+        area (Coleman figure of merit above 1, energy created: :func:`energy_check`): a figure of
+        merit has no meaning there."""
+        cp, ct = self.CP, self.CT
+        if cp <= 0 or any(r.CP < 0 for r in self.rotors):
+            return True
+        return self.climb_ratio == 0.0 and ct > 0 and ct**1.5 / (math.sqrt(2.0) * cp) > 1.0 + FM_MARGIN
+
+    @property
     def figure_of_merit(self) -> float:
         """System figure of merit: Coleman's Eq. 23 with computed power, CW^1.5 / (sqrt 2 CP) (a
-        single rotor's CT^1.5 / (sqrt 2 CP)); NaN where CT or CP is not positive."""
+        single rotor's CT^1.5 / (sqrt 2 CP)); NaN where CT or CP is not positive or a rotor
+        extracts energy (:attr:`extracts_energy`)."""
         from .metrics import figure_of_merit_coleman
 
-        if not (self.CP > 0 and self.CT > 0):
+        if not (self.CP > 0 and self.CT > 0) or self.extracts_energy:
             return math.nan
         return float(figure_of_merit_coleman(self.CT, self.CP))
 
     def figures_of_merit(self):
         """Every coaxial figure of merit (Eqs. 23, 27, 30 and each rotor's), see
-        :func:`coaxrotor.metrics.coaxial_figures_of_merit`."""
+        :func:`coaxrotor.metrics.coaxial_figures_of_merit`; the system's are NaN where CT or CP is
+        not positive or a rotor extracts energy (:attr:`extracts_energy`), each rotor's where its
+        own CT or CP is not positive."""
+        from dataclasses import replace
+
         from .metrics import coaxial_figures_of_merit
 
-        return coaxial_figures_of_merit(self)
+        fm = coaxial_figures_of_merit(self)
+        nan = math.nan
+        if not (self.CP > 0 and self.CT > 0) or self.extracts_energy:
+            fm = replace(fm, coleman=nan, equal_sharing=nan, thrust_sharing=nan)
+        if not (self.upper.CP > 0 and self.upper.CT > 0):
+            fm = replace(fm, upper=nan)
+        if not (self.lower.CP > 0 and self.lower.CT > 0):
+            fm = replace(fm, lower=nan)
+        return fm
 
     @property
     def efficiency(self) -> float:
@@ -327,6 +351,43 @@ class CoaxialResult(RotorSystem):
             "climb_ratio": self.climb_ratio,
             "converged": self.converged,
         }
+
+
+FM_MARGIN = 1e-9  # a hover figure of merit above 1 + FM_MARGIN is energy created
+
+
+def energy_check(upper, lower) -> tuple[bool, str]:
+    """(energy_created, note) of a rotor pair (docs/theory.md, "Energy balance of a pair").
+
+    A rotor with CP < 0 windmills: it takes power from the flow arriving at it (the lower rotor
+    from the upper rotor's slipstream, either rotor from the free stream in climb). That is noted;
+    it is possible up to what the flow carries. Energy is created where the pair's induced power,
+    CP - CP_profile - CT lambda_inf summed over both rotors (the kinetic energy its far wake
+    carries, never negative), is negative: the lower rotor then takes more from the upper
+    slipstream than the upper rotor put into it (in hover the pair's power may even be negative).
+    The model is then outside its validity (e.g. a strongly contracted slipstream, r_c <= 0.66,
+    whose prescribed speed is not slowed by what the lower rotor extracts). In hover the same
+    excess shows where no rotor windmills as a whole: the Coleman figure of merit above 1 (power
+    below the ideal of one disk area, the lower rotor's inner annuli windmilling in a slipstream
+    faster than momentum theory allows); that is reported as energy created too."""
+    notes = []
+    for name, rotor in (("upper", upper), ("lower", lower)):
+        if rotor.CP < 0.0:
+            notes.append(f"{name} rotor windmilling (CP = {rotor.CP:.3g}, CT = {rotor.CT:.3g}): it takes power "
+                         f"from the flow")
+    induced = upper.CP_induced + lower.CP_induced
+    created = induced < -1e-9 * max(abs(upper.CP) + abs(lower.CP), 1e-12)
+    cw, cp = upper.CT + lower.CT, upper.CP + lower.CP
+    fm = cw**1.5 / (math.sqrt(2.0) * cp) if (cw > 0 and cp > 0) else 0.0
+    if not created and upper.climb_ratio == 0.0 and fm > 1.0 + FM_MARGIN:
+        created = True
+        notes.insert(0, f"energy created: figure of merit {fm:.4g} above 1 in hover (power CP = {cp:.3g} below the "
+                        f"ideal CW^1.5/sqrt 2 of one disk area), outside the model's validity")
+    elif created:
+        notes.insert(0, f"energy created: the pair's induced power is negative (CP_induced = {induced:.3g}, "
+                        f"CP = {upper.CP + lower.CP:.3g}): the lower rotor takes more power from the upper "
+                        f"slipstream than the upper rotor put into it, outside the model's validity")
+    return bool(created), "; ".join(notes)
 
 
 def station_summary_message(state: np.ndarray | None = None, counts=None) -> tuple[bool, str]:

@@ -8,15 +8,18 @@ stations in the windmill/brake states). The batch solver implements the paper's 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numba import njit, prange
 
-from ._validation import InputError, finite_array
+from ._validation import InputError, finite_array, in_range
 from .bemt import kernels as K
 from .bemt.solver import BEMTSettings, prepare_coaxial
 from .operating import Atmosphere
+from .results import FM_MARGIN
 
 
 @njit(cache=True, parallel=True)
@@ -78,7 +81,7 @@ class CoaxialBatchResult:
     CT_lower: np.ndarray
     CQ_lower: np.ndarray
     CP_profile_lower: np.ndarray
-    converged: np.ndarray  # all stations converged
+    converged: np.ndarray  # all stations converged and no energy created (as solve_coaxial)
     n_brake_stations: np.ndarray
     message: str
 
@@ -107,6 +110,38 @@ class CoaxialBatchResult:
         return ds
 
 
+def _shared_sections(prep):
+    """One section blob for both rotors (the lower rotor's table offsets rebased), made once per
+    prepared coaxial."""
+    cached = prep.__dict__.get("_batch_sections")
+    if cached is None:
+        from .airfoils.base import KIND_TABLE, P_TAB_OFFSET
+
+        up, lo = prep.upper, prep.lower
+        blob = np.concatenate([up.blob, lo.blob])
+        parl = lo.params.copy()
+        parl[lo.kinds == KIND_TABLE, P_TAB_OFFSET] += up.blob.size
+        cached = (blob, parl)
+        object.__setattr__(prep, "_batch_sections", cached)
+    return cached
+
+
+POINTS_PER_THREAD = 128
+
+
+def _run_batch_kernel(ts, cr, cu, cl, prep, blob, parl, settings, atmosphere, totals):
+    up, lo = prep.upper, prep.lower
+    form, tip, root, swirl, variant, high_thrust, carry_swirl = settings._codes
+    _coaxial_batch_kernel(
+        ts, cr, cu, cl,
+        up.r, up.dr, up.sigma, up.twist, up.chord, up.kinds, up.params, float(up.n_blades), up.root_cutout,
+        lo.r, lo.dr, lo.sigma, lo.twist, lo.chord, lo.kinds, parl, float(lo.n_blades), lo.root_cutout,
+        blob, atmosphere.density, atmosphere.viscosity, atmosphere.speed_of_sound, prep.coaxial.wake_contraction,
+        variant, form, tip, root, swirl, high_thrust, carry_swirl, prep.coaxial.separation / prep.coaxial.radius,
+        settings.tolerance, settings.max_iterations, totals,
+    )
+
+
 def batch_coaxial(coaxial, tip_speed, climb_ratio, collective_upper, collective_lower,
                   settings: BEMTSettings = BEMTSettings(), atmosphere: Atmosphere = Atmosphere()) -> CoaxialBatchResult:
     """Coaxial BEMT at many operating points at once (arrays broadcast together): tip speed
@@ -119,27 +154,46 @@ def batch_coaxial(coaxial, tip_speed, climb_ratio, collective_upper, collective_
         ("collective_lower", collective_lower))))
     if np.any(ts <= 0):
         raise InputError("tip_speed", tip_speed, "positive tip speeds")
-    ts, cr, cu, cl = (np.ascontiguousarray(a, dtype=float) for a in (ts, cr, cu, cl))
+    # the ranges solve_coaxial accepts (one message per field, naming the first bad point)
+    for name, arr in (("collective_upper", cu), ("collective_lower", cl)):
+        bad = np.flatnonzero(np.abs(arr) > 0.5 * math.pi)
+        if bad.size:
+            in_range(f"{name}[{int(bad[0])}]", float(arr.ravel()[bad[0]]), -0.5 * math.pi, 0.5 * math.pi)
+    # always fresh, writable, contiguous float64 arrays: the compiled kernel is specialised on the
+    # arrays' flags, and a broadcast view or a caller's read-only array would compile another one
+    ts, cr, cu, cl = (np.array(a, dtype=np.float64, order="C", copy=True).reshape(-1) for a in (ts, cr, cu, cl))
     prep = prepare_coaxial(coaxial, settings)
-    up, lo = prep.upper, prep.lower
-    # one shared section blob: rebase the lower rotor's table offsets
-    from .airfoils.base import KIND_TABLE, P_TAB_OFFSET
-
-    blob = np.concatenate([up.blob, lo.blob])
-    parl = lo.params.copy()
-    parl[lo.kinds == KIND_TABLE, P_TAB_OFFSET] += up.blob.size
-    form, tip, root, swirl, variant, high_thrust, carry_swirl = settings._codes
+    blob, parl = _shared_sections(prep)
     totals = np.zeros((ts.size, 8))
-    _coaxial_batch_kernel(
-        ts, cr, cu, cl,
-        up.r, up.dr, up.sigma, up.twist, up.chord, up.kinds, up.params, float(up.n_blades), up.root_cutout,
-        lo.r, lo.dr, lo.sigma, lo.twist, lo.chord, lo.kinds, parl, float(lo.n_blades), lo.root_cutout,
-        blob, atmosphere.density, atmosphere.viscosity, atmosphere.speed_of_sound, prep.coaxial.wake_contraction,
-        variant, form, tip, root, swirl, high_thrust, carry_swirl, prep.coaxial.separation / prep.coaxial.radius,
-        settings.tolerance, settings.max_iterations, totals,
-    )
-    ok = totals[:, 6] == 0
-    n_bad = int(np.sum(~ok))
-    msg = "converged" if n_bad == 0 else f"{n_bad} of {ts.size} point(s) had unconverged stations"
+    # threads only where a batch is large enough to pay their start and join (an OpenMP team's
+    # fixed cost is 0.05 ms on an idle machine but 5-10 ms on a loaded one; a point costs about
+    # 0.07 ms at 100 stations per rotor)
+    n_threads = numba.get_num_threads()
+    use = max(1, min(n_threads, ts.size // POINTS_PER_THREAD))
+    if use != n_threads:
+        numba.set_num_threads(use)
+    try:
+        _run_batch_kernel(ts, cr, cu, cl, prep, blob, parl, settings, atmosphere, totals)
+    finally:
+        if use != n_threads:
+            numba.set_num_threads(n_threads)
+    stations_ok = totals[:, 6] == 0
+    # as solve_coaxial: a pair whose induced power is negative creates energy (results.energy_check)
+    cp = totals[:, 1] + totals[:, 4]
+    induced = cp - totals[:, 2] - totals[:, 5] - (totals[:, 0] + totals[:, 3]) * cr
+    created = induced < -1e-9 * np.maximum(np.abs(totals[:, 1]) + np.abs(totals[:, 4]), 1e-12)
+    cw = totals[:, 0] + totals[:, 3]
+    with np.errstate(all="ignore"):
+        fm = np.where((cw > 0) & (cp > 0), np.maximum(cw, 0.0) ** 1.5 / (math.sqrt(2.0) * cp), 0.0)
+    created |= (cr == 0.0) & (fm > 1.0 + FM_MARGIN)
+    ok = stations_ok & ~created
+    n_bad = int(np.sum(~stations_ok))
+    parts = []
+    if n_bad:
+        parts.append(f"{n_bad} of {ts.size} point(s) had unconverged stations")
+    if np.any(created):
+        parts.append(f"{int(np.sum(created))} of {ts.size} point(s) create energy (negative induced power of the "
+                     f"pair, or a hover figure of merit above 1; not converged)")
+    msg = "; ".join(parts) if parts else "converged"
     return CoaxialBatchResult(ts, cr, cu, cl, totals[:, 0], totals[:, 1], totals[:, 2], totals[:, 3],
                               totals[:, 4], totals[:, 5], ok, totals[:, 7].astype(int), msg)

@@ -28,6 +28,7 @@ from .bemt.solver import (
     rotor_result,
     solve_stations,
     coaxial_stations,
+    with_energy_check,
     prepare_coaxial,
     prepare_rotor,
 )
@@ -60,13 +61,18 @@ class RotorEvaluator:
         self.air = air
         self.settings = settings
         self.guess = None
+        self.cold = False  # True: every evaluation starts its stations cold, exactly as solve_rotor does
         self.out = None
         self.lam_in = None
         self.theta = None
 
-    def run(self, collective: float, lam_in: np.ndarray):
+    def run(self, collective: float, lam_in: np.ndarray, cold: bool = False):
+        """Totals at a collective; ``cold`` (or ``self.cold``) starts the stations from Eq. 15 as a
+        fixed-collective solve does, otherwise from the previous evaluation's inflow (faster, but
+        where an annulus has several roots the answer can depend on the path)."""
         theta = collective + self.prep.twist
-        out = solve_stations(self.prep, self.air, theta, lam_in, self.settings, self.guess)
+        guess = None if (cold or self.cold) else self.guess
+        out = solve_stations(self.prep, self.air, theta, lam_in, self.settings, guess)
         return self.load(collective, lam_in, out)
 
     def load(self, collective, lam_in, out):
@@ -99,10 +105,13 @@ class CoaxialEvaluator:
         self.lower = RotorEvaluator(prep.lower, air, settings)
         self.mutual = settings.upper_inflow == "lower-induced"
         self.coupling_residual = 0.0
+        self.cold = False  # True: every evaluation as solve_coaxial (see run)
 
-    def run(self, cu, cl):
-        """Totals (CTu, CQu, CTl, CQl) and derivative blocks w.r.t. (cu, cl)."""
-        guesses = (self.upper.guess, self.lower.guess)
+    def run(self, cu, cl, cold: bool = False):
+        """Totals (CTu, CQu, CTl, CQl) and derivative blocks w.r.t. (cu, cl). ``cold`` (or
+        ``self.cold``): both rotors' stations started as :func:`solve_coaxial` starts them, so the
+        evaluation is a function of (cu, cl) alone and equals the fixed-collective solve."""
+        guesses = None if (cold or self.cold) else (self.upper.guess, self.lower.guess)
         cs = coaxial_stations(self.prep, self.air, cu, cl, self.settings, guesses)
         self.coupling_residual = cs.coupling_residual
         self.rc = cs.wake_contraction
@@ -129,7 +138,11 @@ class CoaxialEvaluator:
         lo = self.lower.result(trim=trim)
         ok = converged and up.converged and lo.converged
         if converged and not ok:
-            message = f"{message}; upper: {up.message}; lower: {lo.message}"
+            message = f"trim met but stations did not converge: upper: {up.message}; lower: {lo.message}"
+        if self.coupling_residual > 1e-10:
+            ok = False
+            message += f"; rotor-rotor coupling not converged (residual {self.coupling_residual:.2e})"
+        message, ok = with_energy_check(up, lo, message, ok)
         return CoaxialResult(
             upper=up, lower=lo, wake_contraction=self.rc, lower_inflow_model=self.settings.lower_inflow,
             converged=ok, message=message, n_iterations=trim.n_iterations, residual=trim.residual, trim=trim,
@@ -169,9 +182,17 @@ def _shifted(value_and_slope, target):
 
 
 # ---------------------------------------------------------------------------------------------
+TRIM_LIMIT = 1e-8  # the largest relative trim residual accepted as converged (the bracketing's limit)
+
+
 def trim_rotor(rotor, operating, target_CT: float, settings: BEMTSettings = BEMTSettings(),
                collective_range: CollectiveRange = CollectiveRange()) -> RotorResult:
-    """Isolated rotor trimmed to a thrust coefficient by its collective."""
+    """Isolated rotor trimmed to a thrust coefficient by its collective.
+
+    The result is the fixed-collective solve at the trimmed collective (:func:`solve_rotor`,
+    stations started cold) and its residual is that solve's: Newton runs warm-started, and where
+    the cold solve at its answer misses the tolerance (an annulus with several roots, the warm
+    path on another one) the trim is repeated with cold evaluations."""
     target = finite_float("target_CT", target_CT)
     prep = prepare_rotor(rotor, settings)
     air = RotorAir(operating, prep.radius)
@@ -185,10 +206,24 @@ def trim_rotor(rotor, operating, target_CT: float, settings: BEMTSettings = BEMT
     scale = max(abs(target), 1e-6)
     x, ok, n, res, method, msg = _trim_1d(f, target, _initial_collective(prep, target, air.climb_ratio),
                                           collective_range, scale)
-    ev.run(x, lam_in)
-    info = TrimInfo("thrust", target, n, res, method)
-    out = ev.result(trim=info, n_iterations=n, residual=res, converged=ok and ev.stations_ok(), message=msg)
-    return out
+    final = abs(ev.run(x, lam_in, cold=True)[0] - target) / scale
+    n += 1
+    if ok and final > max(RELATIVE_TOLERANCE, res) * 1.01 + 1e-15:
+        ev.cold = True
+        x2, ok2, n2, res2, method2, msg2 = _trim_1d(f, target, x, collective_range, scale)
+        n += n2 + 1
+        final2 = abs(ev.run(x2, lam_in)[0] - target) / scale
+        if ok2 or final2 < final:
+            x, ok, res, method, msg, final = x2, ok2, res2, method2, msg2, final2
+        else:
+            ev.run(x, lam_in)
+    if ok and final > TRIM_LIMIT:
+        ok, msg = False, (f"the thrust residual {final:.3g} of the solve at the trimmed collective is above the "
+                          f"limit {TRIM_LIMIT:g}")
+    if ok and not ev.stations_ok():
+        ok, msg = False, "trim met but stations did not converge"
+    info = TrimInfo("thrust", target, n, final, method)
+    return ev.result(trim=info, n_iterations=n, residual=final, converged=ok, message=msg)
 
 
 def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balance",
@@ -220,11 +255,32 @@ def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balan
             ok, x, n2, res, totals = _newton_coaxial(ev, target, mode, x1, collective_range, scale)
             n_it += n2
     if ok:
+        # the answer must be the fixed-collective solve at x (stations started cold): check it, and
+        # where the warm-started path ended on another station root, repeat Newton with cold evaluations
+        ok, x, totals, res, n_extra = _cold_check(ev, target, mode, x, collective_range, scale, res)
+        n_it += n_extra
+    if ok:
         info = TrimInfo(mode, target, n_it, res, "newton")
         if totals[0] < 0.0 or totals[2] < 0.0:
             return ev.result(info, False, "negative thrust: the trim needs a rotor with negative thrust")
         return ev.result(info, True, "converged")
     return _coaxial_bracketing(ev, target, mode, collective_range, scale, n_it)
+
+
+def _cold_check(ev: "CoaxialEvaluator", target, mode, x, bounds, scale, res):
+    """Re-evaluate a converged coaxial trim cold (as :func:`solve_coaxial`); accept where it still
+    meets the tolerance, else run Newton again from x with every evaluation cold. Returns
+    (ok, x, totals, residual, n_evaluations) with the model left at x, cold."""
+    totals, derivs = ev.run(float(x[0]), float(x[1]), cold=True)
+    _, _, res_cold = _coaxial_residuals(totals, derivs, target, mode, scale)
+    if res_cold <= max(RELATIVE_TOLERANCE, res) * 1.01 + 1e-15 and ev.stations_ok():
+        return True, x, totals, res_cold, 1
+    ev.cold = True
+    try:
+        ok, x2, n2, res2, totals2 = _newton_coaxial(ev, target, mode, x, bounds, scale)
+    finally:
+        ev.cold = False
+    return ok, x2, totals2, res2, 1 + n2
 
 
 def _coaxial_residuals(totals, derivs, target, mode, scale):
@@ -267,56 +323,77 @@ def _newton_coaxial(ev: CoaxialEvaluator, target, mode, x0, bounds, scale, max_i
 def _coaxial_bracketing(ev: CoaxialEvaluator, cw, mode, bounds, scale, n_prev):
     """Nested Brent: for each upper collective find the lower collective meeting the thrust
     condition (CTu + CTl = CW, or CTl = CW/2), then the upper collective meeting the second
-    (CQu = CQl, or CTu = CW/2). Needs no derivatives; used when Newton fails."""
+    (CQu = CQl, or CTu = CW/2). Needs no derivatives; used when Newton fails. Every evaluation is
+    cold (as :func:`solve_coaxial`), so the nested functions depend on the collectives alone and a
+    bracket found on the grid is a bracket for Brent; the driver's ``bracketed_root`` never raises."""
     count = [n_prev]
     last = {}
 
-    def inner(cu):
-        def h(cl):
-            count[0] += 1
-            CTu, CQu, CTl, CQl = ev.run(cu, cl)[0]
-            return (CTu + CTl - cw) if mode == "torque-balance" else (CTl - 0.5 * cw)
+    def thrust_miss(cu, cl):
+        count[0] += 1
+        CTu, CQu, CTl, CQl = ev.run(cu, cl, cold=True)[0]
+        return (CTu + CTl - cw) if mode == "torque-balance" else (CTl - 0.5 * cw)
 
+    def inner(cu):
+        """(cl or None, the best cl, its thrust miss)."""
+        h = lambda cl: thrust_miss(cu, cl)
         found, (xs, vals) = find_brackets(h, bounds.low, bounds.high, n=16)
         if not found:
-            k = int(np.nanargmin(np.abs(vals)))
-            return None, xs[k], vals[k]
+            finite = np.isfinite(vals)
+            if not finite.any():
+                return None, xs[len(xs) // 2], math.inf
+            k = int(np.nanargmin(np.where(finite, np.abs(vals), np.nan)))
+            return None, float(xs[k]), float(vals[k])
         cl, _ = bracketed_root(h, *found[0])
-        return cl, cl, 0.0
+        miss = h(cl)
+        if not (math.isfinite(miss) and abs(miss) <= TRIM_LIMIT * scale):
+            return None, cl, miss
+        return cl, cl, miss
 
     def outer(cu):
         cl, cl_best, miss = inner(cu)
         if cl is None:
-            last["fail"] = (cu, cl_best, miss)
+            if abs(miss) < abs(last.get("fail", (0.0, 0.0, math.inf))[2]):
+                last["fail"] = (cu, cl_best, miss)
             return math.nan
-        CTu, CQu, CTl, CQl = ev.run(cu, cl)[0]
-        last["ok"] = (cu, cl)
+        count[0] += 1
+        CTu, CQu, CTl, CQl = ev.run(cu, cl, cold=True)[0]
         return (CQu - CQl) if mode == "torque-balance" else (CTu - 0.5 * cw)
 
     found, (xs, vals) = find_brackets(outer, bounds.low, bounds.high, n=16)
     vals = np.asarray(vals, dtype=float)
-    if not found:
-        finite = np.isfinite(vals)
-        if not np.any(finite):
-            cu, cl, miss = last.get("fail", (xs[len(xs) // 2], xs[len(xs) // 2], math.nan))
-            ev.run(cu, cl)
-            info = TrimInfo(mode, cw, count[0], math.inf, "bracketing")
-            return ev.result(info, False, "stall: no collectives in the range reach the target thrust "
-                                          f"CT = {cw:.6g} (closest miss {miss:.3g})")
-        k = int(np.nanargmin(np.abs(np.where(finite, vals, np.nan))))
-        cl, _, _ = inner(xs[k])
-        ev.run(xs[k], cl)
-        what = "torque balance" if mode == "torque-balance" else "equal thrust"
-        info = TrimInfo(mode, cw, count[0], float(abs(vals[k])) / scale, "bracketing")
-        return ev.result(info, False, f"no {what} within the collective range (closest |residual| = "
-                                      f"{abs(vals[k]):.3g} at upper collective {math.degrees(xs[k]):.2f} deg)")
-    cu, _ = bracketed_root(outer, *found[0])
-    cl, _, _ = inner(cu)
-    totals, derivs = ev.run(cu, cl)
+    what = "torque balance" if mode == "torque-balance" else "equal thrust"
+    if found:
+        cu, _ = bracketed_root(outer, *found[0])
+        cl, cl_best, miss = inner(cu)
+        if cl is not None:
+            totals, derivs = ev.run(cu, cl, cold=True)
+            _, _, res = _coaxial_residuals(totals, derivs, cw, mode, scale)
+            ok = res <= TRIM_LIMIT and ev.stations_ok()
+            if ok:
+                msg = "converged"
+            elif res > TRIM_LIMIT:
+                msg = f"bracketing ended with relative residual {res:.3g} (limit {TRIM_LIMIT:g})"
+            else:
+                msg = "trim met but stations did not converge"
+            if ok and (totals[2] < 0.0 or totals[0] < 0.0):
+                ok, msg = False, "negative thrust: the trim needs a rotor with negative thrust"
+            info = TrimInfo(mode, cw, count[0], res, "bracketing")
+            return ev.result(info, ok, msg)
+        # the thrust condition failed at the root of the outer function: report as without a bracket
+        vals = np.where(np.isfinite(vals), vals, np.nan)
+    finite = np.isfinite(vals)
+    if not np.any(finite):
+        cu, cl, miss = last.get("fail", (xs[len(xs) // 2], xs[len(xs) // 2], math.inf))
+        totals, derivs = ev.run(cu, cl, cold=True)
+        _, _, res = _coaxial_residuals(totals, derivs, cw, mode, scale)
+        info = TrimInfo(mode, cw, count[0], res, "bracketing")
+        return ev.result(info, False, "stall: no collectives in the range reach the target thrust "
+                                      f"CT = {cw:.6g} (closest miss {miss:.3g})")
+    k = int(np.nanargmin(np.abs(np.where(finite, vals, np.nan))))
+    cl, cl_best, _ = inner(xs[k])
+    totals, derivs = ev.run(float(xs[k]), float(cl_best), cold=True)
     _, _, res = _coaxial_residuals(totals, derivs, cw, mode, scale)
-    ok = res <= 1e-8 and ev.stations_ok()
-    msg = "converged" if ok else f"bracketing ended with relative residual {res:.3g}"
-    if ok and (totals[2] < 0.0 or totals[0] < 0.0):
-        ok, msg = False, "negative thrust: the trim needs a rotor with negative thrust"
     info = TrimInfo(mode, cw, count[0], res, "bracketing")
-    return ev.result(info, ok, msg)
+    return ev.result(info, False, f"no {what} within the collective range (closest |residual| = "
+                                  f"{abs(vals[k]):.3g} at upper collective {math.degrees(xs[k]):.2f} deg)")

@@ -38,13 +38,23 @@ def ring_axial_velocity(r, zeta, a):
     return (ellipk(m) + (a * a - r * r - zeta * zeta) / denom * ellipe(m)) / (2.0 * math.pi * np.sqrt(d2))
 
 
+@lru_cache(maxsize=8)
+def _gauss_unit(n_quad: int):
+    """Gauss-Legendre nodes and weights on [0, 1] (computed once per order: numpy's leggauss
+    solves an eigenproblem, 30 ms at 200 points, and an influence matrix needs one per cylinder)."""
+    t, w = np.polynomial.legendre.leggauss(n_quad)
+    t = 0.5 * (t + 1.0)
+    w = 0.5 * w
+    t.setflags(write=False)
+    w.setflags(write=False)
+    return t, w
+
+
 def cylinder_axial_velocity(r, z, a, n_quad: int = 200):
     """Axial velocity at radius r, a distance z UPSTREAM of the start plane, of a semi-infinite
     vortex cylinder of radius a and unit sheet strength (far inside velocity 1, 1/2 at its start on
     the axis). Integrates rings along the cylinder with s = z_a t / (1 - t) clustering."""
-    t, w = np.polynomial.legendre.leggauss(n_quad)
-    t = 0.5 * (t + 1.0)
-    w = 0.5 * w
+    t, w = _gauss_unit(int(n_quad))
     scale = max(a, 1e-3)
     s = scale * t / (1.0 - t)
     ds = scale * w / (1.0 - t) ** 2

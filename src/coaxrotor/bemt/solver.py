@@ -17,7 +17,7 @@ from .._validation import InputError, choice, finite_float, in_range, positive_i
 from ..airfoils import pack_sections
 from ..geometry import CoaxialRotor, Rotor
 from ..operating import OperatingPoint
-from ..results import CoaxialResult, Normalisation, RotorResult, station_summary_message
+from ..results import CoaxialResult, Normalisation, RotorResult, energy_check, station_summary_message
 from . import kernels as K
 
 FORMS = ("small-angle", "general")
@@ -192,6 +192,25 @@ def annuli(root_cutout: float, n: int, spacing: str = "uniform") -> tuple[np.nda
     return 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
 
 
+_PREPARED: dict = {}  # (id(input), n_stations, spacing) -> (input, prepared): inputs are frozen
+_PREPARED_MAX = 16
+
+
+def _remember(obj, settings, make):
+    """The prepared form of a frozen input, made once per (object, n_stations, spacing): a sweep or
+    a series of trims of one rotor then pays the discretisation (sections per station) once. The
+    input is held with its entry, so its id cannot be reused while the entry lives."""
+    key = (id(obj), settings.n_stations, settings.spacing)
+    hit = _PREPARED.get(key)
+    if hit is not None and hit[0] is obj:
+        return hit[1]
+    prepared = make()
+    if len(_PREPARED) >= _PREPARED_MAX:
+        _PREPARED.pop(next(iter(_PREPARED)))
+    _PREPARED[key] = (obj, prepared)
+    return prepared
+
+
 def prepare_rotor(rotor: Rotor, settings: BEMTSettings = BEMTSettings()) -> PreparedRotor:
     """Discretise a rotor for the BEMT kernels."""
     if isinstance(rotor, PreparedRotor):
@@ -200,6 +219,10 @@ def prepare_rotor(rotor: Rotor, settings: BEMTSettings = BEMTSettings()) -> Prep
         rotor = rotor.rotor
     if not isinstance(rotor, Rotor):
         raise InputError("rotor", rotor, "a coaxrotor.Rotor")
+    return _remember(rotor, settings, lambda: _prepare_rotor(rotor, settings))
+
+
+def _prepare_rotor(rotor: Rotor, settings: BEMTSettings) -> PreparedRotor:
     blade = rotor.blade
     r, dr = annuli(blade.root_cutout, settings.n_stations, settings.spacing)
     chord = blade.chord_at(r)
@@ -339,7 +362,8 @@ def prepare_coaxial(coaxial, settings: BEMTSettings = BEMTSettings()) -> Prepare
         coaxial = coaxial.coaxial
     if not isinstance(coaxial, CoaxialRotor):
         raise InputError("coaxial", coaxial, "a coaxrotor.CoaxialRotor")
-    return PreparedCoaxial(coaxial, prepare_rotor(coaxial.upper, settings), prepare_rotor(coaxial.lower, settings))
+    return _remember(coaxial, settings, lambda: PreparedCoaxial(coaxial, prepare_rotor(coaxial.upper, settings),
+                                                                prepare_rotor(coaxial.lower, settings)))
 
 
 def lower_incoming_inflow(prep: PreparedCoaxial, upper_out: np.ndarray, climb_ratio: float,
@@ -424,6 +448,18 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
     return CoaxialStations(out_u, lam_in_u, out_l, lam_in_l, vt_in_l, (idx, w, inside), float(rc), n_pass, resid)
 
 
+def with_energy_check(up: RotorResult, lo: RotorResult, message: str, converged: bool) -> tuple[str, bool]:
+    """The system message and flag of a pair with :func:`coaxrotor.results.energy_check`: a
+    windmilling rotor is noted in the SYSTEM message (converged unchanged); a pair that creates
+    energy is not converged, whatever its residuals."""
+    created, note = energy_check(up, lo)
+    if not note:
+        return message, converged
+    if created:
+        return (note if message == "converged" else f"{note}; {message}"), False
+    return f"{message}; {note}", converged
+
+
 def _coaxial_from_angles(prep, air, cu, cl_, settings, trim=None, **kw) -> CoaxialResult:
     cs = coaxial_stations(prep, air, cu, cl_, settings)
     n_pass, resid = cs.n_passes, cs.coupling_residual
@@ -438,6 +474,7 @@ def _coaxial_from_angles(prep, air, cu, cl_, settings, trim=None, **kw) -> Coaxi
         message = "converged" if converged else f"upper: {up.message}; lower: {lo.message}"
         if not coupled:
             message += f"; rotor-rotor coupling not converged after {n_pass} passes (residual {resid:.2e})"
+    message, converged = with_energy_check(up, lo, message, converged)
     rc = cs.wake_contraction
     return CoaxialResult(
         upper=up, lower=lo, wake_contraction=rc, lower_inflow_model=settings.lower_inflow,
