@@ -276,6 +276,24 @@ def _stalled(rr) -> float:
     return float(np.sum(rr.dr[bad]) / np.sum(rr.dr))
 
 
+def _load_onset(collective, thrust, loading) -> float:
+    """Stall onset from the loads: the blade loading at which the thrust gained per unit collective,
+    dCT/dtheta_0, stops growing (the inflection of CT(theta_0)); below it more pitch buys more lift
+    per degree (the inflow grows slower than the pitch), beyond it stall spreading along the span
+    takes lift away faster. Root stall present at every thrust does not move it."""
+    th = np.asarray(collective, dtype=float)
+    ct = np.asarray(thrust, dtype=float)
+    load = np.asarray(loading, dtype=float)
+    if th.size < 4:
+        return math.nan
+    kmax = int(np.argmax(load))
+    slope = np.gradient(ct, th)[: kmax + 1]
+    # past the low-thrust start (a rotor barely lifting has a spurious slope): from the smallest slope
+    # of the first half of the sweep
+    k0 = int(np.argmin(slope[: max(kmax // 2, 1)]))
+    return float(load[k0 + int(np.argmax(slope[k0:]))])
+
+
 def _onset(stalled, loading, level=0.10) -> float:
     """Blade loading where the stalled span first reaches ``level`` above its minimum along a sweep."""
     k0 = int(np.argmin(stalled))
@@ -391,14 +409,24 @@ def mtr_studies(ctx: _Ctx):
               "Fig. 33: FM vs blade loading, optimum hover MTR rotor", ax)
     ku = int(np.argmax(arr[:, col["CT_over_sigma_upper"]]))
     kl = int(np.argmax(arr[:, col["CT_over_sigma_lower"]]))
-    on_u = _onset(arr[:, col["stalled_span_upper"]], arr[:, col["CT_over_sigma_upper"]])
-    on_l = _onset(arr[:, col["stalled_span_lower"]], arr[:, col["CT_over_sigma_lower"]])
+    th0 = np.radians(arr[:, col["mean_collective_deg"]])
+    on_u = _load_onset(th0, arr[:, col["CT_upper"]], arr[:, col["CT_over_sigma_upper"]])
+    on_l = _load_onset(th0, arr[:, col["CT_lower"]], arr[:, col["CT_over_sigma_lower"]])
+    span_u = _onset(arr[:, col["stalled_span_upper"]], arr[:, col["CT_over_sigma_upper"]])
+    span_l = _onset(arr[:, col["stalled_span_lower"]], arr[:, col["CT_over_sigma_lower"]])
+    for on, k in ((on_u, "upper"), (on_l, "lower")):
+        if math.isfinite(on):
+            ax.axvline(on, color=U if k == "upper" else L, lw=0.8, ls=":", label=f"stall onset, {k} (from the loads)")
+    ax.legend(fontsize=8, loc="lower right")
     ctx.notes["mtr_stall"] = (float(arr[ku, col["CT_over_sigma_upper"]]), float(arr[kl, col["CT_over_sigma_lower"]]))
     _emit(ctx, 33, "figure of merit versus blade loading coefficient for the optimized MTR rotor in hovering flight",
           f"Each rotor against its own CT/sigma. Stall begins at the root (cl proportional to 1/r on an ideal untapered "
           f"blade; the root is also stalled at low thrust, where the large inboard pitch meets little inflow) and "
-          f"spreads outwards: 10 % of the span is stalled at CTu/sigma = {on_u:.3f} (upper) and CTl/sigma = {on_l:.3f} "
-          "(lower) (paper: stall onset at about 0.14 and 0.155); the thrust peaks at CTu/sigma = "
+          f"spreads outwards. Stall onset from the loads (dotted: where the thrust gained per degree of collective "
+          f"stops growing, the inflection of CT(theta_0)) at CTu/sigma = {on_u:.3f} (upper) and CTl/sigma = {on_l:.3f} "
+          f"(lower) (paper: stall onset at about 0.14 and 0.155); 10 % of the span is past the stall angle at "
+          f"{span_u:.3f} and {span_l:.3f} (a span measure that the root, stalled at every thrust, makes early); "
+          "the thrust peaks at CTu/sigma = "
           f"{arr[ku, col['CT_over_sigma_upper']]:.3f} and CTl/sigma = {arr[kl, col['CT_over_sigma_lower']]:.3f}. The "
           "upper rotor, at the higher blade loading, sets the system's stall margin.", ax.figure,
           header, arr.tolist(), _params())
