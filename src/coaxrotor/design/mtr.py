@@ -79,14 +79,19 @@ def mtr_coaxial(root_cutout: float = ROOT_CUTOUT, taper_ratio: float = 1.0, soli
                         wake_contraction=wake_contraction)
 
 
-def hover_operating() -> OperatingPoint:
-    """Hover at ISA sea level, Omega R = 206 m/s."""
-    return OperatingPoint(tip_speed=TIP_SPEED, atmosphere=Atmosphere.isa(0.0))
+# the paper does not state the MTR's tip speed; 206 m/s is this project's choice (module docstring);
+# the tip-speed study of ``coaxrotor reproduce`` (fig_mtr_tip_speed) repeats the axial studies at this one
+ALTERNATIVE_TIP_SPEED = 240.0  # m/s
 
 
-def axial_operating(climb_ratio: float) -> OperatingPoint:
-    """Axial flight at ISA 20,000 ft, Omega R = 206 m/s, V = lambda_inf Omega R."""
-    return OperatingPoint(tip_speed=TIP_SPEED, climb_speed=climb_ratio * TIP_SPEED,
+def hover_operating(tip_speed: float = TIP_SPEED) -> OperatingPoint:
+    """Hover at ISA sea level, Omega R = ``tip_speed`` (default 206 m/s)."""
+    return OperatingPoint(tip_speed=tip_speed, atmosphere=Atmosphere.isa(0.0))
+
+
+def axial_operating(climb_ratio: float, tip_speed: float = TIP_SPEED) -> OperatingPoint:
+    """Axial flight at ISA 20,000 ft, Omega R = ``tip_speed`` (default 206 m/s), V = lambda_inf Omega R."""
+    return OperatingPoint(tip_speed=tip_speed, climb_speed=climb_ratio * tip_speed,
                           atmosphere=Atmosphere.isa(CRUISE_ALTITUDE))
 
 

@@ -736,6 +736,56 @@ def optimiser_study(ctx: _Ctx):
                 fig, ["design", "climb_ratio", "CT", "eta_composite"], rows, extra)
 
 
+def mtr_tip_speed_study(ctx: _Ctx):
+    """The MTR's unstated tip speed: the hover and axial optima designed and mapped at 206 m/s (this
+    project's choice) and 240 m/s; the best torque-balanced system efficiency at each tip speed ratio
+    (the envelope over the mean collective) for each design and tip speed."""
+    from ..plotting import new_axes
+
+    st = mtr.mtr_settings()
+    lam = _lambda_grid(ctx.quick)
+    ths = _collective_grid(ctx.quick)
+    base = mtr.mtr_coaxial(mtr.ROOT_CUTOUT)
+    fig, ax = new_axes()
+    rows, summary = [], {}
+    styles = {mtr.TIP_SPEED: "-", mtr.ALTERNATIVE_TIP_SPEED: "--"}
+    for vt in (mtr.TIP_SPEED, mtr.ALTERNATIVE_TIP_SPEED):
+        for name, ct, rc, op, colr in (
+                ("hover optimum", mtr.HOVER_CT, mtr.HOVER_WAKE_CONTRACTION, mtr.hover_operating(vt), "tab:blue"),
+                ("axial optimum", mtr.AXIAL_CT, mtr.AXIAL_WAKE_CONTRACTION,
+                 mtr.axial_operating(mtr.AXIAL_CLIMB_RATIO, vt), "tab:red")):
+            d = ideal_coaxial(base, op, ct, "torque-balance", rc, st, design_lift="linear")
+            m = axial_map(d.coaxial.with_wake_contraction(mtr.AXIAL_WAKE_CONTRACTION),
+                          lambda l, vt=vt: mtr.axial_operating(float(l), vt), ths, lam, st)
+            env = np.array([np.nanmax(m.eta[:, j]) if np.any(np.isfinite(m.eta[:, j])) else np.nan
+                            for j in range(lam.size)])
+            ax.plot(lam, env, styles[vt], color=colr, marker=".", label=f"{name}, Omega R = {vt:g} m/s")
+            ok = np.isfinite(env)
+            jbest = int(np.nanargmax(env)) if ok.any() else 0
+            # the highest tip speed ratio still within 0.02 of the best efficiency
+            hold = float(lam[ok & (env >= np.nanmax(env) - 0.02)].max()) if ok.any() else math.nan
+            summary[(name, vt)] = (float(lam[jbest]), float(np.nanmax(env)) if ok.any() else math.nan, hold)
+            rows += [[name, vt, float(l), e] for l, e in zip(lam, env)]
+    ax.set_xlabel(r"Tip speed ratio, $\lambda_\infty = V_\infty/\Omega R$")
+    ax.set_ylabel(r"Best system propulsive efficiency, $\eta$ (Eq. 31)")
+    ax.set_ylim(0, 1)
+    ax.set_xlim(left=0)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right", handlelength=3.5)
+    ax.set_title("MTR: best torque-balanced efficiency at two tip speeds", fontsize=10)
+    text = "; ".join(f"{n} at {v:g} m/s peaks at lambda {a:.2f} (eta {b:.3f}), within 0.02 of it up to {c:.2f}"
+                     for (n, v), (a, b, c) in summary.items())
+    ctx.notes["mtr_tip_speed"] = summary
+    _emit_named(ctx, "MTR tip speed", "mtr_tip_speed", "the MTR studies at 206 and 240 m/s tip speed",
+                "The paper does not state the MTR's tip speed; the studies use 206 m/s. Each design (ideal twist, "
+                "torque balance, r_c 0.82 hover / 0.95 axial) and its map are recomputed at each tip speed: higher "
+                "Mach numbers at the same tip speed ratio raise the compressible lift slope and the drag rise. "
+                + text + ". The paper's statements (the hover optimum's efficiency peaks near lambda 0.35-0.40 and "
+                "falls beyond; the axial optimum holds to about 0.65 and degrades above 0.7) are read against these "
+                "numbers in docs/design.md.", fig, ["design", "tip_speed_m_s", "climb_ratio", "eta_best"], rows,
+                _params())
+
+
 def _largest_loss(a, b) -> float:
     d = np.asarray(b) - np.asarray(a)
     d = d[np.isfinite(d)]
@@ -762,5 +812,6 @@ def reproduce_figures(out_dir: Path, quick: bool = True) -> list[dict]:
     ctx = _Ctx(out, bool(quick))
     harrington_study(ctx)
     mtr_studies(ctx)
+    mtr_tip_speed_study(ctx)
     optimiser_study(ctx)
     return list(ctx.items)
