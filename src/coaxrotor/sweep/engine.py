@@ -107,6 +107,23 @@ def _empty(n: int) -> dict:
     return out
 
 
+def _fm(ct, cp):
+    """Figure of merit (Eq. 23 with computed power; one rotor: CT^1.5/(sqrt 2 CP)) from the one
+    implementation in :mod:`coaxrotor.metrics`; NaN where CT or CP is not positive."""
+    from ..metrics import figure_of_merit_coleman
+
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where((ct > 0) & (cp > 0), figure_of_merit_coleman(ct, cp), np.nan)
+
+
+def _eta(ct, cp, climb_ratio):
+    """Propulsive efficiency (Eq. 31, :func:`coaxrotor.metrics.propulsive_efficiency`) where climbing."""
+    from ..metrics import propulsive_efficiency
+
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where((cp > 0) & (climb_ratio > 0), propulsive_efficiency(ct, cp, climb_ratio), np.nan)
+
+
 def _put(out, j, res, coaxial: bool):
     """Store one solver result (RotorResult or CoaxialResult) at index j."""
     norm = res.normalisation
@@ -118,8 +135,8 @@ def _put(out, j, res, coaxial: bool):
         out["CT_upper"][j], out["CP_upper"][j], out["collective_upper"][j] = res.CT, res.CP, res.collective
     ct, cp = res.CT, res.CP
     out["CT"][j], out["CP"][j] = ct, cp
-    out["FM"][j] = ct**1.5 / (math.sqrt(2.0) * cp) if ct > 0 and cp > 0 else math.nan
-    out["efficiency"][j] = ct * res.climb_ratio / cp if cp > 0 and res.climb_ratio > 0 else math.nan
+    out["FM"][j] = res.figure_of_merit if coaxial else _fm(np.array([ct]), np.array([cp]))[0]
+    out["efficiency"][j] = _eta(np.array([ct]), np.array([cp]), np.array([res.climb_ratio]))[0]
     out["thrust"][j] = ct * norm.thrust_unit
     out["power"][j] = cp * norm.power_unit
     out["residual"][j] = res.residual
@@ -219,9 +236,8 @@ def _put_batch(out, idx, b, prep, op):
     out["CP_upper"][idx], out["CP_lower"][idx] = b.CQ_upper, b.CQ_lower
     out["collective_upper"][idx], out["collective_lower"][idx] = b.collective_upper, b.collective_lower
     out["CT"][idx], out["CP"][idx] = ct, cp
-    with np.errstate(invalid="ignore", divide="ignore"):
-        out["FM"][idx] = np.where((ct > 0) & (cp > 0), np.abs(ct) ** 1.5 / (math.sqrt(2.0) * cp), np.nan)
-        out["efficiency"][idx] = np.where((cp > 0) & (b.climb_ratio > 0), ct * b.climb_ratio / cp, np.nan)
+    out["FM"][idx] = _fm(ct, cp)
+    out["efficiency"][idx] = _eta(ct, cp, b.climb_ratio)
     norm = Normalisation(area, 1.0, rho, prep.coaxial.radius)
     out["thrust"][idx] = ct * norm.thrust_unit * ts**2
     out["power"][idx] = cp * norm.power_unit * ts**3
