@@ -8,9 +8,10 @@ Schedulers (``scheduler`` of :func:`run_sweep`, ``--scheduler`` of ``coaxrotor s
 * ``"synchronous"``: every chunk in this process, in order (no Dask; the reference the Dask runs
   are bit-identical to, and the baseline of ``benchmarks/bench_sweep.py``).
 
-At most ``2 x workers`` chunks are in flight; each finished chunk is written to the store at once
-and marked done after its data, so memory is bounded by the chunk size and a killed sweep resumes
-where it stopped (``resume=True``, the default, skips chunks marked done in a store made by the same
+At most ``2 x workers`` chunks are in flight; each task writes its chunk to the store where it runs
+(a shared filesystem for a cluster) and returns only its counts; the driver marks the chunk done
+after the task has returned, so memory is bounded by the chunk size, the driver's traffic does not
+grow with the sweep, and a killed sweep resumes where it stopped (``resume=True``, the default, skips chunks marked done in a store made by the same
 sweep; a store of another sweep is refused).
 """
 
@@ -77,6 +78,7 @@ def _open_store(spec: SweepSpec, path: Path, resume: bool):
         a = g.create_array("axis:" + ax.name, shape=(n,), chunks=(c,), dtype="<U64" if text else "f8",
                            fill_value="" if text else np.nan)
         a.attrs.update({"_ARRAY_DIMENSIONS": ["point"], "axis": ax.name})
+    # written by the driver only (one writer): one zarr chunk may hold many flags
     done = g.create_array("chunk_done", shape=(spec.n_chunks,), chunks=(max(1, min(spec.n_chunks, 4096)),),
                           dtype="?", fill_value=False)
     done.attrs["_ARRAY_DIMENSIONS"] = ["chunk"]
@@ -88,13 +90,38 @@ def _open_store(spec: SweepSpec, path: Path, resume: bool):
     return g
 
 
-def _write(g, spec: SweepSpec, res: ChunkResult):
+@dataclass(frozen=True)
+class ChunkDone:
+    """What a task returns to the driver: the chunk's numbers, not its data (written by the task)."""
+
+    index: int
+    i0: int
+    i1: int
+    n_failed: int
+    seconds: float
+
+
+def _write_data(store: str, spec: SweepSpec, res: ChunkResult):
+    """Write one chunk's outputs and axis values into the store (arrays chunked like the sweep, so
+    tasks writing different chunks never touch the same zarr chunk)."""
+    import zarr
+
+    g = zarr.open_group(store, mode="r+")
     sl = slice(res.i0, res.i1)
     for name in OUTPUTS:
         g[name][sl] = res.values[name]
     for name, v in spec.axis_values(res.i0, res.i1).items():
         g["axis:" + name][sl] = v.astype(str) if v.dtype == object else v
-    g["chunk_done"][res.index] = True  # after the data: a killed run never marks a chunk it did not write
+
+
+def evaluate_and_store(payload, k: int) -> ChunkDone:
+    """The task of every scheduler: evaluate chunk k and write it to the store, where it runs (a
+    worker on a shared filesystem, or this process); the driver then marks it done. Only a few
+    numbers travel back, so the driver's memory and network do not grow with the sweep."""
+    spec, store = payload
+    res = evaluate_chunk(spec, k)
+    _write_data(store, spec, res)
+    return ChunkDone(res.index, res.i0, res.i1, res.n_failed, res.seconds)
 
 
 def run_sweep(spec: SweepSpec, out_dir, *, scheduler: str | None = None, workers: int | None = None,
@@ -123,9 +150,9 @@ def run_sweep(spec: SweepSpec, out_dir, *, scheduler: str | None = None, workers
     n_failed = 0
     t0 = time.perf_counter()
 
-    def finished(res: ChunkResult):
+    def finished(res: ChunkDone):
         nonlocal n_failed
-        _write(g, spec, res)
+        g["chunk_done"][res.index] = True  # after the task wrote the data: a killed run never marks a chunk it did not write
         n_failed += res.n_failed
         if bar is not None:
             bar.update(res.i1 - res.i0)
@@ -133,7 +160,7 @@ def run_sweep(spec: SweepSpec, out_dir, *, scheduler: str | None = None, workers
 
     label = "synchronous"
     try:
-        label = _run_dask(spec, pending, finished, scheduler, workers, client)
+        label = _run_dask(spec, store.resolve(), pending, finished, scheduler, workers, client)
     finally:
         if bar is not None:
             bar.close()
@@ -150,9 +177,9 @@ def run_sweep(spec: SweepSpec, out_dir, *, scheduler: str | None = None, workers
     return summary
 
 
-def _run_dask(spec, pending, finished, scheduler, workers, client=None) -> str:
-    return map_tasks(evaluate_chunk, pending, finished, scheduler=scheduler, workers=workers, client=client,
-                     shared=spec)
+def _run_dask(spec, store, pending, finished, scheduler, workers, client=None) -> str:
+    return map_tasks(evaluate_and_store, pending, finished, scheduler=scheduler, workers=workers, client=client,
+                     shared=(spec, str(store)))
 
 
 def map_tasks(fn, items, on_result, *, scheduler=None, workers=None, client=None, shared=None) -> str:
