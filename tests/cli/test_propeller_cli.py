@@ -107,8 +107,8 @@ def test_user_errors(case_and_data, tmp_path):
     with pytest.raises(UserError, match="single-rotor case"):
         propeller_command.validate(args(coax, data))
     bad = tmp_path / "bad.csv"
-    bad.write_text("J,CT,CP\n0.1,0.1,0.1\n", encoding="utf-8")
-    with pytest.raises(DataFileError):
+    bad.write_text("J,CT,CP\n-0.1,0.1,0.1\n", encoding="utf-8")  # no rpm column: the case's rpm (issue 12)
+    with pytest.raises(DataFileError, match="line 2"):
         propeller_command.validate(args(case_path, bad))
 
 

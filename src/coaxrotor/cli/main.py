@@ -64,25 +64,29 @@ def progress_bar(total: int, desc: str, disable: bool = False):
 
 
 def _run_points(case, quiet: bool = False):
+    """Solve every point of the case: each rotor speed of a ``[run]`` speed sweep (the outer loop)
+    with every thrust target or collective."""
     from ..bemt import solve_coaxial, solve_rotor
     from ..bemt.solver import prepare_coaxial, prepare_rotor
     from ..trim import trim_coaxial, trim_rotor
 
     results = []
     spec = case.run
-    if case.kind == "single":
-        prep = prepare_rotor(case.rotor, case.settings)
-        if spec.mode == "thrust":
-            jobs = [lambda ct=ct: trim_rotor(prep, case.operating, ct, case.settings) for ct in spec.CT]
+    jobs = []
+    for op in case.operating_points():
+        if case.kind == "single":
+            prep = prepare_rotor(case.rotor, case.settings) if not jobs else prep
+            if spec.mode == "thrust":
+                jobs += [lambda ct=ct, op=op: trim_rotor(prep, op, ct, case.settings) for ct in spec.CT]
+            else:
+                jobs += [lambda c=c, op=op: solve_rotor(prep, op, c, case.settings) for c in spec.collective]
         else:
-            jobs = [lambda c=c: solve_rotor(prep, case.operating, c, case.settings) for c in spec.collective]
-    else:
-        prep = prepare_coaxial(case.rotor, case.settings)
-        if spec.mode == "thrust":
-            jobs = [lambda ct=ct: trim_coaxial(prep, case.operating, ct, spec.trim, case.settings) for ct in spec.CT]
-        else:
-            jobs = [lambda cu=cu, cl=cl: solve_coaxial(prep, case.operating, cu, cl, case.settings)
-                    for cu, cl in zip(spec.collective, spec.collective_lower)]
+            prep = prepare_coaxial(case.rotor, case.settings) if not jobs else prep
+            if spec.mode == "thrust":
+                jobs += [lambda ct=ct, op=op: trim_coaxial(prep, op, ct, spec.trim, case.settings) for ct in spec.CT]
+            else:
+                jobs += [lambda cu=cu, cl=cl, op=op: solve_coaxial(prep, op, cu, cl, case.settings)
+                         for cu, cl in zip(spec.collective, spec.collective_lower)]
     with progress_bar(len(jobs), "points", disable=quiet or len(jobs) < PROGRESS_MIN_POINTS) as bar:
         for job in jobs:
             results.append(job())
@@ -90,7 +94,18 @@ def _run_points(case, quiet: bool = False):
     return results
 
 
+# units of the point columns (points.csv header comment, sweep.nc attrs); the rest are coefficients
+# on one rotor's disk area (rotorcraft convention) or flags
+POINT_UNITS = {"tip_speed_m_s": "m/s", "rotor_speed_rpm": "rpm", "collective_deg": "deg",
+               "collective_upper_deg": "deg", "collective_lower_deg": "deg"}
+for _r in ("", "_upper", "_lower"):
+    POINT_UNITS.update({f"thrust{_r}_N": "N", f"torque{_r}_Nm": "N m", f"power{_r}_W": "W"})
+SI_COLUMNS = tuple(k for k in POINT_UNITS if k.endswith(("_N", "_Nm", "_W"))) + ("tip_speed_m_s",)
+
+
 def _point_rows(case, results):
+    """One row per point: collectives, coefficients (one rotor's disk area), the figures of merit,
+    thrust [N], torque [N m] and power [W] per rotor and of the system, the tip speed and rpm."""
     from ..metrics import (
         composite_efficiency,
         figure_of_merit,
@@ -100,25 +115,36 @@ def _point_rows(case, results):
     )
 
     rows = []
+    R = case.rotor.radius
+
+    def speed(r):
+        v = r.normalisation.tip_speed
+        return [v, v / R * 60 / (2 * math.pi)]
+
     if case.kind == "single":
-        header = ["point", "converged", "collective_deg", "CT", "CP", "CT_over_sigma", "FM", "eta_propulsive",
-                  "CP_induced", "CP_profile", "thrust_N", "power_W", "message"]
+        header = ["point", "converged", "collective_deg", "CT", "CQ", "CP", "CT_over_sigma", "FM", "eta_propulsive",
+                  "CP_induced", "CP_profile", "tip_speed_m_s", "rotor_speed_rpm", "thrust_N", "torque_Nm", "power_W",
+                  "message"]
         for i, r in enumerate(results):
-            rows.append([i, r.converged, math.degrees(r.collective), r.CT, r.CP, r.blade_loading,
+            rows.append([i, r.converged, math.degrees(r.collective), r.CT, r.CQ, r.CP, r.blade_loading,
                          float(figure_of_merit(r.CT, r.CP)), float(propulsive_efficiency(r.CT, r.CP, r.climb_ratio)),
-                         r.CP_induced, r.CP_profile, r.thrust, r.power, r.message])
+                         r.CP_induced, r.CP_profile, *speed(r), r.thrust, r.torque, r.power, r.message])
     else:
         header = ["point", "converged", "collective_upper_deg", "collective_lower_deg", "CT", "CT_upper", "CT_lower",
-                  "CP", "CP_upper", "CP_lower", "CQ_upper_minus_lower", "FM_coleman", "FM_thrust_sharing",
-                  "eta_propulsive", "eta_composite", "thrust_N", "power_W", "message"]
+                  "CP", "CP_upper", "CP_lower", "CQ", "CQ_upper", "CQ_lower", "CQ_upper_minus_lower", "FM_coleman",
+                  "FM_thrust_sharing", "eta_propulsive", "eta_composite", "tip_speed_m_s", "rotor_speed_rpm",
+                  "thrust_upper_N", "thrust_lower_N", "thrust_N", "torque_upper_Nm", "torque_lower_Nm", "torque_Nm",
+                  "power_upper_W", "power_lower_W", "power_W", "message"]
         for i, r in enumerate(results):
-            rows.append([i, r.converged, math.degrees(r.upper.collective), math.degrees(r.lower.collective), r.CT,
-                         r.upper.CT, r.lower.CT, r.CP, r.upper.CP, r.lower.CP, r.torque_imbalance,
+            u, lo = r.upper, r.lower
+            rows.append([i, r.converged, math.degrees(u.collective), math.degrees(lo.collective), r.CT,
+                         u.CT, lo.CT, r.CP, u.CP, lo.CP, u.CQ + lo.CQ, u.CQ, lo.CQ, r.torque_imbalance,
                          float(figure_of_merit_coleman(r.CT, r.CP)),
-                         float(figure_of_merit_thrust_sharing(r.upper.CT, r.lower.CT, r.CP)),
+                         float(figure_of_merit_thrust_sharing(u.CT, lo.CT, r.CP)),
                          float(propulsive_efficiency(r.CT, r.CP, r.climb_ratio)),
-                         float(composite_efficiency(r.upper.CT, r.lower.CT, r.CP, r.climb_ratio)),
-                         r.upper.thrust + r.lower.thrust, r.upper.power + r.lower.power, r.message])
+                         float(composite_efficiency(u.CT, lo.CT, r.CP, r.climb_ratio)), *speed(u),
+                         u.thrust, lo.thrust, u.thrust + lo.thrust, u.torque, lo.torque, u.torque + lo.torque,
+                         u.power, lo.power, u.power + lo.power, r.message])
     return header, rows
 
 
@@ -161,6 +187,12 @@ def _sweep_dataset(case, results, header, rows, case_text, spanwise: bool = True
     if spanwise:
         for c in cols:
             ds[c] = (("point", "rotor", "station"), np.array([[getattr(rr, c) for rr in p] for p in per]))
+    for name in ds.data_vars:
+        if name in POINT_UNITS:
+            ds[name].attrs["units"] = POINT_UNITS[name]
+        elif name.startswith(("CT", "CP", "CQ")):
+            ds[name].attrs["units"] = "1"
+            ds[name].attrs["long_name"] = name + " (rotorcraft coefficient on one rotor's disk area)"
     ds.attrs.update({"coaxrotor_version": __version__, "case": case_text,
                      "normalisation": "coefficients on one rotor's disk area; CP = CQ; angles in rad"})
     return ds
@@ -184,17 +216,23 @@ def output_folder(args_out, case_path, suffix: str = "") -> Path:
 
 
 def cmd_run(args) -> int:
-    from ..io.case import load_case
+    import warnings
+
+    from ..io.case import CaseWarning, load_case
     from ..io.writers import OutputSet, csv_text, provenance_lines
 
-    case = load_case(args.case, preset=args.preset)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CaseWarning)  # said in the output below (case.notes)
+        case = load_case(args.case, preset=args.preset)
     out = output_folder(args.out, case.path)
     limit = SPANWISE_LIMIT if args.spanwise_limit is None else args.spanwise_limit
     results = _run_points(case, quiet=args.quiet)
     header, rows = _point_rows(case, results)
     # table on stdout
-    show = [h for h in header if h not in ("thrust_N", "power_W")]
+    show = [h for h in header if h not in SI_COLUMNS and (h != "rotor_speed_rpm" or case.run.tip_speeds)]
     idx = [header.index(h) for h in show]
+    for n in case.notes:
+        print(f"note: {n}")
     print(f"{case.name} ({case.kind}, {case.run.mode})")
     print("  ".join(f"{h:>12s}" if h != "message" else h for h in show))
     for row in rows:
@@ -215,7 +253,10 @@ def cmd_run(args) -> int:
     spanwise = len(results) <= limit
     data = _sweep_dataset(case, results, header, rows, case_text, spanwise=spanwise)
     names = ["points.csv"]
-    with OutputSet(out, "run", {"case": str(case.path), "points": len(results)}) as outputs:
+    meta = {"case": str(case.path), "points": len(results), "units": {k: v for k, v in POINT_UNITS.items() if k in header}}
+    if case.notes:
+        meta["notes"] = list(case.notes)
+    with OutputSet(out, "run", meta) as outputs:
         outputs.add_text("points.csv", csv_text(header, rows, prov))
         if spanwise:
             sh, srows = _spanwise_rows(case, results)
@@ -236,18 +277,24 @@ def cmd_run(args) -> int:
     return 0
 
 
-def _is_propeller_file(path) -> bool:
-    """True for propeller-format measurement files (columns J, CT, CP and an rpm column)."""
-    from ..propeller.reference import is_propeller_header
+def _header_columns(path) -> list[str]:
+    """The header's columns of a measurement file (comma, semicolon, tab or space separated)."""
+    from ..io.measurements import detect_delimiter, split_fields
 
     try:
-        with open(path, encoding="utf-8") as fh:
+        with open(path, encoding="utf-8-sig") as fh:
             for line in fh:
                 if line.strip() and not line.lstrip().startswith("#"):
-                    return is_propeller_header(line.split(","))
-    except (OSError, UnicodeDecodeError):
-        return False
-    return False
+                    return [c.strip() for c in split_fields(line.strip(), detect_delimiter(line))]
+    except (OSError, UnicodeDecodeError, StopIteration):
+        return []
+    return []
+
+
+def _is_propeller_file(path) -> bool:
+    """True for propeller-format measurement files (columns J, CT, CP; an rpm column, or the rpm
+    from --rpm or the case)."""
+    return {"J", "CT", "CP"} <= set(_header_columns(path))
 
 
 BUILTIN_ROTORS = ("harrington-1", "harrington-2")
@@ -264,6 +311,111 @@ def _check_data_file(path):
         raise UserError(f"--data {path}: the file is empty (expected a header line and data rows)")
 
 
+def _use_stand_path(args) -> bool:
+    """The test-stand comparison (per-rotor SI or coefficients, fixed pitch or trimmed, any
+    grouping) for files in that layout, for a single-rotor case, or when asked for by an option;
+    the Harrington-format files with a built-in or coaxial case keep the rotor-format path."""
+    from ..io.measurements import REQUIRED, is_stand_header
+
+    cols = _header_columns(args.data)
+    if args.mode or args.group_by or args.rpm is not None:
+        return True
+    if is_stand_header(cols):
+        return True
+    if args.rotor not in BUILTIN_ROTORS and Path(args.rotor).is_file():
+        from ..io.case import read_toml
+
+        if not set(REQUIRED) <= set(cols):
+            return True  # e.g. CT, CP without a speed column: the case's speed
+        return read_toml(args.rotor).get("case", {}).get("type", "coaxial") == "single"
+    return False
+
+
+def _fmt(x, spec):
+    return f"{x:{spec}}" if isinstance(x, float) and math.isfinite(x) else f"{'-':>{spec.split('.')[0]}}"
+
+
+def cmd_validate_stand(args) -> int:
+    """`validate` for test-stand files (:mod:`coaxrotor.io.stand`)."""
+    import warnings
+
+    from ..io.case import CaseWarning, load_case
+    from ..io.measurements import read_stand_data
+    from ..io.stand import compare_stand
+
+    data = read_stand_data(args.data)
+    trim = "torque-balance"
+    if args.rotor in BUILTIN_ROTORS:
+        from ..bemt.presets import bemt_preset
+        from ..data import harrington as H
+        from ..operating import Atmosphere
+
+        model = H.harrington_rotor(int(args.rotor[-1]), args.fidelity)
+        settings = bemt_preset(args.preset) if args.preset else H.bemt_settings(args.fidelity)
+        atm, run, tip = Atmosphere(), None, None
+    else:
+        p = Path(args.rotor)
+        if not p.is_file():
+            raise UserError(f"--rotor {args.rotor}: not a built-in rotor ({', '.join(BUILTIN_ROTORS)}) and no such case "
+                            "file" + (" (a folder)" if p.is_dir() else ""))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", CaseWarning)
+            case = load_case(args.rotor, preset=args.preset)
+        for n in case.notes:
+            print(f"coaxrotor validate: note: {n}", file=sys.stderr)
+        model = case.rotor if case.kind == "coaxial" else case.rotor
+        settings, atm, run, trim = case.settings, case.operating.atmosphere, case.run, case.run.trim
+        tip = case.operating.tip_speed_for(case.rotor.radius)
+    if args.rpm is not None:
+        if not (args.rpm > 0 and math.isfinite(args.rpm)):
+            raise UserError(f"--rpm {args.rpm:g}: expected a positive rotor speed in rpm")
+        tip = args.rpm * 2 * math.pi / 60 * model.radius
+    cmp = compare_stand(model, data, settings, atm, mode=args.mode, case_run=run, default_tip_speed=tip,
+                        group_by=args.group_by, trim=trim)
+    for line, why in cmp.dropped:
+        print(f"coaxrotor validate: note: line {line} of {args.data} not compared: {why}", file=sys.stderr)
+    if args.json:
+        def num(x):
+            return None if not (isinstance(x, float) and math.isfinite(x)) else x
+
+        obj = {"mode": cmp.mode, "group_by": cmp.group_by, "quantities": list(cmp.quantities),
+               "points": [{"line": p.line, "group": p.group, "configuration": p.configuration,
+                           "rotors_running": p.rotors_running, "rpm": p.rpm,
+                           "collective_upper_deg": num(p.collective_upper_deg),
+                           "collective_lower_deg": num(p.collective_lower_deg),
+                           "measured": {k: num(v) for k, v in p.measured.items()},
+                           "model": {k: num(v) for k, v in p.model.items()},
+                           "error": {k: num(v) for k, v in p.error.items()},
+                           "converged": p.converged, "message": p.message} for p in cmp.points],
+               "summary": [{"group": s.group, "quantity": s.quantity, "n": s.n, "rms_error": num(s.rms_error),
+                            "max_abs_error": num(s.max_abs_error), "bias": num(s.bias)} for s in cmp.summary],
+               "dropped": [{"line": ln, "reason": why} for ln, why in cmp.dropped]}
+        print(json.dumps(obj, indent=1))
+        return 0
+    q = cmp.quantities
+    print(f"{cmp.mode} comparison of {args.data} with {args.rotor} (errors: model / measured - 1; "
+          f"groups: {cmp.group_by})")
+    head = f"{'line':>5s} {'group':>22s} {'rpm':>8s} {'coll u':>7s} {'coll l':>7s}"
+    for c in q:
+        head += f" {c + ' meas':>17s} {c + ' model':>17s} {'err %':>7s}"
+    print(head)
+    for p in cmp.points:
+        cells = f"{p.line:5d} {p.group:>22s} {p.rpm:8.1f} {_fmt(p.collective_upper_deg, '7.2f')} " \
+                f"{_fmt(p.collective_lower_deg, '7.2f')}"
+        for c in q:
+            if c in p.error:
+                cells += f" {_fmt(p.measured[c], '17.5g')} {_fmt(p.model[c], '17.5g')} {_fmt(100 * p.error[c], '7.2f')}"
+            else:
+                cells += f" {_fmt(p.measured[c], '17.5g')} {'(trim target)':>17s} {'':>7s}"
+        print(cells + ("" if p.converged else f"  ({p.message})"))
+    print()
+    for s in cmp.summary:
+        where = "overall" if s.group == "overall" else s.group
+        print(f"RMS {s.quantity} error {where}: {_fmt(100 * s.rms_error, '.2f')}% over {s.n} points "
+              f"(max {_fmt(100 * s.max_abs_error, '.2f')}%, bias {_fmt(100 * s.bias, '+.2f')}%)")
+    return 0
+
+
 def cmd_validate(args) -> int:
     from ..io.measurements import read_measurements
 
@@ -272,6 +424,8 @@ def cmd_validate(args) -> int:
         from . import propeller_command
 
         return propeller_command.validate(args)
+    if _use_stand_path(args):
+        return cmd_validate_stand(args)
     skipped = []
     points = read_measurements(args.data, skipped=skipped)  # a bad file is rejected before the model is built
     builtin = args.rotor in BUILTIN_ROTORS
@@ -300,7 +454,8 @@ def cmd_validate(args) -> int:
         settings = bemt_preset(args.preset) if args.preset else H.bemt_settings(args.fidelity)
     else:
         model, settings = case.rotor, case.settings
-    cmp = compare_with_measurements(model, points, settings)
+    cmp = compare_with_measurements(model, points, settings,
+                                    atmosphere=None if builtin else case.operating.atmosphere)
     if args.json:
         obj = {
             "points": [{"configuration": p.configuration, "rotors_running": p.rotors_running,
@@ -322,6 +477,10 @@ def cmd_validate(args) -> int:
     for s in cmp.summary:
         print(f"RMS CP error {s.configuration} ({s.rotors_running}) at {s.tip_speed_ft_s:g} ft/s: "
               f"{100 * s.rms_error:.2f}% over {s.n} points")
+    errs = [p.relative_error for p in cmp.points if p.converged and math.isfinite(p.relative_error)]
+    if errs:
+        print(f"RMS CP error overall: {100 * math.sqrt(sum(e * e for e in errs) / len(errs)):.2f}% over "
+              f"{len(errs)} points")
     return 0
 
 
@@ -374,6 +533,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help=preset_help + ": the BEMT settings in place of the fidelity's (the fidelity still picks the "
                         "built-in blade model) or of a case file's solver.preset")
     v.add_argument("--json", action="store_true", help="print one JSON object")
+    v.add_argument("--mode", choices=("fixed-pitch", "trimmed"), default=None,
+                   help="test-stand data (per-rotor thrust_upper_N, torque_lower_Nm, power_W, CT_upper, CQ_lower, ...): "
+                        "fixed-pitch solves each row at its rpm and collectives (columns collective_deg, "
+                        "collective_upper_deg, collective_lower_deg, or the case's run.collective_deg); trimmed trims "
+                        "to the row's thrust (default: fixed-pitch where collectives are given)")
+    v.add_argument("--group-by", default=None, metavar="COLUMN",
+                   help="group the RMS errors by this column of the data file (default: configuration and rotors "
+                        "running)")
+    v.add_argument("--rpm", type=float, default=None,
+                   help="rotor speed [rpm] of data without an rpm column (default: the case file's [operating] speed)")
     v.set_defaults(func=cmd_validate)
     s = sub.add_parser("presets", help="list the named BEMT physics presets (case files: [solver] preset = NAME)")
     s.set_defaults(func=cmd_presets)

@@ -65,13 +65,72 @@ def _num(x):
     return None if x is None or (isinstance(x, float) and not math.isfinite(x)) else float(x)
 
 
+def _case_rpm(args):
+    """The rotor speed [rpm] of a case file given as --rotor (its [operating] speed), else None."""
+    name = str(args.rotor)
+    if not (name.lower().endswith(".toml") or Path(name).is_file()):
+        return None
+    from ..io.case import load_case
+
+    case = load_case(name, preset=getattr(args, "preset", None))
+    return case.operating.rotor_speed_for(case.rotor.radius) * 60 / (2 * math.pi)
+
+
+def _read_points(args, model):
+    """The measured points; a space-, tab- or semicolon-separated file, or one without an rpm column
+    (the rpm from --rpm or the case's [operating] speed), is read as the comma-separated layout with
+    the same line numbers (errors name the user's file)."""
+    from ..io.measurements import DataFileError, detect_delimiter, read_text_lines, split_fields
+    from ..propeller.reference import RPM_COLUMNS, read_propeller_measurements
+
+    path = str(args.data)
+    lines = read_text_lines(path)
+    delim = detect_delimiter(lines[0][1]) if lines else ","
+    header = [c.strip() for c in split_fields(lines[0][1], delim)] if lines else []
+    has_rpm = any(c in header for c in RPM_COLUMNS)
+    rpm = getattr(args, "rpm", None)
+    if has_rpm and delim == "," and rpm is None:
+        return read_propeller_measurements(path)
+    if has_rpm and rpm is not None:
+        raise _user_error(f"--rpm {rpm:g}: {path} has an rpm column already")
+    if not has_rpm:
+        rpm = rpm if rpm is not None else _case_rpm(args)
+        if rpm is None:
+            raise _user_error(f"{path}: no rpm column: give --rpm (or a case file with [operating] rotor_speed_rpm)")
+        if not (rpm > 0 and math.isfinite(rpm)):
+            raise _user_error(f"--rpm {rpm:g}: expected a positive rotor speed in rpm")
+    import csv
+    import io
+    import tempfile
+
+    n_lines = lines[-1][0] if lines else 0
+    out = ["#"] * n_lines
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="")
+    for k, (lineno, ln) in enumerate(lines):
+        f = split_fields(ln, delim)
+        if not has_rpm:
+            f = f + (["rpm"] if k == 0 else [f"{rpm:.10g}"])
+        buf.seek(0)
+        buf.truncate()
+        w.writerow(f)
+        out[lineno - 1] = buf.getvalue()
+    with tempfile.TemporaryDirectory() as tmp:
+        t = Path(tmp) / Path(path).name
+        t.write_text("\n".join(out) + "\n", encoding="utf-8")
+        try:
+            return read_propeller_measurements(t)
+        except DataFileError as e:
+            raise DataFileError(str(e).replace(str(t), path)) from None
+
+
 def validate(args) -> int:
     """Run the comparison and print it (a table, or one JSON object with ``--json``)."""
     from ..propeller.reference import read_propeller_measurements
     from ..propeller.validation import compare_propeller
 
-    points = read_propeller_measurements(args.data)
     model = _model(args)
+    points = _read_points(args, model)
     if any(math.isfinite(p.beta075) for p in points) and model.beta075 is not None:
         if not any(math.isfinite(p.beta075) and abs(p.beta075 - model.beta075) < 1e-9 for p in points):
             have = sorted({round(math.degrees(p.beta075), 3) for p in points if math.isfinite(p.beta075)})

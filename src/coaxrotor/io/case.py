@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import sys
+import warnings
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
@@ -30,6 +31,10 @@ from ..operating import FT, Atmosphere, OperatingPoint
 
 class CaseError(ValueError):
     """A malformed case file: names the file, the key and what was expected."""
+
+
+class CaseWarning(UserWarning):
+    """Something a case file asked for that changes its input (e.g. ``extend_to_tip``), said once."""
 
 
 TEMPLATE = """\
@@ -122,7 +127,8 @@ TABLE_SECTION_KEYS = {
     "naca4": {"model", "thickness", "stations", "transition", "drag_scale"},
     "table": {"model", "file", "drag_scale"},
 }
-BLADE_KEYS = {"radius", "radius_ft", "n_blades", "stations", "chord", "chord_in", "twist_deg", "root_cutout", "section"}
+BLADE_KEYS = {"radius", "radius_ft", "n_blades", "stations", "chord", "chord_in", "twist_deg", "root_cutout", "section",
+              "sections", "extend_to_tip"}
 ROTOR_KEYS = BLADE_KEYS | {"rotation"}
 TOP_KEYS = {"case", "blade", "upper", "lower", "single", "coaxial", "operating", "solver", "run", "fvm"}
 
@@ -134,6 +140,13 @@ class RunSpec:
     trim: str = "torque-balance"
     collective: tuple = ()  # [rad]
     collective_lower: tuple = ()  # [rad]
+    tip_speeds: tuple = ()  # [m/s] a rotor-speed sweep ([run] rotor_speed_rpm / tip_speed / tip_speed_ft_s)
+    speed_key: str = ""  # the [run] key the sweep was given with
+
+    @property
+    def n_points(self) -> int:
+        n = len(self.CT) if self.mode == "thrust" else len(self.collective)
+        return n * max(1, len(self.tip_speeds))
 
 
 @dataclass(frozen=True)
@@ -146,6 +159,14 @@ class Case:
     settings: BEMTSettings
     run: RunSpec
     raw: dict = field(default_factory=dict)
+    notes: tuple = ()  # what the case file changed on request (e.g. extend_to_tip), said in the run output
+
+    def operating_points(self):
+        """The operating point of each rotor speed of the run (one: ``[operating]``'s; a
+        ``[run]`` speed sweep: each speed in turn, the climb speed and atmosphere kept)."""
+        if not self.run.tip_speeds:
+            return [self.operating]
+        return [replace(self.operating, tip_speed=v, rotor_speed=None) for v in self.run.tip_speeds]
 
 
 # problem-size and physical limits of a case file (a value outside can only be a mistake; the
@@ -324,10 +345,191 @@ def _section(path, where, table: dict):
         raise CaseError(f"{path}: {key('model').rsplit('.', 1)[0]}: {e}") from None
 
 
+SPAN_KEYS = {"r", "r_from", "r_to"}
+
+
+def _span_sections(path, key, entries, root_cutout):
+    """Sections by span position: ``[[blade.sections]]`` entries, each with ``r`` (positions,
+    blended linearly in r between neighbours and held beyond the first and last) or ``r_from`` /
+    ``r_to`` (regions, one section each, which must cover the lifting span [root_cutout, 1]), and a
+    section spec as in ``[blade.section]`` (a ``file`` alone means ``model = "table"``)."""
+    from .. import airfoils as A
+
+    name = key("sections")
+    if not isinstance(entries, list) or not entries or not all(isinstance(e, dict) for e in entries):
+        raise _err(path, name, entries, "an array of tables ([[" + name + "]] entries, each with r or r_from/r_to "
+                   "and a section: file = ... or model = ...)")
+    regions = any("r_from" in e or "r_to" in e for e in entries)
+    secs, where = [], []
+    for i, e in enumerate(entries):
+        w = f"{name}[{i}]"
+        if regions:
+            for k in ("r_from", "r_to"):
+                if k not in e:
+                    raise CaseError(f"{path}: missing key '{w}.{k}' (a region gives r_from and r_to; give every entry "
+                                    "as a region, or every entry as a position r)")
+            if "r" in e:
+                raise CaseError(f"{path}: {w}: give r (a position) or r_from/r_to (a region), not both")
+            a = float(parse_number(path, f"{w}.r_from", e["r_from"], low=0.0, high=1.0))
+            b = float(parse_number(path, f"{w}.r_to", e["r_to"], low=0.0, high=1.0))
+            if b <= a:
+                raise _err(path, f"{w}.r_to", e["r_to"], f"a value above {w}.r_from = {a:g}")
+            where.append((a, b))
+        else:
+            if "r" not in e:
+                raise CaseError(f"{path}: missing key '{w}.r' (the span position r/R of this section, or r_from/r_to "
+                                "for a region)")
+            where.append(float(parse_number(path, f"{w}.r", e["r"], low=0.0, high=1.0)))
+        spec = {k: v for k, v in e.items() if k not in SPAN_KEYS}
+        if "file" in spec and "model" not in spec:
+            spec["model"] = "table"
+        sec = _section(path, Keys(w + "."), spec)
+        if callable(sec) and not isinstance(sec, A.SectionModel):
+            raise CaseError(f"{path}: {w}: one section per entry (a thickness list belongs in [{key('section')}]; "
+                            "give one thickness per span position here)")
+        secs.append(sec)
+    if regions:
+        order = sorted(range(len(where)), key=lambda k: where[k][0])
+        where = [where[k] for k in order]
+        secs = [secs[k] for k in order]
+        tol = STATION_TOLERANCE
+        if where[0][0] > root_cutout + tol:
+            raise CaseError(f"{path}: {name}: the regions start at r = {where[0][0]:g}, after the root cutout "
+                            f"{root_cutout:g}: expected regions covering [{root_cutout:g}, 1]")
+        if where[-1][1] < 1.0 - tol:
+            raise CaseError(f"{path}: {name}: the regions end at r = {where[-1][1]:g}: expected regions reaching the "
+                            "tip (r_to = 1)")
+        for (a0, b0), (a1, b1) in zip(where[:-1], where[1:]):
+            if a1 > b0 + tol:
+                raise CaseError(f"{path}: {name}: a gap between r = {b0:g} and {a1:g}: expected regions without gaps")
+            if a1 < b0 - tol:
+                raise CaseError(f"{path}: {name}: the regions [{a0:g}, {b0:g}] and [{a1:g}, {b1:g}] overlap")
+        return region_sections([w[0] for w in where], secs)
+    if any(b <= a for a, b in zip(where[:-1], where[1:])):
+        raise _err(path, name, [e.get("r") for e in entries], "strictly increasing positions r")
+    try:
+        return blended_sections(where, secs)
+    except InputError as e:
+        raise CaseError(f"{path}: {name}: {e}") from None
+
+
+def region_sections(starts, sections):
+    """``r -> section`` of the span region holding r (region k: starts[k] <= r < starts[k+1])."""
+    st = np.asarray(starts, float)
+    secs = list(sections)
+
+    def section(r):
+        return secs[max(0, int(np.searchsorted(st, float(r), side="right")) - 1)]
+
+    section.regions = tuple(zip(starts, secs))
+    return section
+
+
+def blended_sections(positions, sections):
+    """``r -> section`` blending the sections linearly in r between neighbouring positions (held
+    constant inboard of the first and outboard of the last). Tabulated sections (files, the
+    shipped NACA 0012) blend their coefficients (a :class:`~coaxrotor.airfoils.ThicknessFamily`
+    over a span coordinate); NACA 00xx sections of one family blend their thickness; analytic
+    sections blend their parameters. Different kinds cannot be blended (use regions)."""
+    from .. import airfoils as A
+
+    pos = np.asarray(positions, float)
+    if len(sections) == 1:
+        return sections[0]
+    scales = np.array([float(getattr(s, "drag_scale", 1.0)) for s in sections])
+    if all(isinstance(s, A.TabulatedSection) for s in sections):
+        coord = 0.1 + 0.8 * np.arange(len(sections)) / (len(sections) - 1)  # a span coordinate in (0, 1)
+        label = "spanwise blend of " + ", ".join(f"{s.label or 'table'} at r = {r:g}" for s, r in zip(sections, pos))
+        fam = A.ThicknessFamily(tuple(replace(s, drag_scale=1.0) for s in sections), tuple(coord), name=label)
+
+        def section(r):
+            return fam.at(float(np.interp(r, pos, coord)), float(np.interp(r, pos, scales)))
+
+        section.family = fam
+        return section
+    if all(isinstance(s, A.ThicknessInterpolatedSection) for s in sections) and \
+            len({id(s.family) for s in sections}) == 1:
+        fam = sections[0].family
+        th = np.array([s.thickness for s in sections])
+
+        def section(r):
+            return fam.at(float(np.interp(r, pos, th)), float(np.interp(r, pos, scales)))
+
+        section.family = fam
+        return section
+    if all(isinstance(s, AnalyticSection) for s in sections):
+        names = [f.name for f in fields(AnalyticSection)]
+        vals = {}
+        for n in names:
+            v = [getattr(s, n) for s in sections]
+            if all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+                vals[n] = np.array(v, float)
+            elif any(x != v[0] for x in v):
+                raise InputError("sections", n, f"one {n} for analytic sections blended along the span (they "
+                                 f"differ: {v}); use regions (r_from/r_to) for sections that cannot blend")
+        cache = {}
+
+        def section(r):
+            r = float(r)
+            if r not in cache:
+                cache[r] = replace(sections[0], **{n: float(np.interp(r, pos, a)) for n, a in vals.items()})
+            return cache[r]
+
+        return section
+    kinds = sorted({type(s).__name__ for s in sections})
+    raise InputError("sections", kinds, "sections of one kind to blend (tables, NACA 00xx of one transition, or "
+                     "analytic); use regions (r_from/r_to) for a blade with sections of different kinds")
+
+
 # Blade fields -> the case-file keys that give them (the first present is the user's)
 _BLADE_FIELD_KEYS = {"radius": ("radius", "radius_ft"), "chord": ("chord", "chord_in"), "twist": ("twist_deg",),
                      "n_blades": ("n_blades",), "root_cutout": ("root_cutout",), "stations": ("stations",),
                      "section": ("section",), "thickness": ("section",)}
+
+
+STATION_TOLERANCE = 1e-9  # r/R: a station list must reach the tip (1) and the root cutout within this
+
+
+def _cover_span(path, key, table, stations, chord, twist, root_cutout, extend):
+    """The ``stations`` list checked to cover the lifting span [root_cutout, 1]: a list that ends
+    before the tip (or starts after the root cutout) is an error naming the key and value, unless
+    ``extend_to_tip = true``, which holds the end values to the tip (and to the root cutout) and
+    returns a note saying so. Returns (stations, chord, twist, notes)."""
+    notes = []
+    if stations.size < 2:
+        return stations, chord, twist, notes  # the Blade's own check names it
+    lo, hi = float(stations[0]), float(stations[-1])
+    reach_tip = hi >= 1.0 - STATION_TOLERANCE
+    reach_root = lo <= root_cutout + STATION_TOLERANCE
+    if reach_tip and reach_root:
+        return stations, chord, twist, notes
+    if not extend:
+        if not reach_tip:
+            raise _err(path, key("stations"), table["stations"],
+                       f"r/R values reaching the tip (the last is {hi:g}, not 1): add the tip values, or set "
+                       f"{key('extend_to_tip')} = true to hold the last values ({hi:g} R) to the tip")
+        raise _err(path, key("stations"), table["stations"],
+                   f"r/R values reaching the root cutout (the first is {lo:g}, after {key('root_cutout')} = "
+                   f"{root_cutout:g}): add the root values, or set {key('extend_to_tip')} = true to hold the first "
+                   f"values to the root cutout")
+    st = list(stations)
+
+    def padded(v, front, back):
+        if np.ndim(v) == 0:
+            return v
+        a = list(np.asarray(v, float))
+        return np.array(([a[0]] if front else []) + a + ([a[-1]] if back else []))
+
+    front, back = not reach_root, not reach_tip
+    if front:
+        st = [root_cutout] + st
+        notes.append(f"{path}: {key('stations')} starts at {lo:g} R, after the root cutout {root_cutout:g} R: "
+                     f"the first values are held from {root_cutout:g} R ({key('extend_to_tip')} = true)")
+    if back:
+        st = st + [1.0]
+        notes.append(f"{path}: {key('stations')} ends at {hi:g} R: the last values are held constant from {hi:g} R "
+                     f"to the tip ({key('extend_to_tip')} = true)")
+    return np.array(st), padded(chord, front, back), padded(twist, front, back), notes
 
 
 def parse_blade(path, where, table: dict, origins: dict | None = None):
@@ -359,11 +561,27 @@ def parse_blade(path, where, table: dict, origins: dict | None = None):
     twist = _num_or_list(path, key("twist_deg"), table.get("twist_deg", 0.0), math.pi / 180.0,
                          low=-MAX_TWIST_DEG, high=MAX_TWIST_DEG, unit="deg")
     stations = table.get("stations")
+    root_cutout = float(parse_number(path, key("root_cutout"), table.get("root_cutout", 0.0)))
+    extend = table.get("extend_to_tip", False)
+    if not isinstance(extend, bool):
+        raise _err(path, key("extend_to_tip"), extend, "true or false")
+    notes = []
     if stations is not None:
         stations = _num_or_list(path, key("stations"), stations)
-    sec_where = Keys(key("section") + ".", {k: v + "section." for k, v in key.origins.get("_section", {}).items()})
-    section = _section(path, sec_where, table.get("section", {}))
-    root_cutout = float(parse_number(path, key("root_cutout"), table.get("root_cutout", 0.0)))
+        stations, chord, twist, notes = _cover_span(path, key, table, np.atleast_1d(stations), chord, twist,
+                                                    root_cutout, extend)
+    elif extend:
+        raise CaseError(f"{path}: {key('extend_to_tip')} = true needs {key.missing('stations')} (a list of r/R)")
+    if "sections" in table:
+        if "section" in table:
+            raise CaseError(f"{path}: give {key('section')} (one section) or {key('sections')} (sections by span "
+                            "position), not both")
+        section = _span_sections(path, key, table["sections"], root_cutout)
+    else:
+        sec_where = Keys(key("section") + ".", {k: v + "section." for k, v in key.origins.get("_section", {}).items()})
+        section = _section(path, sec_where, table.get("section", {}))
+    for n in notes:
+        warnings.warn(n, CaseWarning, stacklevel=2)
     try:
         return Blade(radius=radius, n_blades=int(n_blades), chord=chord, twist=twist, root_cutout=root_cutout,
                      section=section, stations=stations)
@@ -548,9 +766,33 @@ def parse_solver(path, solver_t: dict, preset: str | None = None, allowed: set |
         raise CaseError(f"{path}: {where.rstrip('.')}: {e}") from None
 
 
-def parse_run(path, run_t: dict, kind: str) -> RunSpec:
-    """The ``[run]`` table: thrust targets (each in (0, 0.2]) or collectives (in [-90, 90] deg)."""
-    check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg"}, "run.")
+RUN_SPEED_KEYS = {"rotor_speed_rpm": 2 * math.pi / 60, "tip_speed": 1.0, "tip_speed_ft_s": FT}  # -> SI factor
+SPEED_KEYS = ("tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed")
+
+
+def run_speeds(path, run_t: dict, radius: float):
+    """A ``[run]`` rotor-speed sweep: (tip speeds [m/s], the key given), or ((), "")."""
+    given = [k for k in RUN_SPEED_KEYS if k in run_t]
+    if len(given) > 1:
+        raise CaseError(f"{path}: run: give one of {', '.join(RUN_SPEED_KEYS)} for a speed sweep (found {given})")
+    if not given:
+        return (), ""
+    k = given[0]
+    v = run_t[k]
+    if isinstance(v, list) and len(v) > MAX_POINTS:
+        raise _err(path, "run." + k, v, f"at most {MAX_POINTS:,} speeds per run")
+    arr = np.atleast_1d(_num_or_list(path, "run." + k, v, positive=True))
+    f = RUN_SPEED_KEYS[k] * (radius if k == "rotor_speed_rpm" else 1.0)
+    return tuple(float(x) * f for x in arr), k
+
+
+def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
+    """The ``[run]`` table: thrust targets (each in (0, 0.2]) or collectives (in [-90, 90] deg),
+    optionally at each rotor speed of a sweep (``rotor_speed_rpm``, ``tip_speed`` or
+    ``tip_speed_ft_s`` = a list: every target at every speed, the speed the outer loop)."""
+    check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg"} | set(RUN_SPEED_KEYS),
+               "run.")
+    speeds, speed_key = run_speeds(path, run_t, radius)
     mode = run_t.get("mode", "thrust")
     if mode not in ("thrust", "collective"):
         raise _err(path, "run.mode", mode, '"thrust" or "collective"')
@@ -581,7 +823,7 @@ def parse_run(path, run_t: dict, kind: str) -> RunSpec:
         cts = as_tuple("CT")
         if not cts:
             raise CaseError(f"{path}: run.CT is required with mode = \"thrust\"")
-        return RunSpec("thrust", CT=cts, trim=trim)
+        return RunSpec("thrust", CT=cts, trim=trim, tip_speeds=speeds, speed_key=speed_key)
     lim = dict(low=-COLLECTIVE_LIMIT_DEG, high=COLLECTIVE_LIMIT_DEG, unit="deg")
     cols = as_tuple("collective_deg", math.pi / 180, **lim)
     if not cols:
@@ -592,7 +834,8 @@ def parse_run(path, run_t: dict, kind: str) -> RunSpec:
     if len(lows) != len(cols):
         raise _err(path, "run.collective_lower_deg", run_t.get("collective_lower_deg"),
                    f"{len(cols)} values, one per collective_deg")
-    return RunSpec("collective", collective=cols, collective_lower=lows, trim=trim)
+    return RunSpec("collective", collective=cols, collective_lower=lows, trim=trim, tip_speeds=speeds,
+                   speed_key=speed_key)
 
 
 def load_case(path, preset: str | None = None) -> Case:
@@ -601,6 +844,21 @@ def load_case(path, preset: str | None = None) -> Case:
     The BEMT settings are the ``[solver]`` table's ``preset`` (default "paper", the BEMTSettings
     defaults; ``preset`` here replaces it) with the table's other keys overriding it."""
     path = str(path)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", CaseWarning)
+        case = _load_case(path, preset)
+    notes = []
+    for w in caught:
+        if issubclass(w.category, CaseWarning):
+            notes.append(str(w.message))
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    for n in notes:
+        warnings.warn(n, CaseWarning, stacklevel=2)
+    return replace(case, notes=tuple(dict.fromkeys(notes)))
+
+
+def _load_case(path, preset):
     raw = read_toml(path)
     check_keys(path, raw, TOP_KEYS, "")
     case_t = table_of(path, raw, "case")
@@ -617,6 +875,11 @@ def load_case(path, preset: str | None = None) -> Case:
 
     def merged_blade(name):
         t = table_of(path, raw, name)
+        speed = [k for k in (*SPEED_KEYS, "rpm") if k in t]
+        if speed:
+            raise CaseError(f"{path}: {name}.{speed[0]} = {_shown(t[speed[0]])}: a rotor speed of its own for one rotor "
+                            "is not supported yet (the coaxial BEMT runs both rotors at one speed); give one speed in "
+                            "[operating], or a sweep in [run] (rotor_speed_rpm = [...])")
         check_keys(path, t, ROTOR_KEYS, f"{name}.")
         if "rotation" in t and t["rotation"] not in ("clockwise", "counterclockwise"):
             raise _err(path, f"{name}.rotation", t["rotation"], '"clockwise" or "counterclockwise"')
@@ -674,9 +937,23 @@ def load_case(path, preset: str | None = None) -> Case:
                                  index_angle=math.radians(index))
         except InputError as e:  # pragma: no cover - the checks above come first
             raise CaseError(f"{path}: coaxial: {e}") from None
-    operating = operating_point(path, table_of(path, raw, "operating"), rotor.radius)
+    run_t = table_of(path, raw, "run")
+    spec = parse_run(path, run_t, kind, rotor.radius)
+    op_t = table_of(path, raw, "operating")
+    if spec.tip_speeds:
+        own = [k for k in SPEED_KEYS if k in op_t]
+        if own:
+            raise CaseError(f"{path}: operating.{own[0]} and run.{spec.speed_key}: give the rotor speed in [operating] "
+                            "or a speed sweep in [run], not both")
+        for v in spec.tip_speeds:  # each speed's tip Mach and climb limits, named with the [run] key
+            try:
+                operating = operating_point(path, {**op_t, "tip_speed": v}, rotor.radius)
+            except CaseError as e:
+                raise CaseError(str(e).replace("operating.tip_speed", f"run.{spec.speed_key}")) from None
+        operating = operating_point(path, {**op_t, "tip_speed": spec.tip_speeds[0]}, rotor.radius)
+    else:
+        operating = operating_point(path, op_t, rotor.radius)
     settings = parse_solver(path, table_of(path, raw, "solver"), preset)
-    spec = parse_run(path, table_of(path, raw, "run"), kind)
     if "fvm" in raw:
         table_of(path, raw, "fvm")
     return Case(path, str(case_t.get("name", Path(path).stem)), kind, rotor, operating, settings, spec, raw)

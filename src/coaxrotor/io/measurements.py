@@ -107,3 +107,128 @@ def read_measurements(path, skipped: list | None = None) -> list[MeasuredPoint]:
     if not out:
         raise DataFileError(f"{path}: no data rows")
     return out
+
+
+# ---- test-stand files: per-rotor thrust / torque / power in SI or coefficients ----------------
+DELIMITERS = (",", ";", "\t")
+
+
+def split_fields(line: str, delimiter: str | None) -> list[str]:
+    """The fields of one line: ``delimiter`` (",", ";", tab) or, with None, runs of spaces."""
+    if delimiter is None:
+        return line.split()
+    return [f.strip() for f in next(csv.reader([line], delimiter=delimiter))]
+
+
+def detect_delimiter(header_line: str) -> str | None:
+    """The delimiter of a header line: comma, semicolon or tab where present, else spaces (None)."""
+    for d in DELIMITERS:
+        if d in header_line:
+            return d
+    return None
+
+
+# the measured quantities a test-stand file may hold: column -> (quantity, rotor, unit); the
+# rotor is "upper", "lower" or "" (the system, or the single rotor)
+QUANTITY_UNITS = {"thrust": "N", "torque": "Nm", "power": "W"}
+COEFFICIENTS = {"thrust": "CT", "torque": "CQ", "power": "CP"}
+
+
+def quantity_columns() -> dict:
+    out = {}
+    for q, unit in QUANTITY_UNITS.items():
+        for rotor in ("upper", "lower", ""):
+            sfx = f"_{rotor}" if rotor else ""
+            out[f"{q}{sfx}_{unit}"] = (q, rotor, "SI")
+            out[f"{COEFFICIENTS[q]}{sfx}"] = (q, rotor, "coefficient")
+    return out
+
+
+QUANTITY_COLUMNS = quantity_columns()
+SPEED_COLUMNS = {"rpm": 1.0, "rotor_speed_rpm": 1.0}
+TIP_SPEED_COLUMNS = {"tip_speed": 1.0, "tip_speed_m_s": 1.0, "tip_speed_ft_s": 0.3048}
+COLLECTIVE_COLUMNS = ("collective_deg", "collective_upper_deg", "collective_lower_deg")
+
+
+@dataclass(frozen=True)
+class StandRow:
+    """One row of a test-stand file: its line, every column's text, and the numbers read."""
+
+    line: int
+    text: dict  # column -> field text
+    values: dict  # numeric column -> float (nan where empty)
+
+
+@dataclass(frozen=True)
+class StandData:
+    path: str
+    header: tuple
+    rows: tuple  # StandRow
+    quantities: tuple  # the measured quantity columns present, in QUANTITY_COLUMNS order
+    dropped: tuple  # (line, reason)
+
+
+def is_stand_header(columns) -> bool:
+    """True for a test-stand header: any per-rotor or SI column (thrust_upper_N, CT_lower, power_W,
+    CQ, ...), or rotor-format columns with an rpm column instead of tip_speed_ft_s."""
+    cols = {c.strip() for c in columns}
+    if any(c in QUANTITY_COLUMNS and QUANTITY_COLUMNS[c] not in (("thrust", "", "coefficient"),
+                                                                 ("power", "", "coefficient")) for c in cols):
+        return True
+    return bool(cols & set(SPEED_COLUMNS)) and "J" not in cols
+
+
+def read_stand_data(path) -> StandData:
+    """A test-stand file: a header naming the columns (comma, semicolon, tab or space separated,
+    ``#`` comments), one row per measured point. Columns: the measured quantities
+    (:data:`QUANTITY_COLUMNS`: ``thrust_upper_N``, ``torque_lower_Nm``, ``power_W``, ``CT_upper``,
+    ``CQ_lower``, ``CP`` ...), the rotor speed (``rpm`` or a tip speed), optional collectives
+    (``collective_deg``, ``collective_upper_deg``, ``collective_lower_deg``), optional
+    ``configuration`` / ``rotors_running`` and any other columns (e.g. to group by). Rows with an
+    empty or non-numeric measured value are kept with NaN there; the caller says why a row is
+    not compared."""
+    path = str(path)
+    lines = read_text_lines(path)
+    if not lines:
+        raise DataFileError(f"{path}: no header line and no data")
+    delim = detect_delimiter(lines[0][1])
+    header = [h.strip() for h in split_fields(lines[0][1], delim)]
+    quantities = tuple(c for c in QUANTITY_COLUMNS if c in header)
+    if not quantities:
+        raise DataFileError(f"{path}: line {lines[0][0]}: no measured quantity column (expected some of "
+                            f"thrust_upper_N, thrust_lower_N, thrust_N, torque_*_Nm, power_*_W or CT_upper, CQ_upper, CP, "
+                            f"...; found {', '.join(header)})")
+    dup = sorted({h for h in header if header.count(h) > 1})
+    if dup:
+        raise DataFileError(f"{path}: line {lines[0][0]}: column(s) {', '.join(dup)} given twice")
+    numeric = set(quantities) | set(SPEED_COLUMNS) | set(TIP_SPEED_COLUMNS) | set(COLLECTIVE_COLUMNS)
+    rows, dropped = [], []
+    for lineno, ln in lines[1:]:
+        f = split_fields(ln, delim)
+        if len(f) != len(header):
+            raise DataFileError(f"{path}: line {lineno}: {len(f)} fields, expected {len(header)} (the header's columns)")
+        text = dict(zip(header, f))
+        vals = {}
+        bad = None
+        for c in header:
+            if c not in numeric:
+                continue
+            t = text[c]
+            if t == "" or t.lower() in ("nan", "na", "-"):
+                vals[c] = math.nan
+                continue
+            try:
+                v = float(t)
+            except ValueError:
+                raise DataFileError(f"{path}: line {lineno}: {c} = {t!r}: expected a number") from None
+            if not math.isfinite(v):
+                bad = bad or f"{c} = {t!r} is not finite"
+                v = math.nan
+            vals[c] = v
+        if bad:
+            dropped.append((lineno, bad))
+            continue
+        rows.append(StandRow(lineno, text, vals))
+    if not rows and not dropped:
+        raise DataFileError(f"{path}: no data rows")
+    return StandData(path, tuple(header), tuple(rows), quantities, tuple(dropped))
