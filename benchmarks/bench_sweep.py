@@ -10,8 +10,10 @@ Figures:
   batch_points_per_s     the same points evaluated in this process, chunk by chunk (no Dask)
   overhead_vs_batch      Dask time over single-process time on the same points (below 1 where the
                          workers use more cores than the single process)
-  per_task_overhead_ms   measured scheduler cost per task: Dask time of tiny chunks (1 point) minus
-                         their single-process time, per chunk
+  per_task_overhead_ms   fixed cost of one chunk through Dask: one-point chunks (store writes of every
+                         output included) timed through Dask x workers, minus their single-process
+                         time, per chunk
+  scheduler_task_ms      the scheduler alone: 2,000 no-op tasks through the cluster, per task x workers
   --large: a 10^6-point fixed-collective sweep and a 10^5-point trimmed sweep, wall time and peak
   memory of this process (the driver; workers are separate processes).
 Results are bit-identical between the two schedulers (checked here).
@@ -62,6 +64,10 @@ def _write(folder: Path, axes: str, evaluate: str, chunk: int, extra: str = "") 
     return p
 
 
+def _noop(x):
+    return x
+
+
 def _peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
@@ -105,6 +111,12 @@ def run(points: int, workers: int, large: bool) -> dict:
         t0 = time.perf_counter()
         run_sweep(tiny, tmp / "td", client=client, progress=False, figure=False)
         t_tiny_dask = time.perf_counter() - t0
+        futs = client.map(_noop, range(200), pure=False)
+        client.gather(futs)
+        t0 = time.perf_counter()
+        futs = client.map(_noop, range(200, 2200), pure=False)
+        client.gather(futs)
+        t_noop = time.perf_counter() - t0
         figures = {
             "sweep_points": n,
             "workers": workers,
@@ -114,6 +126,7 @@ def run(points: int, workers: int, large: bool) -> dict:
             "batch_points_per_s": n / t_sync,
             "overhead_vs_batch": t_dask / t_sync,
             "per_task_overhead_ms": 1e3 * (t_tiny_dask * workers - t_tiny_sync) / tiny.n_chunks,
+            "scheduler_task_ms": 1e3 * t_noop * workers / 2000,
             "bit_identical": identical,
         }
         if large:
