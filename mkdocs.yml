@@ -33,6 +33,7 @@ nav:
   - Theory: theory.md
   - Equations of the paper: equations.md
   - Case files: case_files.md
+  - Bring your own rotor: own_rotor.md
   - Airfoil sections: airfoils.md
   - Optimum design: design.md
   - Free-vortex wake: fvm.md

@@ -117,9 +117,13 @@ def _point_rows(case, results):
     rows = []
     R = case.rotor.radius
 
-    def speed(r):
+    given = case.run.speeds_given if case.run.speed_key == "rotor_speed_rpm" else ()
+    per_speed = max(1, len(results) // max(1, len(given)))
+
+    def speed(r, i):
         v = r.normalisation.tip_speed
-        return [v, v / R * 60 / (2 * math.pi)]
+        rpm = given[i // per_speed] if given else v / R * 60 / (2 * math.pi)
+        return [v, rpm]
 
     if case.kind == "single":
         header = ["point", "converged", "collective_deg", "CT", "CQ", "CP", "CT_over_sigma", "FM", "eta_propulsive",
@@ -128,7 +132,7 @@ def _point_rows(case, results):
         for i, r in enumerate(results):
             rows.append([i, r.converged, math.degrees(r.collective), r.CT, r.CQ, r.CP, r.blade_loading,
                          float(figure_of_merit(r.CT, r.CP)), float(propulsive_efficiency(r.CT, r.CP, r.climb_ratio)),
-                         r.CP_induced, r.CP_profile, *speed(r), r.thrust, r.torque, r.power, r.message])
+                         r.CP_induced, r.CP_profile, *speed(r, i), r.thrust, r.torque, r.power, r.message])
     else:
         header = ["point", "converged", "collective_upper_deg", "collective_lower_deg", "CT", "CT_upper", "CT_lower",
                   "CP", "CP_upper", "CP_lower", "CQ", "CQ_upper", "CQ_lower", "CQ_upper_minus_lower", "FM_coleman",
@@ -142,7 +146,7 @@ def _point_rows(case, results):
                          float(figure_of_merit_coleman(r.CT, r.CP)),
                          float(figure_of_merit_thrust_sharing(u.CT, lo.CT, r.CP)),
                          float(propulsive_efficiency(r.CT, r.CP, r.climb_ratio)),
-                         float(composite_efficiency(u.CT, lo.CT, r.CP, r.climb_ratio)), *speed(u),
+                         float(composite_efficiency(u.CT, lo.CT, r.CP, r.climb_ratio)), *speed(u, i),
                          u.thrust, lo.thrust, u.thrust + lo.thrust, u.torque, lo.torque, u.torque + lo.torque,
                          u.power, lo.power, u.power + lo.power, r.message])
     return header, rows
@@ -373,7 +377,7 @@ def cmd_validate_stand(args) -> int:
     cmp = compare_stand(model, data, settings, atm, mode=args.mode, case_run=run, default_tip_speed=tip,
                         group_by=args.group_by, trim=trim)
     for line, why in cmp.dropped:
-        print(f"coaxrotor validate: note: line {line} of {args.data} not compared: {why}", file=sys.stderr)
+        print(f"coaxrotor validate: note: {args.data}, line {line}: {why}", file=sys.stderr)
     if args.json:
         def num(x):
             return None if not (isinstance(x, float) and math.isfinite(x)) else x

@@ -53,6 +53,8 @@ stations = [0.0, 1.0]        # r/R where list-valued distributions are given (de
 chord = [0.3152, 0.1097]     # chord [m]: a number, or a list at 'stations' (linear between); required
 twist_deg = 0.0              # built-in twist [deg] added to the collective: number or list at 'stations' (default 0)
 root_cutout = 0.1333         # start of the lifting blade, r/R (default 0)
+# extend_to_tip = false      # a 'stations' list must reach the tip (1) and root_cutout; true holds its end
+                             # values out to them instead (and says so in the run output)
 
 [blade.section]              # section model (default: the paper's, lift slope 2 pi, Cd0 = 0.011)
 model = "analytic"           # "analytic" (keys below), or tabulated: "naca0012" (shipped table; drag_scale),
@@ -68,6 +70,16 @@ cl_min = -1.2                # (default -10)
 stall = "clip"               # "clip" or "viterna" (default "clip")
 reynolds_ref = 2.0e6         # drag scales as (reynolds_ref/Re)^reynolds_exponent; 0 disables (default 0)
 reynolds_exponent = 0.2      # (default 0.2)
+
+# Sections by span position instead of one [blade.section] (docs/own_rotor.md): each entry has r (blended
+# linearly in r between entries) or r_from / r_to (one section per region, covering root_cutout..1), and
+# a section as in [blade.section] (file = "..." alone means model = "table"):
+# [[blade.sections]]
+# r = 0.3
+# file = "inboard.dat"       # C81, AeroDyn, XFOIL, database polar, CSV or plain alpha/cl/cd table
+# [[blade.sections]]
+# r = 0.8
+# file = "outboard.dat"
 
 [upper]                      # overrides for the upper rotor (any [blade] key), plus:
 rotation = "clockwise"       # seen from above: "clockwise" or "counterclockwise" (default: upper clockwise)
@@ -109,6 +121,9 @@ CT = [0.001, 0.002, 0.003, 0.004, 0.005]   # system thrust coefficient(s) on one
 trim = "torque-balance"      # coaxial trim: "torque-balance" or "equal-thrust" (default "torque-balance")
 # collective_deg = [4.0, 6.0, 8.0]        # mode = "collective": upper (or single) collective(s) [deg]
 # collective_lower_deg = [4.5, 6.5, 8.5]  # mode = "collective", coaxial: lower collective(s) [deg] (default: same)
+# rotor_speed_rpm = [1000, 1200]          # a rotor-speed sweep (or tip_speed / tip_speed_ft_s = [...]) in place
+                             # of [operating]'s speed: every CT or collective at every speed (speed the outer
+                             # loop); one speed for both rotors of a coaxial (a speed per rotor is not supported yet)
 
 # [fvm]                      # free-vortex wake options for `coaxrotor fvm` (coaxrotor.fvm.FVMSettings fields;
 # azimuth_step_deg = 10.0    # angles with _deg); e.g. the azimuth step [deg] (default 10),
@@ -142,6 +157,7 @@ class RunSpec:
     collective_lower: tuple = ()  # [rad]
     tip_speeds: tuple = ()  # [m/s] a rotor-speed sweep ([run] rotor_speed_rpm / tip_speed / tip_speed_ft_s)
     speed_key: str = ""  # the [run] key the sweep was given with
+    speeds_given: tuple = ()  # the sweep's values as written (in the key's unit)
 
     @property
     def n_points(self) -> int:
@@ -499,6 +515,7 @@ def _cover_span(path, key, table, stations, chord, twist, root_cutout, extend):
     if stations.size < 2:
         return stations, chord, twist, notes  # the Blade's own check names it
     lo, hi = float(stations[0]), float(stations[-1])
+    ext = key("extend_to_tip") if "extend_to_tip" in table else key("stations").rsplit(".", 1)[0] + ".extend_to_tip"
     reach_tip = hi >= 1.0 - STATION_TOLERANCE
     reach_root = lo <= root_cutout + STATION_TOLERANCE
     if reach_tip and reach_root:
@@ -507,10 +524,10 @@ def _cover_span(path, key, table, stations, chord, twist, root_cutout, extend):
         if not reach_tip:
             raise _err(path, key("stations"), table["stations"],
                        f"r/R values reaching the tip (the last is {hi:g}, not 1): add the tip values, or set "
-                       f"{key('extend_to_tip')} = true to hold the last values ({hi:g} R) to the tip")
+                       f"{ext} = true to hold the last values ({hi:g} R) to the tip")
         raise _err(path, key("stations"), table["stations"],
                    f"r/R values reaching the root cutout (the first is {lo:g}, after {key('root_cutout')} = "
-                   f"{root_cutout:g}): add the root values, or set {key('extend_to_tip')} = true to hold the first "
+                   f"{root_cutout:g}): add the root values, or set {ext} = true to hold the first "
                    f"values to the root cutout")
     st = list(stations)
 
@@ -524,11 +541,11 @@ def _cover_span(path, key, table, stations, chord, twist, root_cutout, extend):
     if front:
         st = [root_cutout] + st
         notes.append(f"{path}: {key('stations')} starts at {lo:g} R, after the root cutout {root_cutout:g} R: "
-                     f"the first values are held from {root_cutout:g} R ({key('extend_to_tip')} = true)")
+                     f"the first values are held from {root_cutout:g} R ({ext} = true)")
     if back:
         st = st + [1.0]
         notes.append(f"{path}: {key('stations')} ends at {hi:g} R: the last values are held constant from {hi:g} R "
-                     f"to the tip ({key('extend_to_tip')} = true)")
+                     f"to the tip ({ext} = true)")
     return np.array(st), padded(chord, front, back), padded(twist, front, back), notes
 
 
@@ -776,14 +793,14 @@ def run_speeds(path, run_t: dict, radius: float):
     if len(given) > 1:
         raise CaseError(f"{path}: run: give one of {', '.join(RUN_SPEED_KEYS)} for a speed sweep (found {given})")
     if not given:
-        return (), ""
+        return (), "", ()
     k = given[0]
     v = run_t[k]
     if isinstance(v, list) and len(v) > MAX_POINTS:
         raise _err(path, "run." + k, v, f"at most {MAX_POINTS:,} speeds per run")
     arr = np.atleast_1d(_num_or_list(path, "run." + k, v, positive=True))
     f = RUN_SPEED_KEYS[k] * (radius if k == "rotor_speed_rpm" else 1.0)
-    return tuple(float(x) * f for x in arr), k
+    return tuple(float(x) * f for x in arr), k, tuple(float(x) for x in arr)
 
 
 def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
@@ -792,7 +809,7 @@ def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
     ``tip_speed_ft_s`` = a list: every target at every speed, the speed the outer loop)."""
     check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg"} | set(RUN_SPEED_KEYS),
                "run.")
-    speeds, speed_key = run_speeds(path, run_t, radius)
+    speeds, speed_key, given = run_speeds(path, run_t, radius)
     mode = run_t.get("mode", "thrust")
     if mode not in ("thrust", "collective"):
         raise _err(path, "run.mode", mode, '"thrust" or "collective"')
@@ -823,7 +840,7 @@ def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
         cts = as_tuple("CT")
         if not cts:
             raise CaseError(f"{path}: run.CT is required with mode = \"thrust\"")
-        return RunSpec("thrust", CT=cts, trim=trim, tip_speeds=speeds, speed_key=speed_key)
+        return RunSpec("thrust", CT=cts, trim=trim, tip_speeds=speeds, speed_key=speed_key, speeds_given=given)
     lim = dict(low=-COLLECTIVE_LIMIT_DEG, high=COLLECTIVE_LIMIT_DEG, unit="deg")
     cols = as_tuple("collective_deg", math.pi / 180, **lim)
     if not cols:
@@ -835,7 +852,7 @@ def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
         raise _err(path, "run.collective_lower_deg", run_t.get("collective_lower_deg"),
                    f"{len(cols)} values, one per collective_deg")
     return RunSpec("collective", collective=cols, collective_lower=lows, trim=trim, tip_speeds=speeds,
-                   speed_key=speed_key)
+                   speed_key=speed_key, speeds_given=given)
 
 
 def load_case(path, preset: str | None = None) -> Case:

@@ -221,7 +221,7 @@ def compare_stand(rotor, data: StandData, settings, atmosphere, *, mode: str | N
             error[c] = m / meas - 1.0 if (math.isfinite(meas) and meas != 0 and math.isfinite(m)) else math.nan
         empty = [c for c in compared if not math.isfinite(measured[c])]
         if empty:
-            dropped.append((row.line, f"{', '.join(empty)} empty: not compared (the row's other quantities are)"))
+            dropped.append((row.line, f"{', '.join(empty)} empty: that quantity not compared (the row's others are)"))
         group = t[group_by] if group_by else f"{conf} ({running})"
         points.append(StandPoint(row.line, group, conf, running, rpm, math.degrees(cu), math.degrees(cl)
                                  if math.isfinite(cl) else math.nan, measured, model, error, bool(res.converged),
@@ -242,5 +242,7 @@ def compare_stand(rotor, data: StandData, settings, atmosphere, *, mode: str | N
     for p in points:
         if not p.converged:
             dropped.append((p.line, f"the model did not converge ({p.message}): not in the RMS"))
+    kept = {p.line for p in points}
+    dropped = [(ln, why if ln in kept else "row left out: " + why) for ln, why in dropped]
     return StandComparison(mode, quantities, tuple(points), tuple(summary), tuple(sorted(dropped)),
                            group_by or "configuration (rotors running)")
