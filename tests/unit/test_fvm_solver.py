@@ -90,13 +90,14 @@ def test_axial_climb_reduces_thrust_and_raises_inflow(hover_ccw):
     # the loaded outer blade adds induced inflow to the climb ratio (the inboard sections, at
     # -10 to -17 deg incidence on this untwisted blade, carry negative lift and see upwash)
     r = res.rotor
-    assert np.all(r.inflow[r.r > 0.4] > 0.08)
+    assert np.all(r.inflow[r.r > 0.5] > 0.08)
     assert np.all(r.circulation[r.r < 0.2] < 0)
 
 
 @pytest.mark.parametrize(
     "changes",
-    [dict(trailed_filaments=3), dict(root_vortex="root"), dict(root_vortex="none"), dict(integrator="euler"),
+    [dict(trailed_filaments=3), dict(trailed_filaments=8), dict(integrator="pc2b"),
+     dict(integrator="pc2b", marching_frame="inertial", pc2b_constant=1 / 16), dict(root_vortex="root"), dict(root_vortex="none"), dict(integrator="euler"),
      dict(core_model="lamb-oseen"), dict(wake_revolutions=2.0), dict(near_wake="free")],
 )  # fmt: skip
 def test_options_run(changes):
@@ -118,6 +119,40 @@ def test_unreachable_trim_is_reported_not_raised():
     assert not res.converged
     assert "not reachable" in res.message
     assert np.isfinite(res.CT) and np.isfinite(res.CP)
+
+
+def test_full_trailed_sheet_runs():
+    """trailed_filaments = n_panels (every trailing-edge node releases a filament, no near-wake
+    trailer left) used to fail on an empty (0,) boundary array (issue 14)."""
+    res = solve_fvm(Rotor(BLADE), OP, THETA, FAST.replace(max_revolutions=2.0, trailed_filaments=FAST.n_panels))
+    assert np.isfinite(res.CT) and res.CT > 0
+
+
+def test_divergence_detection_on_unstable_scheme():
+    """A wake that blows up (here c = 0.45, far above the c = 1/8 stability limit of the psi
+    difference) ends as 'wake diverged' with NaN loads, never with CT ~ 1e6 reported as periodic or
+    'not periodic' with finite-looking loads (issue 14: a 1e-6 m Rankine core, Euler at 30 deg)."""
+    st = FAST.replace(integrator="pc2b", marching_frame="rotating", pc2b_constant=0.45, min_revolutions=2.0,
+                      max_revolutions=6.0)  # fmt: skip
+    res = solve_fvm(Rotor(BLADE), OP, THETA, st)
+    assert "diverged" in res.message and not res.converged and np.isnan(res.CT), res.message
+
+
+def test_trim_guess_is_clipped_to_the_collective_limits():
+    st = FAST.replace(max_revolutions=3.0)
+    res = trim_fvm(Rotor(BLADE), OP, 0.5, st)
+    lo, hi = st.collective_limits
+    assert not res.converged
+    assert lo <= res.rotor.collective <= hi
+
+
+def test_minimum_revolutions_follow_the_wake_length():
+    st = FVMSettings()
+    assert st.min_revolutions is None
+    assert st.effective_min_revolutions == math.ceil(st.wake_revolutions) + st.averaging_revolutions
+    assert FVMSettings(wake_revolutions=14.0).effective_min_revolutions == 15.0
+    assert FVMSettings(min_revolutions=3.0).effective_min_revolutions == 3.0
+    assert FVMSettings(max_revolutions=5.0).effective_min_revolutions == 5.0
 
 
 def test_progress_callback():

@@ -1,4 +1,4 @@
-"""Long-run behaviour of the time-marching free wake (PC2B, c = 1/16): no growing numerical mode.
+"""Long-run behaviour of the time-marching free wake (the default scheme): no growing numerical mode.
 
 The hover wake of Harrington rotor 1 is marched for many revolutions; the revolution-averaged
 thrust must settle and stay within a narrow band, the markers must stay bounded and the wake must

@@ -22,6 +22,7 @@ __all__ = [
     "FVMSolution",
     "PredictorCorrector",
     "RotorWakeProblem",
+    "convergence_study",
     "WakeGeometry",
     "get_backend",
     "make_integrator",
@@ -29,3 +30,12 @@ __all__ = [
     "trim_fvm",
     "trim_sweep_fvm",
 ]
+
+
+def __getattr__(name):
+    # lazy, so that ``python -m coaxrotor.fvm.convergence`` does not import the module twice
+    if name == "convergence_study":
+        from .convergence import convergence_study
+
+        return convergence_study
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -81,6 +81,8 @@ class PrescribedFieldProblem:
         self.rotor_speed = float(rotor_speed)
         self.radius = float(radius)
         self.n_lines = int(n_lines)
+        #: the release points turn counterclockwise (+1 about z): for the rotating-frame schemes
+        self.rotation_senses = [np.ones(self.n_lines)]
         self.n_ages = int(n_ages)
         self.w0, self.ell, self.beta, self.omega_s = w0, ell, beta, omega_s
         self.n_evaluations = 0

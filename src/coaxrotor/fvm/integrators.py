@@ -20,11 +20,13 @@ Schemes (``make_integrator``):
 
 ``"euler"``
     r(k, l) = r(k-1, l-1) + dt V(k-1, l-1), dt = d / Omega. First order, one velocity sweep.
-``"pc2c"``
+``"pc2c"`` (the default of ``FVMSettings``, in the rotating frame)
     the ``"pc2b"`` scheme with c = 0: central differences about the cell centre (k-1/2, l-1/2),
-    i.e. the trapezoidal rule with the four-corner velocity average. Second order.
-``"pc2b"`` (default)
-    Predictor (explicit along the characteristic): r~(k, l) = r(k-1, l-1) + dt V(r(k-1, l-1)).
+    i.e. the trapezoidal rule with the four-corner velocity average. Second order, no parasitic
+    modes (two time levels).
+``"pc2b"``
+    Bhagwat & Leishman's PC2B. Predictor (explicit along the characteristic):
+    r~(k, l) = r(k-1, l-1) + dt V(r(k-1, l-1)).
     Corrector: r(k, l) = r(k-1, l-1) + dt Vbar + c [T(l) + T(l-1)], with Vbar the average of the
     velocity at the four corners of the (psi, zeta) cell, two on the previous corrected geometry
     (k-1, l-1), (k-1, l) and two on the predicted one (k, l-1), (k, l), and
@@ -32,13 +34,25 @@ Schemes (``make_integrator``):
     Writing the psi derivative at the cell centre as the average over ages l and l-1 of the
     four-point, second-order backward difference [3 r_k - r_{k-1} - 3 r_{k-2} + r_{k-3}] / (4 d)
     (Bhagwat & Leishman 2001) and the zeta derivative as the central difference gives exactly this
-    form with c = 1/8; any c keeps second order (T = O(d^3)), c changes the error constant and the
-    damping of saw-tooth modes. T(l) contains the unknown r(k, l) linearly and T(l-1) the value
-    just corrected at age l-1, so the corrector is solved exactly by one sweep from age 1 outward:
+    form with c = 1/8, the published scheme (``PC2B_CONSTANT``); any other c is a variant (the
+    1/16 of a public copy of the original code among them) and keeps second order (T = O(d^3));
+    c changes the error constant and the damping of saw-tooth modes. T(l) contains the unknown
+    r(k, l) linearly and T(l-1) the value just corrected at age l-1, so the corrector is solved
+    exactly by one sweep from age 1 outward:
     (1 - c) r(k, l) = r(k-1, l-1) + dt Vbar + c [-3 r(k-1, l) + 3 r(k-2, l) - r(k-3, l) + T(l-1)].
     No iteration; two velocity sweeps per step. The first three steps, which lack the history T
-    needs, use c = 0. The constant is chosen in ``docs/fvm.md`` from a step-refinement test and a
-    long-run stability test (``DEFAULT_PC2B_CONSTANT``).
+    needs, use c = 0.
+
+Frames (``frame`` of :class:`PredictorCorrector`, ``FVMSettings.marching_frame``): the markers of
+one age at successive time levels were trailed at successive blade azimuths, so in the inertial
+frame ("inertial", as published) the fixed-age differences T and the off-characteristic corners
+of Vbar carry the blades' rotation: an error of order c d^2 R (and d^2 R for Vbar), which on a
+rotor wake at 10 deg steps is larger than first-order Euler's (docs/fvm.md, FVM-B). "rotating"
+(default) turns the older levels and those two corners about the shaft by the blade's rotation
+per step (the problem's ``rotation_senses``, +1 or -1 per line) before differencing: the same
+scheme written for the blade-frame positions, still second order, and exact in the rotation of a
+wake that is steady in the blade frame (hover and axial flight). The characteristic itself,
+r(k-1, l-1) -> r(k, l), stays in the inertial frame.
 """
 
 from __future__ import annotations
@@ -50,10 +64,23 @@ from numba import njit
 
 from .._validation import InputError, choice, finite_float
 
-#: PC2B constant c. 1/8 follows from the average of the second-order backward differences
-#: (module docstring); a public copy of the original code uses 1/16. See docs/fvm.md for the choice.
-DEFAULT_PC2B_CONSTANT = 0.0625
+#: PC2B constant c of Bhagwat & Leishman's published scheme: 1/8 follows from averaging the
+#: second-order backward psi differences over ages l and l-1 (module docstring). Other constants
+#: (e.g. the 1/16 of a public copy of the original code) are variants, given as ``pc2b_constant``.
+PC2B_CONSTANT = 0.125
+DEFAULT_PC2B_CONSTANT = PC2B_CONSTANT
 INTEGRATORS = ("pc2b", "pc2c", "euler")
+#: where the fixed-age (psi) differences and the four-corner velocity average are taken
+MARCHING_FRAMES = ("rotating", "inertial")
+
+
+def _rotate(x: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    """Rotate (n_lines, n_ages, 3) vectors about z by per-line angles (cos, sin of shape (n_lines, 1))."""
+    out = np.empty_like(x)
+    out[..., 0] = cos * x[..., 0] - sin * x[..., 1]
+    out[..., 1] = sin * x[..., 0] + cos * x[..., 1]
+    out[..., 2] = x[..., 2]
+    return out
 
 
 class MarkerProblem(Protocol):
@@ -94,17 +121,38 @@ def _pc2b_sweep(new, base, r1, r2, r3, c):
 
 
 class PredictorCorrector:
-    """PC2B (``constant`` c != 0) or PC2C (c = 0); see the module docstring."""
+    """PC2B (``constant`` c != 0) or PC2C (c = 0); see the module docstring.
+
+    ``frame`` "inertial" takes the fixed-age differences on the inertial positions, as published;
+    "rotating" takes them in the frame that turns with the blades that trailed each line (the
+    problem's ``rotation_senses``): the older levels and the off-characteristic corner velocities
+    are rotated about the shaft to the current blade azimuth first."""
 
     n_sweeps = 2
 
-    def __init__(self, constant: float = DEFAULT_PC2B_CONSTANT):
+    def __init__(self, constant: float = DEFAULT_PC2B_CONSTANT, frame: str = "inertial"):
         c = finite_float("pc2b_constant", constant)
         if not 0.0 <= c < 0.5:
             raise InputError("pc2b_constant", constant, "a number in [0, 0.5)")
         self.constant = c
+        self.frame = choice("marching_frame", frame, MARCHING_FRAMES)
         self.name = "pc2c" if c == 0.0 else "pc2b"
         self.history: list[list[np.ndarray]] = []  # levels k-1, k-2, k-3 (newest first)
+        self._rot_cache: dict = {}
+
+    def _rotations(self, problem, fam: int, n_lines: int):
+        """(cos, sin) of j * step * sense for j = 1, 2, 3 (and -1), per line of family ``fam``."""
+        senses = getattr(problem, "rotation_senses", None)
+        if senses is None:
+            raise InputError("marching_frame", self.frame, "a problem with rotation_senses for the rotating frame")
+        sense = np.asarray(senses[fam], dtype=float).reshape(n_lines, 1)
+        key = (fam, float(problem.step_angle), sense.tobytes())
+        got = self._rot_cache.get(key)
+        if got is None:
+            got = {j: (np.cos(j * problem.step_angle * sense), np.sin(j * problem.step_angle * sense))
+                   for j in (-1, 1, 2, 3)}  # fmt: skip
+            self._rot_cache[key] = got
+        return got
 
     def initialize(self, positions: Sequence[np.ndarray], older: Sequence[Sequence[np.ndarray]] = ()):
         """Set level 0 (and optionally the levels before it, newest first)."""
@@ -129,14 +177,24 @@ class PredictorCorrector:
         v_new = problem.velocity(k, pred, False)
         c = self.constant if len(self.history) >= 3 else 0.0
         out = []
+        rotating = self.frame == "rotating"
         for fam, (p, vo, vn, b) in enumerate(zip(prev, v_old, v_new, bound)):
-            vbar = 0.25 * (vo[:, :-1] + vo[:, 1:] + vn[:, :-1] + vn[:, 1:])  # cell (k-1/2, l-1/2), l >= 1
+            if rotating:
+                rots = self._rotations(problem, fam, p.shape[0])
+                # corners off the characteristic turned to the azimuth of the blade that trails them
+                vbar = 0.25 * (vo[:, :-1] + _rotate(vo[:, 1:], *rots[1]) + _rotate(vn[:, :-1], *rots[-1]) + vn[:, 1:])
+            else:
+                vbar = 0.25 * (vo[:, :-1] + vo[:, 1:] + vn[:, :-1] + vn[:, 1:])  # cell (k-1/2, l-1/2), l >= 1
             base = np.empty_like(p)
             base[:, 1:] = p[:, :-1] + dt * vbar
             new = np.empty_like(p)
             new[:, 0] = b
             if c == 0.0:
                 new[:, 1:] = base[:, 1:]
+            elif rotating:
+                h = self.history
+                _pc2b_sweep(new, base, _rotate(h[0][fam], *rots[1]), _rotate(h[1][fam], *rots[2]),
+                            _rotate(h[2][fam], *rots[3]), c)  # fmt: skip
             else:
                 _pc2b_sweep(new, base, self.history[0][fam], self.history[1][fam], self.history[2][fam], c)
             out.append(new)
@@ -173,14 +231,15 @@ class ExplicitEuler:
         return out
 
 
-def make_integrator(name: str = "pc2b", pc2b_constant: float = DEFAULT_PC2B_CONSTANT):
-    """``"pc2b"`` (constant c), ``"pc2c"`` (c = 0) or ``"euler"``."""
+def make_integrator(name: str = "pc2b", pc2b_constant: float = DEFAULT_PC2B_CONSTANT, frame: str = "inertial"):
+    """``"pc2b"`` (constant c, 1/8 as published), ``"pc2c"`` (c = 0) or ``"euler"``; ``frame`` of
+    the predictor-corrector's fixed-age differences, "inertial" (as published) or "rotating"."""
     choice("integrator", name, INTEGRATORS)
     if name == "euler":
         return ExplicitEuler()
     if name == "pc2c":
-        return PredictorCorrector(0.0)
-    return PredictorCorrector(pc2b_constant)
+        return PredictorCorrector(0.0, frame)
+    return PredictorCorrector(pc2b_constant, frame)
 
 
 def pc2b_amplification(constant: float, growth_per_step: complex, wavenumber: float) -> np.ndarray:
@@ -191,7 +250,8 @@ def pc2b_amplification(constant: float, growth_per_step: complex, wavenumber: fl
     theta = ``wavenumber`` [rad per step]. The exact solution has the single root
     G = exp(-i theta + lam dt); the others are parasitic modes of the three-level psi difference,
     which must stay inside the unit circle. For pure convection the parasitic roots reach |G| = 1
-    at c = 1/8 (undamped saw-tooth modes) and stay below 0.72 for c = 1/16 (docs/fvm.md)."""
+    at c = 1/8 (the published PC2B: an undamped saw-tooth mode, G = -1 at theta = 0) and stay below
+    0.72 for c = 1/16; c = 0 (PC2C) has none (docs/fvm.md)."""
     c = float(constant)
     e = np.exp(-1j * float(wavenumber))
     ld = complex(growth_per_step)

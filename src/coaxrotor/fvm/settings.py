@@ -9,7 +9,7 @@ from .._validation import InputError, choice, finite_float, in_range, non_negati
 from .backend import BACKENDS
 from .blades import PANEL_SPACINGS
 from .cores import check_core_model
-from .integrators import DEFAULT_PC2B_CONSTANT, INTEGRATORS
+from .integrators import DEFAULT_PC2B_CONSTANT, INTEGRATORS, MARCHING_FRAMES
 
 ROOT_VORTEX_MODELS = ("centroid", "root", "none")
 NEAR_WAKE_MODELS = ("prescribed", "free")
@@ -37,7 +37,9 @@ class FVMSettings:
     trailed_filaments : K, number of lumped free filaments trailed per blade: K = 1 is the tip
         vortex (strength = peak bound circulation, plus a root vortex); K > 1 splits the span into
         K bands (the outermost band's filament carries its peak circulation, inner bands their
-        mean); K = n_panels is a full-span trailed sheet.
+        mean); K = n_panels is a full-span trailed sheet. Default 4, chosen by the convergence
+        study (docs/fvm.md): one filament loses a third of the thrust at fixed pitch on Harrington
+        rotor 2 coaxial (issue 11).
     near_wake : "prescribed" (default: the near-wake sheet keeps its shape behind the blade and
         descends at the blade's local inflow) or "free" (its markers are Biot-Savart convected like
         the filaments; the closely spaced trailers then roll up violently within a few steps).
@@ -64,8 +66,27 @@ class FVMSettings:
 
     Time marching and convergence
     -----------------------------
-    integrator : "pc2b" (default), "pc2c" or "euler"; ``pc2b_constant`` c (default 1/8).
-    min_revolutions, max_revolutions : bounds of the simulated time.
+    integrator : "pc2c" (default), "pc2b" or "euler" (``coaxrotor.fvm.integrators``). "pc2b" is
+        Bhagwat & Leishman's PC2B with its published constant ``pc2b_constant`` c = 1/8 (other
+        constants, e.g. the 1/16 of a public copy of the original code, are variants given here);
+        "pc2c" is the same predictor-corrector with c = 0 (central differences, trapezoidal rule
+        along the characteristics). The default was chosen by step refinement and long runs
+        (docs/fvm.md): PC2C in the rotating frame is second order, 55-430 times more accurate than
+        Euler on the canonical problem, and has no parasitic modes; PC2B with c = 1/8 has an
+        undamped parasitic mode (von Neumann) and wanders on a long rotor run.
+    marching_frame : "rotating" (default) or "inertial": where the predictor-corrector takes its
+        fixed-age differences and the four-corner velocity average. "inertial" is the published
+        form; on a rotor wake the markers of one age lie on a circle turning with the blades, so
+        those differences carry the rotation (an error of order c Delta psi^2 R, larger than
+        Euler's at 10 deg steps); "rotating" turns the older levels and the off-characteristic
+        corners about the shaft to the current blade azimuth first (same order, no rotation error).
+    min_revolutions : simulated revolutions before a run may stop. None (default): the wake's
+        flush-through time, ``wake_revolutions`` + ``averaging_revolutions``: every marker of
+        the free and far wake below the rotors has then been trailed during the run (it has
+        convected the whole wake length from the blades), so no part of the starting helix is left
+        to bias the loads (``effective_min_revolutions``). A number overrides it (the quick preset
+        uses 3, which is not periodic to 0.5 %).
+    max_revolutions : the most revolutions a solve (or each trim target) may take (default 40).
     convergence_tolerance : a plain solve stops when every rotor's revolution-averaged CT changes by
         less than this fraction between consecutive revolutions (default 2e-3).
     averaging_revolutions : revolutions averaged for the reported loads (default 1).
@@ -105,7 +126,7 @@ class FVMSettings:
     n_panels: int = 16
     panel_spacing: str = "cosine"
     near_wake_extent: float = math.radians(30.0)
-    trailed_filaments: int = 1
+    trailed_filaments: int = 4
     near_wake: str = "prescribed"
     root_vortex: str = "centroid"
     core_model: str = "vatistas"
@@ -114,9 +135,10 @@ class FVMSettings:
     squire_coefficient: float = 6.5e-5
     blade_core_fraction: float = 0.25
     self_induction_correction: bool = True
-    integrator: str = "pc2b"
+    integrator: str = "pc2c"
     pc2b_constant: float = DEFAULT_PC2B_CONSTANT
-    min_revolutions: float = 4.0
+    marching_frame: str = "rotating"
+    min_revolutions: float | None = None
     max_revolutions: float = 40.0
     convergence_tolerance: float = 2e-3
     averaging_revolutions: int = 1
@@ -160,8 +182,12 @@ class FVMSettings:
         in_range("blade_core_fraction", self.blade_core_fraction, 0.0, 0.4, low_open=True)
         choice("integrator", self.integrator, INTEGRATORS)
         in_range("pc2b_constant", self.pc2b_constant, 0.0, 0.5, high_open=True)
-        positive("min_revolutions", self.min_revolutions)
-        in_range("max_revolutions", self.max_revolutions, self.min_revolutions, 10000.0)
+        choice("marching_frame", self.marching_frame, MARCHING_FRAMES)
+        if self.min_revolutions is not None:
+            positive("min_revolutions", self.min_revolutions)
+            in_range("max_revolutions", self.max_revolutions, self.min_revolutions, 10000.0)
+        else:
+            in_range("max_revolutions", self.max_revolutions, 1.0, 10000.0)
         positive("convergence_tolerance", self.convergence_tolerance)
         positive_int("averaging_revolutions", self.averaging_revolutions)
         positive_int("circulation_iterations", self.circulation_iterations)
@@ -181,6 +207,17 @@ class FVMSettings:
         if self.contraction_plane_distance is not None:
             positive("contraction_plane_distance", self.contraction_plane_distance)
         choice("backend", self.backend, tuple(BACKENDS))
+        for name in ("far_wake_coarsening", "n_panels", "trailed_filaments", "averaging_revolutions",
+                     "circulation_iterations"):  # whole numbers given as 4.0 (case files) are stored as int
+            object.__setattr__(self, name, int(getattr(self, name)))
+
+    @property
+    def effective_min_revolutions(self) -> float:
+        """``min_revolutions``, or when None the wake's flush-through time (``wake_revolutions`` +
+        ``averaging_revolutions``), at most ``max_revolutions``."""
+        if self.min_revolutions is not None:
+            return float(self.min_revolutions)
+        return float(min(self.max_revolutions, math.ceil(self.wake_revolutions) + self.averaging_revolutions))
 
     @property
     def steps_per_revolution(self) -> int:
@@ -188,9 +225,12 @@ class FVMSettings:
 
     @classmethod
     def quick(cls, **changes) -> "FVMSettings":
-        """Coarse settings for fast studies and tests: 15 deg steps, 6 revolutions of wake (4 free),
-        12 panels, a shorter run."""
+        """Coarse settings for fast figures and tests, NOT converged: 15 deg steps, 6 revolutions
+        of wake (4 free), 12 panels, 2 trailed filaments per blade (the default 4; see the
+        convergence tables in docs/fvm.md: 2 filaments give about 20 % less thrust at fixed pitch
+        on Harrington rotor 2), at least 3 revolutions (not the wake's flush-through time)."""
         base = dict(
+            trailed_filaments=2,
             azimuth_step=math.radians(15.0),
             wake_revolutions=6.0,
             free_wake_revolutions=4.0,

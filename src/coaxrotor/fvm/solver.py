@@ -220,6 +220,9 @@ class RotorWakeProblem:
         self.nw_blade = np.array(nw_blade, dtype=np.int64)
         self.nw_node = np.array(nw_node, dtype=np.int64)
         self.n_nwl = self.nw_blade.size
+        #: rotation sense (about +z) of the rotor that trails each line, per family
+        blade_sign = np.array([self.entries[ei].sign for ei, _ in self.blades], dtype=float)
+        self.rotation_senses = [self.fl_sign.copy(), blade_sign[self.nw_blade] if self.n_nwl else np.zeros(0)]
 
     def set_far_wake_speed(self, system_CT: float):
         """Descent speed [m/s] of the far wake: the fully developed slipstream of momentum theory,
@@ -276,8 +279,9 @@ class RotorWakeProblem:
 
     def boundary(self, k: int) -> list[np.ndarray]:
         poses = self.poses(k)
-        fb = np.array([poses[gb].trailing_edge_nodes[n] for gb, n in zip(self.fl_blade, self.fl_node)])
-        nb = np.array([poses[gb].trailing_edge_nodes[n] for gb, n in zip(self.nw_blade, self.nw_node)])
+        fb = np.array([poses[gb].trailing_edge_nodes[n] for gb, n in zip(self.fl_blade, self.fl_node)]).reshape(-1, 3)
+        # (0, 3) when every trailing-edge node releases a filament (trailed_filaments = n_panels)
+        nb = np.array([poses[gb].trailing_edge_nodes[n] for gb, n in zip(self.nw_blade, self.nw_node)]).reshape(-1, 3)
         return [fb, nb]
 
     # ------------------------------------------------------------------ initial wake
@@ -646,6 +650,12 @@ class RotorWakeProblem:
             v_fil[:, Lf + 1 :, 2] = -self.far_wake_speed
         if not (np.all(np.isfinite(v_fil)) and np.all(np.isfinite(v_nw))):
             raise WakeDiverged(f"non-finite marker velocities at step {k}")
+        # a marker moving at many tip speeds (a singular core, an unstable step) is a diverged
+        # wake even while its numbers are still finite
+        v_peak = max(float(np.max(np.abs(v_fil))), float(np.max(np.abs(v_nw))) if v_nw.size else 0.0)
+        if v_peak > DIVERGED_SPEED_RATIO * max(self.tip_speed, abs(self.climb_speed)):
+            raise WakeDiverged(f"marker speed {v_peak:.3g} m/s at step {k} exceeds "
+                               f"{DIVERGED_SPEED_RATIO:g} tip speeds")
         if final:
             self.committed_level = k
             self.committed_strength = strength
@@ -791,6 +801,12 @@ class RotorWakeProblem:
 
 
 # ---------------------------------------------------------------------------- public API
+#: a marker speed above this many tip speeds (or a revolution-averaged |CT| above
+#: DIVERGED_CT) marks a diverged wake
+DIVERGED_SPEED_RATIO = 20.0
+DIVERGED_CT = 1.0
+
+
 def _entries(system, collectives) -> list[_RotorEntry]:
     if isinstance(system, CoaxialRotor):
         rotors = [system.upper, system.lower]
@@ -832,7 +848,7 @@ class _March:
     def __init__(self, problem: RotorWakeProblem, settings: FVMSettings):
         self.problem = problem
         self.settings = settings
-        self.integrator = make_integrator(settings.integrator, settings.pc2b_constant)
+        self.integrator = make_integrator(settings.integrator, settings.pc2b_constant, settings.marching_frame)
         self.k = 0
         self.revolution_totals: list[list[tuple[float, float]]] = []
 
@@ -866,6 +882,8 @@ class _March:
             (float(np.mean([r["rotors"][i]["CT"] for r in recs])), float(np.mean([r["rotors"][i]["CQ"] for r in recs])))
             for i in range(len(p.entries))
         ]
+        if not all(math.isfinite(ct) and math.isfinite(cq) and abs(ct) < DIVERGED_CT for ct, cq in tot):
+            raise WakeDiverged(f"revolution-averaged loads {tot} (|CT| >= {DIVERGED_CT:g} or not finite)")
         self.revolution_totals.append(tot)
         p.set_far_wake_speed(sum(t[0] for t in tot))
         return tot
@@ -960,7 +978,7 @@ def solve_fvm(rotor, operating: OperatingPoint, collectives, settings: FVMSettin
     try:
         march.start()
         n_max = int(math.ceil(settings.max_revolutions))
-        n_min = int(math.ceil(settings.min_revolutions))
+        n_min = int(math.ceil(settings.effective_min_revolutions))
         change = float("inf")
         converged = False
         for rev in range(1, n_max + 1):
@@ -1021,6 +1039,10 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
     coax = isinstance(rotor, CoaxialRotor)
     if initial_collectives is None:
         initial_collectives = _collective_guess(rotor, operating, targets[0])
+        # a guess outside the trim's own limits (an extreme target) starts at the nearest limit
+        lo_hi = (settings if isinstance(settings, FVMSettings) else FVMSettings()).collective_limits
+        initial_collectives = (tuple(float(np.clip(c, *lo_hi)) for c in initial_collectives)
+                               if isinstance(initial_collectives, tuple) else float(np.clip(initial_collectives, *lo_hi)))
     problem, settings = _build(rotor, operating, initial_collectives, settings)
     t_start = time.perf_counter()
     march = _March(problem, settings)
@@ -1072,6 +1094,9 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
     n_max = int(math.ceil(settings.max_revolutions))
     settle = max(1, int(round(settings.trim_settle_revolutions)))
     start_rev = int(math.ceil(settings.trim_start_revolution)) if first else 1
+    # a trimmed result must be periodic too: the first target converges only once the starting
+    # wake has been flushed (settings.effective_min_revolutions)
+    n_min = int(math.ceil(settings.effective_min_revolutions)) if first else 1
     for rev in range(1, n_max + 1):
         tot = march.revolution()
         ct = sum(t[0] for t in tot)
@@ -1088,7 +1113,7 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
         # the revolution right after an update carries its transient; converge on later ones
         clean = rev > last_update_rev + settle
         if residual < settings.trim_tolerance and rev >= start_rev:
-            if clean:
+            if clean and rev >= n_min:
                 return True, f"trimmed to {residual:.1e} after {rev} revolutions and {n_updates} control updates", residual, n_updates, jac
             continue
         if rev < start_rev or rev - last_update_rev < settle:

@@ -159,7 +159,10 @@ def figs_12_19(ctx: _Ctx):
                 ylabel, ax=ax, vlines=(co.wake_contraction,) if name == "lower" else (),
                 title=f"Fig. {number}: {word}, {name} rotor, Harrington rotor 1, CT = 0.004, torque balance",
             )  # fmt: skip
-            ax.set_ylim(bottom=0 if fvm_key != "cl" else None)
+            if fvm_key != "cl":  # from zero, or below it where a curve goes negative (root of Fig. 14)
+                lowest = min(float(np.nanmin(getattr(f, fvm_key))), float(np.nanmin(getattr(b, bemt_key))))
+                top = max(float(np.nanmax(getattr(f, fvm_key))), float(np.nanmax(getattr(b, bemt_key))))
+                ax.set_ylim(bottom=min(0.0, lowest - 0.05 * (top - lowest)))
             stem = f"fvm_fig{number}_{name}_{fvm_key}"
             png = save_figure(fig, ctx.out / f"{stem}.png")
             plt.close(fig)
@@ -248,12 +251,15 @@ def figs_40_41(ctx: _Ctx):
         co = design.coaxial
         sol = solve_fvm(co, op, (design.collective_upper, design.collective_lower), ctx.settings(**changes))
         imbalance = (sol.upper.CQ - sol.lower.CQ) / (0.5 * (sol.upper.CQ + sol.lower.CQ))
-        fig = plt.figure(figsize=(12, 5.5))
-        ax1 = fig.add_subplot(1, 2, 1, projection="3d")
-        P.wake_3d(sol.wake, ax=ax1, title="tip and inboard vortices, blades")
-        ax2 = fig.add_subplot(1, 2, 2)
-        P.wake_side_view(sol.wake, ax=ax2, free_only=True, show_root=False, azimuth_window=8.0,
-                         title="tip-vortex cross-sections near the x-z plane")
+        fig = plt.figure(figsize=(12, 6.0))
+        grid = fig.add_gridspec(1, 2, width_ratios=(1.0, 1.0), wspace=0.25)
+        ax1 = fig.add_subplot(grid[0, 0], projection="3d")
+        P.wake_3d(sol.wake, ax=ax1, title="tip and inboard vortices, blades (free wake)")
+        ax2 = fig.add_subplot(grid[0, 1])
+        # one blade's tip vortex per rotor, radius against descent: the contraction and the spacing
+        # of the turns stay readable with 5 blades per rotor (all blades' markers bunch into rings)
+        P.tip_vortex_trajectory(sol.wake, ax=ax2, one_blade=True,
+                                title="tip-vortex trajectories: radius against descent (free wake)")
         fig.suptitle(f"Fig. {fig_no}: FVM wake of the MTR coaxial proprotor in {name} "
                      f"(CT = {sol.CT:.4f}, lambda_inf = {sol.climb_ratio:.2f})", fontsize=10)
         stem = f"fvm_fig{fig_no}_mtr_{name.split()[0]}_wake"
@@ -285,7 +291,7 @@ def wake_length_study(rotor, operating, collectives, lengths, settings: FVMSetti
     for n_free in lengths:
         for far in (0.0, float(n_free)):
             st = settings.replace(free_wake_revolutions=float(n_free), wake_revolutions=float(n_free) + far,
-                                  min_revolutions=max(settings.min_revolutions, n_free + far + 1.0),
+                                  min_revolutions=max(settings.effective_min_revolutions, n_free + far + 1.0),
                                   max_revolutions=max(settings.max_revolutions, n_free + far + 3.0))
             sol = solve_fvm(rotor, operating, collectives, st)
             rows.append([float(n_free), float(n_free + far), sol.CT, sol.CP, sol.wake_contraction, int(sol.converged)])
@@ -332,9 +338,12 @@ def pc2b_step_refinement(steps_per_rev=(18, 36, 72, 144), schemes=None):
 
     Returns (step sizes [deg], {label: errors})."""
     if schemes is None:
-        schemes = {"Euler": lambda: make_integrator("euler"), "PC2C (c = 0)": lambda: PredictorCorrector(0.0),
-                   "PC2B c = 1/16 (default)": lambda: PredictorCorrector(1 / 16),
-                   "PC2B c = 1/8": lambda: PredictorCorrector(1 / 8)}
+        schemes = {"Euler": lambda: make_integrator("euler"),
+                   "PC2B c = 1/8 (published), inertial": lambda: PredictorCorrector(1 / 8),
+                   "PC2B c = 1/16, inertial": lambda: PredictorCorrector(1 / 16),
+                   "PC2C (c = 0), inertial": lambda: PredictorCorrector(0.0),
+                   "PC2B c = 1/16, rotating frame": lambda: PredictorCorrector(1 / 16, "rotating"),
+                   "PC2C, rotating frame (default)": lambda: PredictorCorrector(0.0, "rotating")}
     out = {}
     for label, make in schemes.items():
         errs = []
@@ -368,9 +377,11 @@ def fvm_b_step_refinement(ctx: _Ctx):
             "accelerating, swirling field (coaxrotor.fvm.canonical.PrescribedFieldProblem), one revolution, exact "
             "answer from the ODE along each characteristic. Observed orders at the finest pair: "
             + ", ".join(f"{k} {v:.2f}" for k, v in orders.items())
-            + ". PC2B keeps second order for any c and its error constant grows with c. c = 1/16 (default) damps "
-            "every parasitic mode of the three-level psi difference and the shortest physical waves; c = 1/8 leaves "
-            "a parasitic mode on the unit circle, which a long rotor run excites (docs/fvm.md).", png, csv)
+            + ". Every predictor-corrector is second order. In the inertial frame (as published) the fixed-age "
+            "differences carry the blades' rotation, so PC2B (c = 1/8) and its c = 1/16 variant are less accurate than "
+            "Euler at practical steps; taken in the rotating frame they are 55-430 times more accurate than Euler. "
+            "The default, PC2C in the rotating frame, has no parasitic modes; the published c = 1/8 leaves "
+            "a parasitic mode on the unit circle (docs/fvm.md).", png, csv)
 
 
 def reproduce_figures(out_dir: Path, quick: bool = True, progress: Callable[[str], None] | None = None) -> list[dict]:

@@ -100,9 +100,11 @@ def wake_3d(wake, ax=None, title=None, free_only=True, elevation=18.0, azimuth=-
     return ax
 
 
-def tip_vortex_trajectory(wake, ax=None, title=None, revolutions=None):
+def tip_vortex_trajectory(wake, ax=None, title=None, revolutions=None, one_blade=False, legend_loc="lower left"):
     """Radius against axial position of every tip vortex (both over R), coloured by rotor, with the
-    rotor planes: the wake contraction. ``revolutions`` limits the wake age shown."""
+    rotor planes: the wake contraction. ``revolutions`` limits the wake age shown; ``one_blade``
+    draws only the first blade's tip vortex of each rotor (readable for many blades), with a
+    marker at every completed revolution of wake age."""
     ax = _ax(ax)
     R = wake.radius
     single = len(wake.rotor_planes) == 1
@@ -112,18 +114,28 @@ def tip_vortex_trajectory(wake, ax=None, title=None, revolutions=None):
     seen = set()
     for i in np.nonzero(tip)[0]:
         rot = int(wake.filament_rotor[i])
+        if one_blade and int(wake.filament_blade[i]) != 0:
+            continue
         p = wake.filaments[i, :n_age] / R
         label = "rotor tip vortices" if single else f"{ROTOR_NAMES[rot]} tip vortices"
-        ax.plot(np.hypot(p[:, 0], p[:, 1]), p[:, 2], color=ROTOR_COLORS[rot] if not single else COLORS["single"],
-                marker=".", ms=2, lw=0.8, label=None if label in seen else label)
+        color = ROTOR_COLORS[rot] if not single else COLORS["single"]
+        if one_blade:
+            label = label.replace("vortices", "vortex, one blade (dots: whole revolutions of age)")
+            ax.plot(np.hypot(p[:, 0], p[:, 1]), p[:, 2], color=color, lw=1.2, label=label)
+            ax.plot(np.hypot(p[::n_rev, 0], p[::n_rev, 1]), p[::n_rev, 2], color=color, ls="none", marker="o", ms=4)
+        else:
+            ax.plot(np.hypot(p[:, 0], p[:, 1]), p[:, 2], color=color, marker=".", ms=2, lw=0.8,
+                    label=None if label in seen else label)
         seen.add(label)
-    for z in wake.rotor_planes:
-        ax.axhline(z / R, color="k", lw=0.8, ls="--")
+    for k, z in enumerate(wake.rotor_planes):
+        ax.axhline(z / R, color="k", lw=0.8, ls="--", label="rotor planes" if k == 0 else None)
     ax.set_xlabel("tip-vortex radius r / R")
     ax.set_ylabel("z / R")
-    ax.set_xlim(0.5, 1.05)
+    rmax = max((float(np.max(np.hypot(wake.filaments[i, :n_age, 0], wake.filaments[i, :n_age, 1]))) / R
+                for i in np.nonzero(tip)[0]), default=1.0)  # fmt: skip
+    ax.set_xlim(0.4, min(1.5, max(1.05, rmax + 0.03)))
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, loc=legend_loc, framealpha=0.9)
     if title:
         ax.set_title(title, fontsize=9)
     return ax

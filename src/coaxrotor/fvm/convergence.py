@@ -1,0 +1,240 @@
+"""Convergence studies of the free-vortex wake: one discretisation or model parameter refined at a
+time on Harrington's rotors (NACA TN 2318), single and coaxial, at fixed collectives or trimmed.
+
+    >>> from coaxrotor.fvm import convergence_study
+    >>> rows = convergence_study("trailed_filaments", (1, 2, 4, 8), case="harrington-2-coaxial")
+
+prints, per level, the rotors' CT, the system CT and CP (trimmed: the collectives and CP), the
+revolutions and seconds the run took, and the relative change of CT and CP to the next level.
+From the shell::
+
+    python -m coaxrotor.fvm.convergence trailed_filaments --case harrington-2-coaxial --levels 1 2 4 8
+    python -m coaxrotor.fvm.convergence periodicity --case harrington-1-coaxial [--climb-ratio 0.05]
+
+(``periodicity``: :func:`periodicity_check`, the default stopping rule against a run twice as long.)
+
+Parameters (``levels`` defaults in :data:`DEFAULT_LEVELS`): any :class:`FVMSettings` field, plus
+
+* ``azimuth_step`` and ``core_age_offset``: levels in degrees;
+* ``free_wake_revolutions``: the far wake's length is kept (``wake_revolutions`` moves with it);
+* ``far_wake_revolutions``: the far wake's length, the free wake kept;
+* ``core_model``: the core models in turn (a model comparison, not a refinement);
+* ``squire_coefficient``: the core growth (Squire's a1).
+
+Every level is run with ``min_revolutions`` left to the settings (by default the wake's
+flush-through time), so a longer wake is also marched longer. Cases (:data:`CASES`):
+``harrington-1-coaxial`` (500 ft/s), ``harrington-1-single`` (its lower rotor alone, 500 ft/s),
+``harrington-2-coaxial`` (327 ft/s), ``harrington-2-single`` (lower alone, 262 ft/s), each with
+two default thrusts. This module runs solvers and prints; the physics lives elsewhere.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from typing import Callable, Sequence
+
+import numpy as np
+
+from .._validation import InputError, choice
+from .settings import FVMSettings
+from .solver import _collective_guess, solve_fvm, trim_fvm
+
+#: case name -> (Harrington rotor number, coaxial?, tip speed [ft/s], default system thrusts)
+CASES = {
+    "harrington-1-coaxial": (1, True, 500.0, (0.004, 0.006)),
+    "harrington-1-single": (1, False, 500.0, (0.002, 0.004)),
+    "harrington-2-coaxial": (2, True, 327.0, (0.002, 0.005)),
+    "harrington-2-single": (2, False, 262.0, (0.002, 0.004)),
+}
+
+DEFAULT_LEVELS = {
+    "trailed_filaments": (1, 2, 4, 8),
+    "azimuth_step": (15.0, 10.0, 7.5, 5.0),
+    "free_wake_revolutions": (2.0, 4.0, 6.0, 8.0),
+    "far_wake_revolutions": (0.0, 2.0, 4.0, 8.0),
+    "core_model": ("vatistas", "scully", "lamb-oseen", "rankine"),
+    "squire_coefficient": (2.0e-5, 6.5e-5, 2.0e-4),
+    "core_age_offset": (15.0, 30.0, 60.0),
+    "n_panels": (8, 12, 16, 24),
+}
+DEGREE_PARAMETERS = ("azimuth_step", "core_age_offset")
+MODES = ("fixed", "trim")
+
+
+def case_system(case: str, climb_ratio: float = 0.0):
+    """(rotor or coaxial, operating point, default thrusts) of a named case; ``climb_ratio``
+    V / (Omega R) > 0 flies it in axial climb (Harrington's tests are static)."""
+    from dataclasses import replace as _replace
+
+    from ..data.harrington import harrington_rotor, operating_point
+
+    choice("case", case, tuple(CASES))
+    number, coax, tip, thrusts = CASES[case]
+    co = harrington_rotor(number, "best")
+    op = operating_point(tip)
+    if climb_ratio:
+        op = _replace(op, climb_speed=float(climb_ratio) * op.tip_speed)
+    return (co if coax else co.lower), op, thrusts
+
+
+def settings_for_level(base: FVMSettings, parameter: str, level) -> FVMSettings:
+    """``base`` with one parameter set to ``level`` (see the module docstring for the units)."""
+    if parameter in DEGREE_PARAMETERS:
+        return base.replace(**{parameter: math.radians(float(level))})
+    if parameter == "free_wake_revolutions":
+        far = base.wake_revolutions - base.free_wake_revolutions
+        return base.replace(free_wake_revolutions=float(level), wake_revolutions=float(level) + far)
+    if parameter == "far_wake_revolutions":
+        return base.replace(wake_revolutions=base.free_wake_revolutions + float(level))
+    from dataclasses import fields
+
+    if parameter not in {f.name for f in fields(FVMSettings)}:
+        raise InputError("parameter", parameter, "an FVMSettings field or far_wake_revolutions")
+    if parameter == "trailed_filaments" and int(level) > base.n_panels:
+        return base.replace(trailed_filaments=int(level), n_panels=int(level))
+    return base.replace(**{parameter: level})
+
+
+def _relative(a, b):
+    return (b - a) / abs(a) if a and math.isfinite(a) and math.isfinite(b) else float("nan")
+
+
+def convergence_study(parameter: str, levels: Sequence | None = None, case: str = "harrington-2-coaxial",
+                      thrust: float | None = None, mode: str = "fixed", settings: FVMSettings | None = None,
+                      collectives=None, printer: Callable[[str], None] | None = print,
+                      climb_ratio: float = 0.0) -> list[dict]:  # fmt: skip
+    """Run ``case`` at every level of ``parameter`` and print the table (``printer``; None: silent).
+
+    mode "fixed": at fixed collectives (``collectives`` [rad], or the uniform-inflow estimate for
+    ``thrust``, default the case's first thrust), CT and CP per level; "trim": trimmed to
+    ``thrust`` (a coaxial with torque balance), collectives and CP per level. ``settings`` is the
+    base (default ``FVMSettings()``). Returns one dict per level: level, CT, CP, CT_rotors,
+    collectives_deg, converged, message, revolutions, seconds, dCT and dCP (relative change to the
+    next level; NaN on the last)."""
+    choice("mode", mode, MODES)
+    system, op, thrusts = case_system(case, climb_ratio)
+    target = float(thrust) if thrust is not None else thrusts[0]
+    base = settings if settings is not None else FVMSettings()
+    levels = tuple(levels) if levels is not None else DEFAULT_LEVELS.get(parameter)
+    if not levels:
+        raise InputError("levels", levels, f"levels for {parameter} (no default)")
+    if mode == "fixed" and collectives is None:
+        collectives = _collective_guess(system, op, target)
+    rows = []
+    if printer is not None:
+        what = (f"fixed collectives {np.round(np.degrees(np.atleast_1d(collectives)), 3).tolist()} deg" if mode == "fixed"
+                else f"trimmed to CT = {target:g}" + (" with torque balance" if np.ndim(collectives) or hasattr(system, "upper") else ""))
+        printer(f"convergence in {parameter}: {case}{f', climb ratio {climb_ratio:g}' if climb_ratio else ', hover'}, {what}")
+    for level in levels:
+        st = settings_for_level(base, parameter, level)
+        t0 = time.perf_counter()
+        sol = solve_fvm(system, op, collectives, st) if mode == "fixed" else trim_fvm(system, op, target, st)
+        rows.append(dict(
+            level=level, CT=float(sol.CT), CP=float(sol.CP), CT_rotors=[float(r.CT) for r in sol.rotors],
+            collectives_deg=[math.degrees(r.collective) for r in sol.rotors], converged=bool(sol.converged),
+            message=sol.message, revolutions=int(sol.n_iterations), seconds=time.perf_counter() - t0,
+        ))  # fmt: skip
+        if printer is not None:
+            r = rows[-1]
+            printer(f"  {parameter} = {level}: CT = {r['CT']:.6f}, CP = {r['CP']:.6e}, {r['revolutions']} revolutions, "
+                    f"{r['seconds']:.0f} s, {r['message']}")
+    for a, b in zip(rows, rows[1:] + [None]):
+        a["dCT"] = _relative(a["CT"], b["CT"]) if b else float("nan")
+        a["dCP"] = _relative(a["CP"], b["CP"]) if b else float("nan")
+    if printer is not None:
+        for line in format_table(parameter, rows, mode):
+            printer(line)
+    return rows
+
+
+def periodicity_check(case: str = "harrington-1-coaxial", thrust: float | None = None, mode: str = "fixed",
+                      settings: FVMSettings | None = None, climb_ratio: float = 0.0, collectives=None,
+                      printer: Callable[[str], None] | None = print) -> dict:  # fmt: skip
+    """The settings' stopping rule against a run twice as long: CT and CP (and each rotor's CT) of
+    a run with ``settings`` (default ``FVMSettings()``) and of the same run with its minimum
+    revolutions doubled, and their relative differences. Returns a dict with both rows."""
+    base = settings if settings is not None else FVMSettings()
+    n = base.effective_min_revolutions
+    longer = base.replace(min_revolutions=2.0 * n, max_revolutions=max(base.max_revolutions, 2.0 * n + 1.0))
+    rows = []
+    for label, st in (("default", base), ("twice as long", longer)):
+        r = convergence_study("min_revolutions", (st.effective_min_revolutions,), case, thrust, mode, st,
+                              collectives, None, climb_ratio)[0]  # fmt: skip
+        r["label"] = label
+        rows.append(r)
+    a, b = rows
+    out = dict(rows=rows, dCT=_relative(a["CT"], b["CT"]), dCP=_relative(a["CP"], b["CP"]),
+               dCT_rotors=[_relative(x, y) for x, y in zip(a["CT_rotors"], b["CT_rotors"])])  # fmt: skip
+    if printer is not None:
+        printer(f"periodicity: {case}, {'climb ratio %g' % climb_ratio if climb_ratio else 'hover'}, {mode}")
+        for r in rows:
+            printer(f"  {r['label']:14s} {r['revolutions']:3d} revolutions: CT = {r['CT']:.6f} "
+                    f"(rotors {', '.join(f'{c:.6f}' for c in r['CT_rotors'])}), CP = {r['CP']:.6e}, {r['message']}")
+        printer(f"  difference: CT {100 * out['dCT']:+.3f} %, CP {100 * out['dCP']:+.3f} %, rotors' CT "
+                + ", ".join(f"{100 * d:+.3f} %" for d in out["dCT_rotors"]))
+    return out
+
+
+def format_table(parameter: str, rows: list[dict], mode: str = "fixed") -> list[str]:
+    """Markdown table of a study's rows."""
+    n_rot = len(rows[0]["CT_rotors"]) if rows else 1
+    rot_cols = ["CTu", "CTl"] if n_rot == 2 else []
+    ctl_cols = (["theta_u", "theta_l"] if n_rot == 2 else ["theta"]) if mode == "trim" else []
+    head = [parameter] + ctl_cols + rot_cols + ["CT", "CP", "dCT to next", "dCP to next", "revs", "s", "periodic"]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        cells = [str(r["level"])]
+        cells += [f"{c:.3f}" for c in r["collectives_deg"]] if mode == "trim" else []
+        cells += [f"{c:.5f}" for c in r["CT_rotors"]] if n_rot == 2 else []
+        cells += [f"{r['CT']:.5f}", f"{r['CP']:.4e}",
+                  "" if math.isnan(r["dCT"]) else f"{100 * r['dCT']:+.2f} %",
+                  "" if math.isnan(r["dCP"]) else f"{100 * r['dCP']:+.2f} %",
+                  str(r["revolutions"]), f"{r['seconds']:.0f}", "yes" if r["converged"] else "no"]  # fmt: skip
+        out.append("| " + " | ".join(cells) + " |")
+    return out
+
+
+def conv_number(text: str):
+    """An int, else a float, else the text (command-line levels and settings)."""
+    for t in (int, float):
+        try:
+            return t(text)
+        except ValueError:
+            pass
+    return text
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m coaxrotor.fvm.convergence", description=__doc__.split("\n")[0])
+    ap.add_argument("parameter")
+    ap.add_argument("--case", default="harrington-2-coaxial", choices=tuple(CASES))
+    ap.add_argument("--levels", nargs="+", default=None)
+    ap.add_argument("--thrust", type=float, default=None)
+    ap.add_argument("--mode", default="fixed", choices=MODES)
+    ap.add_argument("--collectives-deg", type=float, nargs="+", default=None)
+    ap.add_argument("--quick", action="store_true", help="start from FVMSettings.quick()")
+    ap.add_argument("--set", nargs="*", default=(), metavar="FIELD=VALUE", help="base settings changes")
+    ap.add_argument("--climb-ratio", type=float, default=0.0)
+    a = ap.parse_args(argv)
+    levels = None if a.levels is None else [conv_number(x) for x in a.levels]
+    base = FVMSettings.quick() if a.quick else FVMSettings()
+    changes = {}
+    for item in a.set:
+        k, v = item.split("=", 1)
+        changes[k] = conv_number(v)
+    if changes:
+        base = FVMSettings.from_mapping(changes, base=base)
+    coll = None
+    if a.collectives_deg is not None:
+        coll = tuple(math.radians(c) for c in a.collectives_deg)
+        coll = coll[0] if len(coll) == 1 else coll
+    if a.parameter == "periodicity":
+        periodicity_check(a.case, a.thrust, a.mode, base, a.climb_ratio, coll)
+    else:
+        convergence_study(a.parameter, levels, a.case, a.thrust, a.mode, base, coll, climb_ratio=a.climb_ratio)
+
+
+if __name__ == "__main__":
+    main()
