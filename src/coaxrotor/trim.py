@@ -35,6 +35,7 @@ from .bemt.solver import (
 from .results import CoaxialResult, RotorResult, TrimInfo
 
 TRIM_MODES = ("torque-balance", "equal-thrust")
+COLD_FINISH = 1e-4  # scaled residual below which the next Newton evaluation starts its stations cold
 
 
 @dataclass(frozen=True)
@@ -106,6 +107,7 @@ class CoaxialEvaluator:
         self.mutual = settings.upper_inflow == "lower-induced"
         self.coupling_residual = 0.0
         self.cold = False  # True: every evaluation as solve_coaxial (see run)
+        self.final_cold = False  # the last Newton evaluation was cold (it is then the solve at its point)
 
     def run(self, cu, cl, cold: bool = False):
         """Totals (CTu, CQu, CTl, CQl) and derivative blocks w.r.t. (cu, cl). ``cold`` (or
@@ -254,7 +256,7 @@ def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balan
             x1 = np.full(2, half.collective)
             ok, x, n2, res, totals = _newton_coaxial(ev, target, mode, x1, collective_range, scale)
             n_it += n2
-    if ok:
+    if ok and not ev.final_cold:
         # the answer must be the fixed-collective solve at x (stations started cold): check it, and
         # where the warm-started path ended on another station root, repeat Newton with cold evaluations
         ok, x, totals, res, n_extra = _cold_check(ev, target, mode, x, collective_range, scale, res)
@@ -308,15 +310,20 @@ def _newton_coaxial(ev: CoaxialEvaluator, target, mode, x0, bounds, scale, max_i
     last = {}
 
     def evaluate(x):
-        totals, derivs = ev.run(float(x[0]), float(x[1]))
+        # near the answer (quadratic convergence: the next step lands within the tolerance) the
+        # stations start cold, as solve_coaxial starts them, so the final evaluation is that solve
+        # and needs no separate cold check (ev.final_cold)
+        cold = ev.cold or last.get("res", math.inf) < COLD_FINISH
+        totals, derivs = ev.run(float(x[0]), float(x[1]), cold=cold)
         g, J, res = _coaxial_residuals(totals, derivs, target, mode, scale)
-        last["x"], last["totals"] = (float(x[0]), float(x[1])), totals
+        last["x"], last["totals"], last["res"], last["cold"] = (float(x[0]), float(x[1])), totals, res, cold
         return ControlResiduals(g, J, res, newton_usable=derivs[0] > 0.0 and derivs[4] > 0.0,
                                 settled=ev.stations_ok())
 
     sol, _ = solve_newton(evaluate, x0, bounds.low, bounds.high, max_evaluations=max_iter, max_step=0.1)
     if last["x"] != sol.x:
         evaluate(sol.x)
+    ev.final_cold = last["cold"]
     return sol.converged, sol.x, sol.n_evaluations, sol.residual, last["totals"]
 
 
