@@ -223,7 +223,9 @@ class RotorSystem(Dimensional):
         cp, ct = self.CP, self.CT
         if cp <= 0 or any(r.CP < 0 for r in self.rotors):
             return True
-        return self.climb_ratio == 0.0 and ct > 0 and ct**1.5 / (math.sqrt(2.0) * cp) > 1.0 + FM_MARGIN
+        from .metrics import figure_of_merit_coleman
+
+        return self.climb_ratio == 0.0 and ct > 0 and float(figure_of_merit_coleman(ct, cp)) > 1.0 + FM_MARGIN
 
     @property
     def figure_of_merit(self) -> float:
@@ -378,7 +380,9 @@ def energy_check(upper, lower) -> tuple[bool, str]:
     induced = upper.CP_induced + lower.CP_induced
     created = induced < -1e-9 * max(abs(upper.CP) + abs(lower.CP), 1e-12)
     cw, cp = upper.CT + lower.CT, upper.CP + lower.CP
-    fm = cw**1.5 / (math.sqrt(2.0) * cp) if (cw > 0 and cp > 0) else 0.0
+    from .metrics import figure_of_merit_coleman
+
+    fm = float(figure_of_merit_coleman(cw, cp)) if (cw > 0 and cp > 0) else 0.0
     if not created and upper.climb_ratio == 0.0 and fm > 1.0 + FM_MARGIN:
         created = True
         notes.insert(0, f"energy created: figure of merit {fm:.4g} above 1 in hover (power CP = {cp:.3g} below the "

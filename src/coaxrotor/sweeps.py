@@ -18,6 +18,7 @@ from numba import njit, prange
 from ._validation import InputError, finite_array, in_range
 from .bemt import kernels as K
 from .bemt.solver import BEMTSettings, prepare_coaxial
+from .metrics import figure_of_merit_coleman
 from .operating import Atmosphere
 from .results import FM_MARGIN
 
@@ -184,7 +185,7 @@ def batch_coaxial(coaxial, tip_speed, climb_ratio, collective_upper, collective_
     created = induced < -1e-9 * np.maximum(np.abs(totals[:, 1]) + np.abs(totals[:, 4]), 1e-12)
     cw = totals[:, 0] + totals[:, 3]
     with np.errstate(all="ignore"):
-        fm = np.where((cw > 0) & (cp > 0), np.maximum(cw, 0.0) ** 1.5 / (math.sqrt(2.0) * cp), 0.0)
+        fm = np.where((cw > 0) & (cp > 0), figure_of_merit_coleman(cw, cp), 0.0)
     created |= (cr == 0.0) & (fm > 1.0 + FM_MARGIN)
     ok = stations_ok & ~created
     n_bad = int(np.sum(~stations_ok))
