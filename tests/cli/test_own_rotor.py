@@ -310,3 +310,24 @@ def test_propeller_data_without_rpm_space_separated(tmp_path, capsys):
     bad.write_text("J CT CP\n0.2 0.1\n", encoding="utf-8")
     assert main(["validate", "--rotor", str(cp), "--data", str(bad)]) == 2
     assert "bad.txt" in capsys.readouterr().err
+
+
+def test_single_rotor_rows_of_a_coaxial_case_run_that_rotor_alone(coax_case, tmp_path, capsys):
+    from coaxrotor.bemt import solve_rotor
+    from coaxrotor.bemt.solver import prepare_coaxial
+    from coaxrotor.io.case import load_case
+    from coaxrotor.operating import OperatingPoint
+
+    case = load_case(coax_case)
+    prep = prepare_coaxial(case.rotor, case.settings)
+    op = OperatingPoint(rotor_speed=4000 * 2 * math.pi / 60, atmosphere=case.operating.atmosphere)
+    iso = solve_rotor(prep.lower, op, math.radians(4.0), case.settings)
+    data = tmp_path / "lower_alone.csv"
+    data.write_text("configuration,rotors_running,rpm,CT_lower,CQ_lower\n"
+                    f"single,lower,4000,{iso.CT * 1.1!r},{iso.CQ!r}\n", encoding="utf-8")
+    capsys.readouterr()
+    assert main(["validate", "--rotor", str(coax_case), "--data", str(data), "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    (p,) = obj["points"]
+    assert p["group"] == "single (lower)" and p["collective_upper_deg"] == pytest.approx(4.0)
+    assert p["error"]["CT_lower"] == pytest.approx(1 / 1.1 - 1, abs=1e-9) and abs(p["error"]["CQ_lower"]) < 1e-9

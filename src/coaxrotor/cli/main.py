@@ -122,7 +122,7 @@ def _point_rows(case, results):
 
     def speed(r, i):
         v = r.normalisation.tip_speed
-        rpm = given[i // per_speed] if given else v / R * 60 / (2 * math.pi)
+        rpm = float(given[i // per_speed]) if given else v / R * 60 / (2 * math.pi)
         return [v, rpm]
 
     if case.kind == "single":

@@ -800,7 +800,7 @@ def run_speeds(path, run_t: dict, radius: float):
         raise _err(path, "run." + k, v, f"at most {MAX_POINTS:,} speeds per run")
     arr = np.atleast_1d(_num_or_list(path, "run." + k, v, positive=True))
     f = RUN_SPEED_KEYS[k] * (radius if k == "rotor_speed_rpm" else 1.0)
-    return tuple(float(x) * f for x in arr), k, tuple(float(x) for x in arr)
+    return tuple(float(x) * f for x in arr), k, tuple(v if isinstance(v, list) else [v])
 
 
 def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
@@ -962,11 +962,13 @@ def _load_case(path, preset):
         if own:
             raise CaseError(f"{path}: operating.{own[0]} and run.{spec.speed_key}: give the rotor speed in [operating] "
                             "or a speed sweep in [run], not both")
-        for v in spec.tip_speeds:  # each speed's tip Mach and climb limits, named with the [run] key
+        for i, v in enumerate(spec.tip_speeds):  # each speed's tip Mach and climb limits, named with the [run] key
             try:
-                operating = operating_point(path, {**op_t, "tip_speed": v}, rotor.radius)
+                operating_point(path, {**op_t, "tip_speed": v}, rotor.radius)
             except CaseError as e:
-                raise CaseError(str(e).replace("operating.tip_speed", f"run.{spec.speed_key}")) from None
+                msg = str(e).replace(f"operating.tip_speed = {_shown(v)}",
+                                     f"run.{spec.speed_key}[{i}] = {_shown(spec.speeds_given[i])}")
+                raise CaseError(msg.replace("operating.tip_speed", f"run.{spec.speed_key}")) from None
         operating = operating_point(path, {**op_t, "tip_speed": spec.tip_speeds[0]}, rotor.radius)
     else:
         operating = operating_point(path, op_t, rotor.radius)
