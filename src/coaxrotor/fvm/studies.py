@@ -258,8 +258,12 @@ def figs_40_41(ctx: _Ctx):
         ax2 = fig.add_subplot(grid[0, 1])
         # one blade's tip vortex per rotor, radius against descent: the contraction and the spacing
         # of the turns stay readable with 5 blades per rotor (all blades' markers bunch into rings)
-        P.tip_vortex_trajectory(sol.wake, ax=ax2, one_blade=True,
-                                title="tip-vortex trajectories: radius against descent (free wake)")
+        # hover: the first two revolutions of age (older turns of a 2 x 5-bladed hover wake pair and
+        # break up, which the 3-D view shows); axial flight: the whole free wake
+        revs = 2.0 if fig_no == 40 else None
+        P.tip_vortex_trajectory(sol.wake, ax=ax2, one_blade=True, revolutions=revs, legend_loc="below",
+                                title="tip-vortex trajectories: radius against descent ("
+                                + ("first 2 revolutions of age)" if revs else "free wake)"))
         fig.suptitle(f"Fig. {fig_no}: FVM wake of the MTR coaxial proprotor in {name} "
                      f"(CT = {sol.CT:.4f}, lambda_inf = {sol.climb_ratio:.2f})", fontsize=10)
         stem = f"fvm_fig{fig_no}_mtr_{name.split()[0]}_wake"

@@ -104,7 +104,8 @@ def tip_vortex_trajectory(wake, ax=None, title=None, revolutions=None, one_blade
     """Radius against axial position of every tip vortex (both over R), coloured by rotor, with the
     rotor planes: the wake contraction. ``revolutions`` limits the wake age shown; ``one_blade``
     draws only the first blade's tip vortex of each rotor (readable for many blades), with a
-    marker at every completed revolution of wake age."""
+    marker at every completed revolution of wake age; ``legend_loc`` a matplotlib location or
+    "below" (outside the axes)."""
     ax = _ax(ax)
     R = wake.radius
     single = len(wake.rotor_planes) == 1
@@ -120,7 +121,7 @@ def tip_vortex_trajectory(wake, ax=None, title=None, revolutions=None, one_blade
         label = "rotor tip vortices" if single else f"{ROTOR_NAMES[rot]} tip vortices"
         color = ROTOR_COLORS[rot] if not single else COLORS["single"]
         if one_blade:
-            label = label.replace("vortices", "vortex, one blade (dots: whole revolutions of age)")
+            label = label.replace("vortices", "vortex, one blade (dots: each revolution of age)")
             ax.plot(np.hypot(p[:, 0], p[:, 1]), p[:, 2], color=color, lw=1.2, label=label)
             ax.plot(np.hypot(p[::n_rev, 0], p[::n_rev, 1]), p[::n_rev, 2], color=color, ls="none", marker="o", ms=4)
         else:
@@ -135,7 +136,10 @@ def tip_vortex_trajectory(wake, ax=None, title=None, revolutions=None, one_blade
                 for i in np.nonzero(tip)[0]), default=1.0)  # fmt: skip
     ax.set_xlim(0.4, min(1.5, max(1.05, rmax + 0.03)))
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc=legend_loc, framealpha=0.9)
+    if legend_loc == "below":  # outside the axes, under the x label: covers no data
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=3, frameon=False)
+    else:
+        ax.legend(fontsize=7, loc=legend_loc, framealpha=0.9)
     if title:
         ax.set_title(title, fontsize=9)
     return ax
