@@ -233,3 +233,12 @@ def test_template_still_loads(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error", CaseWarning)
         assert load_case(p).notes == ()
+
+
+def test_rotor_sections_replace_the_blade_section(tmp_path):
+    write_polar(tmp_path / "b.dat", 6.2, -2.0, 0.02, 0.8)
+    sec = '[blade.section]\nmodel = "analytic"\nd0 = 0.011\n'
+    extra = '[upper]\n[[upper.sections]]\nr = 0.5\nfile = "b.dat"\n[lower]\n'
+    case = load_case(case_file(tmp_path, kind="coaxial", sections=sec, extra=extra))
+    assert case.rotor.lower.blade.section_at(0.5).d0 == pytest.approx(0.011)
+    assert case.rotor.upper.blade.section_at(0.5).evaluate(np.radians([2.0])).cd[0] > 0.015

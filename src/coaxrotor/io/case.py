@@ -902,6 +902,9 @@ def _load_case(path, preset):
             raise _err(path, f"{name}.rotation", t["rotation"], '"clockwise" or "counterclockwise"')
         own = {k: v for k, v in t.items() if k != "rotation"}
         merged = {**blade_t, **own}
+        for mine, theirs in (("sections", "section"), ("section", "sections")):
+            if mine in own and theirs in blade_t and theirs not in own:
+                del merged[theirs]  # [upper] sections replace [blade]'s one section, and the other way round
         origins = {k: "blade." for k in blade_t if k not in own}
         if "section" in own:
             table_of(path, own, "section", f"{name}.")
