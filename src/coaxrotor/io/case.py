@@ -27,6 +27,7 @@ from ..bemt import BEMTSettings
 from ..bemt.presets import PRESETS, bemt_preset
 from ..geometry import Blade, CoaxialRotor, Rotor
 from ..operating import FT, Atmosphere, OperatingPoint
+from .text import read_user_text
 
 
 class CaseError(ValueError):
@@ -694,25 +695,7 @@ def read_toml(path) -> dict:
     """The TOML document of a case file; a missing, unreadable or malformed file raises
     :class:`CaseError` (one line naming the file, and the line of a bad byte or syntax error)."""
     path = str(path)
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read()
-    except FileNotFoundError:
-        raise CaseError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise CaseError(f"{path}: is a folder, not a case file") from None
-    except OSError as e:
-        raise CaseError(f"{path}: cannot read the file ({e.strerror})") from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as e:
-        line = data.count(b"\n", 0, e.start) + 1
-        col = e.start - (data.rfind(b"\n", 0, e.start) + 1) + 1
-        raise CaseError(f"{path}: not UTF-8 text: byte 0x{data[e.start]:02x} at offset {e.start} (line {line}, "
-                        f"column {col}); save the file as UTF-8") from None
-    if "\x00" in text:
-        off = text.index("\x00")
-        raise CaseError(f"{path}: not a text file: a NUL character at offset {off} (line {text.count(chr(10), 0, off) + 1})")
+    text = read_user_text(path, CaseError, "a case file")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:

@@ -7,6 +7,8 @@ import csv
 import math
 from dataclasses import dataclass
 
+from .text import read_user_text
+
 
 class DataFileError(ValueError):
     """A malformed measurement file: names the file, the row and the problem."""
@@ -33,23 +35,7 @@ def read_text_lines(path) -> list[tuple[int, str]]:
     """The non-blank, non-comment lines of a UTF-8 text file with their line numbers; a missing or
     non-text file raises :class:`DataFileError` naming the file (and the line of a bad byte)."""
     path = str(path)
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read()
-    except FileNotFoundError:
-        raise DataFileError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise DataFileError(f"{path}: is a folder, not a CSV file") from None
-    except OSError as e:
-        raise DataFileError(f"{path}: cannot read the file ({e.strerror})") from None
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        line = data.count(b"\n", 0, e.start) + 1
-        raise DataFileError(f"{path}: not a text (UTF-8) CSV file: byte 0x{data[e.start]:02x} at offset {e.start} "
-                            f"(line {line})") from None
-    if "\x00" in text:
-        raise DataFileError(f"{path}: not a text CSV file (NUL characters)")
+    text = read_user_text(path, DataFileError, "a CSV file", encoding="utf-8-sig")
     return [(i + 1, ln) for i, ln in enumerate(text.splitlines()) if ln.strip() and not ln.lstrip().startswith("#")]
 
 
