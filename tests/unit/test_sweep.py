@@ -218,3 +218,26 @@ def test_killed_sweep_resumes_from_its_finished_chunks(tmp_path):
     assert rest.n_chunks_skipped == before and rest.n_chunks_run == spec.n_chunks - before
     run_sweep(spec, tmp_path / "whole", scheduler="synchronous", progress=False, figure=False)
     _same(open_sweep(out / "sweep.zarr"), open_sweep(tmp_path / "whole" / "sweep.zarr"))
+
+
+def test_scale_axes_multiply_the_base_distribution(tmp_path):
+    """'<key>_scale' axes scale a base value or list (here the upper chord: a solidity split)."""
+    from coaxrotor.sweep.spec import case_document
+
+    base = BASE.replace("[upper]\n", "[upper]\nchord = [0.07, 0.05]\nstations = [0.15, 1.0]\n")
+    spec = load_sweep(_files(tmp_path, """
+[sweep]
+case = "base.toml"
+evaluate = "torque-balance"
+[axes]
+"upper.chord_scale" = [0.8, 1.2]
+"blade.twist_deg_scale" = [0.5]
+""", base))
+    doc = case_document(spec, {"upper.chord_scale": 1.2, "blade.twist_deg_scale": 0.5})
+    assert doc["upper"]["chord"] == pytest.approx([0.084, 0.06]) and doc["blade"]["twist_deg"] == -4.0
+    run_sweep(spec, tmp_path / "o", scheduler="synchronous", progress=False)
+    ds = open_sweep(tmp_path / "o" / "sweep.zarr")
+    assert bool(ds["converged"].all())
+    # more upper solidity: the upper rotor carries more of the thrust at torque balance
+    ctu = ds["CT_upper"].squeeze().values
+    assert ctu[1] != ctu[0]

@@ -25,7 +25,9 @@ Run axes: ``CT`` (thrust target of a trim), ``collective_deg`` and ``collective_
 (fixed-collective points; the lower collective defaults to the upper's). Every other axis name is a
 dotted key of the case file (``blade.chord``, ``upper.twist_deg``, ``operating.rotor_speed_rpm``,
 ``operating.climb_speed``, ``coaxial.separation``, ``solver.preset``, ...), set on the base case's
-TOML document and validated by the case parser. Grid axes take a list of values or
+TOML document and validated by the case parser; a key ending in ``_scale`` multiplies the base
+case's value or distribution of that key (``upper.chord_scale``, ``lower.twist_deg_scale``,
+``blade.radius_scale``: solidity split, twist and size studies). Grid axes take a list of values or
 ``{start, stop, num}``; sampled axes take ``{low, high}`` (``integer = true`` rounds, e.g. blade
 count). The points are numbered in C order of the axes as written (grid) or in sample order.
 """
@@ -273,6 +275,19 @@ def case_document(spec: SweepSpec, values: dict) -> dict:
             t = t.setdefault(tb, {})
             if not isinstance(t, dict):
                 raise SweepError(f"{spec.path}: axes.{name}: {tb} is not a table of the base case")
+        if key.endswith("_scale") and key[: -len("_scale")] in t:
+            # a scaling of a base value or distribution (chord_scale, twist_deg_scale, radius_scale, ...)
+            base_key = key[: -len("_scale")]
+            f = float(v)
+            old = t[base_key]
+            if isinstance(old, list) and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in old):
+                t[base_key] = [f * float(x) for x in old]
+            elif isinstance(old, (int, float)) and not isinstance(old, bool):
+                t[base_key] = f * float(old)
+            else:
+                raise SweepError(f"{spec.path}: axes.{name}: {'.'.join(tables + [base_key])} = {old!r} is not a number "
+                                 "or a list of numbers to scale")
+            continue
         if isinstance(v, (np.floating, float)) and float(v).is_integer() and isinstance(t.get(key), int):
             v = int(v)
         t[key] = v.item() if hasattr(v, "item") else v
