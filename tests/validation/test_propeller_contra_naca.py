@@ -27,6 +27,8 @@ def test_swirl_recovery_appears(beta, J, capsys):
         assert r["collective_rear_swirl"] < r["collective_front_swirl"]
 
 
+@pytest.mark.skipif(reference_file(NACA747_CURVES, required=False) is None,
+                    reason="the second-hand Report 747 curves are read from shared/ only (not packaged)")
 def test_naca747_shape(capsys):
     curves = read_naca747_curves(reference_file(NACA747_CURVES))
     pred, sigma = S.naca747_shape(curves, n=8)
