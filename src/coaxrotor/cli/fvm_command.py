@@ -70,11 +70,13 @@ def fvm_settings_from_table(path: str, table: dict):
         if user not in table and e.field in ("free_wake_revolutions", "max_revolutions", "min_revolutions"):
             # a default the user did not write conflicts with a key the user did write
             default = getattr(FVMSettings.quick() if table.get("quick") else FVMSettings(), e.field)
+            if default is None:  # min_revolutions: automatic, the wake's flush-through time
+                default = "auto (the wake's flush-through time)"
             culprit = {"free_wake_revolutions": "wake_revolutions", "max_revolutions": "min_revolutions",
                        "min_revolutions": "max_revolutions"}[e.field]
             if culprit in table:
                 raise CaseError(f"{path}: fvm.{culprit} = {table[culprit]!r} conflicts with the default "
-                                f"{e.field} = {default!r}: expected {e.field} {e.expected.replace('a number ', '')}; "
+                                f"{e.field} = {default if isinstance(default, str) else repr(default)}: expected {e.field} {e.expected.replace('a number ', '')}; "
                                 f"set fvm.{e.field} too") from None
         if user.endswith("_deg"):
             raise CaseError(f"{path}: fvm.{user} = {table[user]!r}: expected {_deg_expected(e.expected)}") from None
