@@ -130,6 +130,9 @@ trim = "torque-balance"      # coaxial trim: "torque-balance" or "equal-thrust" 
 # azimuth_step_deg = 10.0    # angles with _deg); e.g. the azimuth step [deg] (default 10),
 # wake_revolutions = 10.0    # total wake length in revolutions (default 10),
 # core_model = "vatistas"    # "vatistas", "scully", "rankine" or "lamb-oseen" (default "vatistas")
+# trailed_filaments = 4      # trailed vortices per blade (default 4; 1 lumps the sheet, not converged)
+# integrator = "pc2c"        # "pc2c" (default), "pc2b" (Bhagwat & Leishman, c = 1/8) or "euler"
+# marching_frame = "rotating" # differences in the blade frame (default) or "inertial" (as published)
 """
 TEMPLATE = TEMPLATE.replace("<PRESETS>", ", ".join(f'"{n}"' for n in PRESETS))  # the registry's names
 
