@@ -26,7 +26,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..io.measurements import DataFileError
+from ..io.measurements import DataFileError, read_text_lines
 
 ENV_VAR = "COAXROTOR_REFERENCE_DIR"
 
@@ -105,15 +105,7 @@ def reference_file(name: str, required: bool = True) -> Path | None:
 def read_rows(path) -> tuple[list[str], list[tuple[int, dict]]]:
     """(header, [(line number, row dict)]) of a CSV with '#' comment lines."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DataFileError(f"{path}: file not found") from None
-    except UnicodeDecodeError:
-        raise DataFileError(f"{path}: not a text (UTF-8) CSV file") from None
-    except OSError as e:
-        raise DataFileError(f"{path}: cannot be read ({e})") from None
-    lines = [(i + 1, ln) for i, ln in enumerate(text.splitlines()) if ln.strip() and not ln.lstrip().startswith("#")]
+    lines = read_text_lines(path)
     if not lines:
         raise DataFileError(f"{path}: no header line and no data")
     rows = list(csv.reader([ln for _, ln in lines]))
