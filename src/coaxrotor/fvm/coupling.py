@@ -17,8 +17,25 @@ from .solver import trim_fvm
 
 
 def fvm_wake_contraction(coaxial: CoaxialRotor, operating, target_CT: float, settings: FVMSettings | None = None):
-    """(r_c, FVM solution): the upper tip vortices' mean radius / R where they cross the lower rotor's
-    plane, from an FVM trimmed to ``target_CT`` with torque balance."""
+    """Wake contraction r_c of the upper rotor from a trimmed free-vortex-wake run.
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The coaxial rotor.
+    operating : OperatingPoint
+        Flight condition (climb speed, density, rotor speed).
+    target_CT : float
+        System thrust coefficient CW = CTu + CTl [-] the FVM is trimmed to (torque balance).
+    settings : FVMSettings, optional
+        Free-wake settings (defaults when None).
+
+    Returns
+    -------
+    tuple of (float, FVMSolution)
+        r_c [-]: the upper tip vortices' mean radius / R where they cross the lower rotor's plane
+        (NaN if the wake does not reach it), and the FVM solution it came from.
+    """
     if not isinstance(coaxial, CoaxialRotor):
         raise InputError("coaxial", coaxial, "a coaxrotor.CoaxialRotor")
     sol = trim_fvm(coaxial, operating, target_CT, settings)
@@ -27,9 +44,31 @@ def fvm_wake_contraction(coaxial: CoaxialRotor, operating, target_CT: float, set
 
 def bemt_with_fvm_contraction(coaxial: CoaxialRotor, operating, target_CT: float, mode: str = "torque-balance",
                               bemt_settings=None, fvm_settings: FVMSettings | None = None):  # fmt: skip
-    """Trim the coaxial BEMT with r_c from the FVM. Returns (BEMT result, FVM solution). If the FVM
-    wake does not reach the lower rotor (NaN contraction), the rotor's own ``wake_contraction`` is
-    used and the BEMT result's message says so."""
+    """Trim the coaxial BEMT with the wake contraction r_c taken from the FVM.
+
+    If the FVM wake does not reach the lower rotor (NaN contraction), the rotor's own
+    ``wake_contraction`` is used and the BEMT result's message says so.
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The coaxial rotor.
+    operating : OperatingPoint
+        Flight condition.
+    target_CT : float
+        System thrust coefficient CW [-] both models are trimmed to.
+    mode : str, optional
+        BEMT trim (``coaxrotor.trim.trim_coaxial``): ``"torque-balance"`` (CQu = CQl, default) or ``"equal-thrust"``.
+    bemt_settings : BEMTSettings, optional
+        BEMT settings (defaults when None).
+    fvm_settings : FVMSettings, optional
+        Free-wake settings (defaults when None).
+
+    Returns
+    -------
+    tuple of (CoaxialResult, FVMSolution)
+        The trimmed BEMT result and the FVM solution that gave r_c.
+    """
     from ..bemt import BEMTSettings
     from ..trim import trim_coaxial
 

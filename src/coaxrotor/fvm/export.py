@@ -60,7 +60,22 @@ def write_wake_vtk(wake: WakeGeometry, path, file_format: str = "vtp") -> Path:
 
     ``file_format="vtp"`` (default): VTK XML PolyData written directly (the documented VTK XML
     format, ASCII), one polyline cell per filament; ``"vtu"``: XML UnstructuredGrid through meshio
-    (two-point line cells), for tools that read meshio formats."""
+    (two-point line cells), for tools that read meshio formats.
+
+    Parameters
+    ----------
+    wake : WakeGeometry
+        The wake snapshot (filament markers [m], rotor, wake age [rad], release radius [m]).
+    path : str or os.PathLike
+        Output file; its suffix is replaced by ``file_format``.
+    file_format : str, optional
+        ``"vtp"`` (default) or ``"vtu"``.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     if file_format not in ("vtp", "vtu"):
         raise ValueError(f"file_format {file_format!r}: expected 'vtp' or 'vtu'")
     path = Path(path).with_suffix("." + file_format)
@@ -97,8 +112,25 @@ def write_wake_vtk(wake: WakeGeometry, path, file_format: str = "vtp") -> Path:
 
 
 def write_wake_series(wakes: Sequence[WakeGeometry], directory, stem: str = "wake") -> Path:
-    """Write snapshots ``stem_0000.vtp`` ... and a ``stem.pvd`` collection indexed by rotor azimuth
-    [deg]; returns the ``.pvd`` path."""
+    """Write a series of wake snapshots and a ParaView collection.
+
+    Writes ``stem_0000.vtp`` ... (one per snapshot, :func:`write_wake_vtk`) and a ``stem.pvd``
+    collection whose time steps are the rotor azimuth [deg].
+
+    Parameters
+    ----------
+    wakes : Sequence[WakeGeometry]
+        The snapshots, in order.
+    directory : str or os.PathLike
+        Output folder (created if needed).
+    stem : str, optional
+        File name stem (default ``"wake"``).
+
+    Returns
+    -------
+    pathlib.Path
+        The ``.pvd`` path.
+    """
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     root = ET.Element("VTKFile", type="Collection", version="0.1")

@@ -31,10 +31,27 @@ from .cores import local_cutoff_length
 
 
 def curvature_self_induction(nodes: np.ndarray, circulation: np.ndarray, core_radius: np.ndarray, core_model: str) -> np.ndarray:
-    """Velocity [m/s] at the interior nodes of polylines.
+    """Local (curvature) self-induced velocity at the interior nodes of polylines [m/s].
 
-    nodes (..., n, 3) [m]; circulation (..., n-1) of the segments [m^2/s], oriented from node i to
-    i+1; core_radius (..., n-2) at the interior nodes [m]. Returns (..., n-2, 3) for nodes 1..n-2."""
+    The local induction approximation of the two arcs replaced by chords (module docstring), cut off at
+    ``cores.local_cutoff_length`` so that a discretised ring moves at Saffman's thin-core speed.
+
+    Parameters
+    ----------
+    nodes : numpy.ndarray, shape (..., n, 3)
+        Marker positions [m].
+    circulation : numpy.ndarray, shape (..., n-1)
+        Circulation Gamma of the segments [m^2/s], oriented from node i to i+1.
+    core_radius : numpy.ndarray, shape (..., n-2)
+        Viscous core radius rc at the interior nodes [m].
+    core_model : str
+        Core model name (a key of ``cores.RING_SPEED_CONSTANT``), which sets the thin-ring constant C of the cut-off.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n-2, 3)
+        Velocity [m/s] at nodes 1 .. n-2 (zero where the segments are shorter than the core).
+    """
     e1 = nodes[..., 1:-1, :] - nodes[..., :-2, :]
     e2 = nodes[..., 2:, :] - nodes[..., 1:-1, :]
     l1 = np.linalg.norm(e1, axis=-1)

@@ -5,9 +5,25 @@ from __future__ import annotations
 
 
 def read_user_text(path, error, kind: str, *, encoding: str = "utf-8") -> str:
-    """The text of ``path``; problems raise ``error`` (an exception class taking one message) naming
-    the file, and for a bad byte its offset, line and column. ``kind`` names what the file should
-    be ("a case file", "a CSV file")."""
+    """The text of a user's file, or one clear error naming the file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to read.
+    error : type[Exception]
+        Exception class raised on a problem, called with one message (``CaseError``,
+        ``DataFileError``); for a bad byte the message gives its offset, line and column.
+    kind : str
+        What the file should be, for the messages ("a case file", "a CSV file").
+    encoding : str, optional
+        Text encoding (default ``"utf-8"``).
+
+    Returns
+    -------
+    str
+        The decoded text (NUL characters are refused).
+    """
     path = str(path)
     try:
         with open(path, "rb") as fh:
