@@ -71,7 +71,17 @@ P_TAB_CD_SCALE = 9  # factor on the tabulated drag (1: as tabulated)
 
 @dataclass(frozen=True)
 class SectionCoefficients:
-    """Section coefficients from :meth:`SectionModel.evaluate` (arrays broadcast to a common shape)."""
+    """Section coefficients from :meth:`SectionModel.evaluate` (arrays broadcast to a common shape).
+
+    Parameters
+    ----------
+    cl : numpy.ndarray
+        Lift coefficient [-].
+    cd : numpy.ndarray
+        Drag coefficient [-].
+    cm : numpy.ndarray
+        Pitching-moment coefficient about the quarter chord [-].
+    """
 
     cl: np.ndarray
     cd: np.ndarray
@@ -80,7 +90,17 @@ class SectionCoefficients:
 
 @dataclass(frozen=True)
 class CompiledSection:
-    """A section model packed for the compiled kernels (see module docstring)."""
+    """A section model packed for the compiled kernels (see the module docstring for the layout).
+
+    Parameters
+    ----------
+    kind : int
+        Model kind code (``KIND_*`` of this module) the kernels dispatch on.
+    params : numpy.ndarray, shape (N_PARAMS,)
+        The model's parameters (``P_*`` indices; for a table its offset and sizes in ``blob``).
+    blob : numpy.ndarray
+        Table data (may be empty for an analytic model).
+    """
 
     kind: int
     params: np.ndarray  # (N_PARAMS,)
@@ -92,7 +112,22 @@ class SectionModel(Protocol):
     """Anything with these methods can be a blade section."""
 
     def evaluate(self, alpha, reynolds=None, mach=None) -> SectionCoefficients:
-        """Coefficients at angle of attack ``alpha`` [rad], Reynolds number and Mach number."""
+        """Coefficients at angle of attack ``alpha`` [rad].
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angle of attack [rad].
+        reynolds : array_like, optional
+            Chord Reynolds number [-] (None: the model's reference value).
+        mach : array_like, optional
+            Mach number [-] (None: incompressible).
+
+        Returns
+        -------
+        SectionCoefficients
+            cl, cd, cm broadcast to a common shape.
+        """
 
     def compile(self) -> CompiledSection:
         """Pack into arrays for the numba kernels."""
@@ -104,9 +139,20 @@ class SectionModel(Protocol):
 
 
 def pack_sections(compiled: list[CompiledSection]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Stack per-station compiled sections into kernel arrays (kind[n], params[n, N_PARAMS], blob).
+    """Stack per-station compiled sections into the kernels' arrays.
 
-    Table offsets are rebased into one shared blob; identical blobs are stored once."""
+    Table offsets are rebased into one shared blob; identical blobs are stored once.
+
+    Parameters
+    ----------
+    compiled : list of CompiledSection
+        One compiled section per blade station.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(kind[n], params[n, N_PARAMS], blob)``.
+    """
     n = len(compiled)
     kinds = np.empty(n, dtype=np.int64)
     params = np.empty((n, N_PARAMS), dtype=np.float64)
@@ -137,7 +183,17 @@ def check_operating_range(sections, reynolds, mach) -> None:
     cover. ``sections``: one model per station (or one for all); ``reynolds``, ``mach``: the
     stations' values (e.g. a BEMT result's ``reynolds`` and ``mach``). Models without tables
     (analytic) are skipped. The compiled kernels extrapolate silently; call this from Python
-    after (or before) a solve."""
+    after (or before) a solve.
+
+    Parameters
+    ----------
+    sections : SectionModel or list of SectionModel
+        One model per station, or one for all.
+    reynolds : array_like
+        Chord Reynolds numbers [-] of the stations.
+    mach : array_like
+        Mach numbers [-] of the stations.
+    """
     re = np.atleast_1d(np.asarray(reynolds, dtype=float))
     ma = np.atleast_1d(np.asarray(mach, dtype=float))
     if not isinstance(sections, (list, tuple)):

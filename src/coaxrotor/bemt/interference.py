@@ -25,10 +25,27 @@ from scipy.special import ellipe, ellipk
 
 
 def ring_axial_velocity(r, zeta, a):
-    """Axial velocity at radius r and axial distance zeta of a vortex ring of radius a and unit
-    circulation, positive in the direction of the flow the ring drives through itself:
+    """Axial velocity induced by a vortex ring of unit circulation.
+
+    Positive in the direction of the flow the ring drives through itself:
     u = [K(m) + (a^2 - r^2 - zeta^2) / ((a - r)^2 + zeta^2) E(m)] / (2 pi sqrt((a + r)^2 + zeta^2)),
-    m = 4 a r / ((a + r)^2 + zeta^2) (on the axis: a^2 / (2 (a^2 + zeta^2)^1.5))."""
+    m = 4 a r / ((a + r)^2 + zeta^2) (on the axis: a^2 / (2 (a^2 + zeta^2)^1.5)). Lengths in any one
+    unit (here: fractions of the rotor radius).
+
+    Parameters
+    ----------
+    r : array_like
+        Radius of the field point.
+    zeta : array_like
+        Axial distance of the field point from the ring's plane.
+    a : float
+        Ring radius.
+
+    Returns
+    -------
+    numpy.ndarray
+        Axial velocity per unit circulation [1 / length].
+    """
     r = np.asarray(r, dtype=float)
     zeta = np.asarray(zeta, dtype=float)
     d2 = (a + r) ** 2 + zeta**2
@@ -51,9 +68,27 @@ def _gauss_unit(n_quad: int):
 
 
 def cylinder_axial_velocity(r, z, a, n_quad: int = 200):
-    """Axial velocity at radius r, a distance z UPSTREAM of the start plane, of a semi-infinite
-    vortex cylinder of radius a and unit sheet strength (far inside velocity 1, 1/2 at its start on
-    the axis). Integrates rings along the cylinder with s = z_a t / (1 - t) clustering."""
+    """Axial velocity upstream of a semi-infinite vortex cylinder of unit sheet strength.
+
+    Far inside the cylinder the velocity is 1, on the axis at its start 1/2. The rings along the
+    cylinder are integrated by Gauss-Legendre quadrature with s = a t / (1 - t) clustering.
+
+    Parameters
+    ----------
+    r : array_like
+        Radii of the field points (same unit as ``a``, here fractions of R).
+    z : float
+        Distance of the field points UPSTREAM of the cylinder's start plane.
+    a : float
+        Cylinder radius.
+    n_quad : int, optional
+        Quadrature points along the cylinder (default 200).
+
+    Returns
+    -------
+    numpy.ndarray, shape (len(r),)
+        Axial velocity per unit sheet strength [-].
+    """
     t, w = _gauss_unit(int(n_quad))
     scale = max(a, 1e-3)
     s = scale * t / (1.0 - t)
@@ -80,7 +115,25 @@ def _influence_cached(r_upper: tuple, edges_lower: tuple, z: float) -> np.ndarra
 
 
 def lower_to_upper_influence(r_upper: np.ndarray, edges_lower: np.ndarray, separation_over_radius: float) -> np.ndarray:
-    """Influence matrix G (upper stations x lower annuli): lambda at the upper = G @ lambda_il(lower)."""
+    """Influence matrix G of the lower rotor's induced inflow on the upper rotor's incoming inflow.
+
+    lambda_in,u = lambda_inf + G @ lambda_il (module docstring: nested, uncontracted vortex cylinders
+    at the lower annulus edges; an extension beyond the paper, which keeps the upper rotor isolated).
+
+    Parameters
+    ----------
+    r_upper : numpy.ndarray
+        Upper-rotor station radii r = y / R [-].
+    edges_lower : numpy.ndarray
+        Lower-rotor annulus edges r = y / R [-], increasing (one more than the lower stations).
+    separation_over_radius : float
+        Rotor spacing z / R [-] (a value <= 0 is taken as 1e-6).
+
+    Returns
+    -------
+    numpy.ndarray, shape (upper stations, lower annuli)
+        G [-], read-only (cached).
+    """
     if separation_over_radius <= 0.0:
         separation_over_radius = 1e-6
     return _influence_cached(tuple(np.round(r_upper, 15)), tuple(np.round(edges_lower, 15)),

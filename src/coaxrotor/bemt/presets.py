@@ -32,9 +32,15 @@ _SETTINGS_FIELDS = tuple(f.name for f in fields(BEMTSettings))
 class Preset:
     """A named set of BEMTSettings field values.
 
-    name : the registry key (used in case files and on the command line).
-    description : one line: what the preset models and where it is used.
-    values : ((field, value), ...) of the BEMTSettings fields it sets; the others keep their defaults.
+    Parameters
+    ----------
+    name : str
+        The registry key (used in case files and on the command line).
+    description : str
+        One line: what the preset models and where it is used.
+    values : tuple or dict
+        ``((field, value), ...)`` of the BEMTSettings fields it sets; the others keep their defaults.
+        Validated at construction (each field must exist and the settings must build).
     """
 
     name: str
@@ -48,11 +54,22 @@ class Preset:
         self.settings()  # BEMTSettings validates the values
 
     def as_dict(self) -> dict:
-        """The field values it sets, as a new dict."""
+        """Return the field values it sets, as a new dict."""
         return dict(self.values)
 
     def settings(self, **overrides) -> BEMTSettings:
-        """The BEMTSettings of this preset, ``overrides`` setting further fields (validated there)."""
+        """Return the BEMTSettings of this preset.
+
+        Parameters
+        ----------
+        **overrides
+            Further BEMTSettings fields (validated there; an unknown field raises InputError).
+
+        Returns
+        -------
+        BEMTSettings
+            The preset's values over the defaults, then the overrides.
+        """
         for k, v in overrides.items():
             if k not in _SETTINGS_FIELDS:
                 raise InputError("override", k, "a BEMTSettings field (" + ", ".join(_SETTINGS_FIELDS) + ")")
@@ -90,28 +107,62 @@ FIDELITY_PRESETS = MappingProxyType({
 
 
 def preset(name: str) -> Preset:
-    """The registered :class:`Preset` called ``name`` (InputError naming "preset" otherwise)."""
+    """Return the registered :class:`Preset` called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PRESETS` (InputError naming "preset" otherwise).
+
+    Returns
+    -------
+    Preset
+    """
     if not isinstance(name, str) or name not in PRESETS:
         raise InputError("preset", name, "one of " + ", ".join(repr(n) for n in PRESETS))
     return PRESETS[name]
 
 
 def bemt_preset(name: str, **overrides) -> BEMTSettings:
-    """The BEMTSettings of preset ``name`` (see :data:`PRESETS`); ``overrides`` set further
-    BEMTSettings fields and are validated there."""
+    """Return the BEMTSettings of preset ``name`` (see :data:`PRESETS`).
+
+    Parameters
+    ----------
+    name : str
+        The preset, a key of :data:`PRESETS`.
+    **overrides
+        Further BEMTSettings fields, validated there.
+
+    Returns
+    -------
+    BEMTSettings
+    """
     return preset(name).settings(**overrides)
 
 
 def fidelity_preset(fidelity: str, family: str = "rotor") -> str:
-    """The preset name a model fidelity ("paper" or "best") selects for ``family`` ("rotor": the
-    Harrington rotors, "best" = "best-physics"; "propeller": "best" = "propeller")."""
+    """Return the preset name a model fidelity selects for a family of built-in models.
+
+    Parameters
+    ----------
+    fidelity : str
+        ``"paper"`` or ``"best"`` (:data:`FIDELITIES`).
+    family : str, optional
+        ``"rotor"`` (default; the Harrington rotors: "best" is "best-physics") or ``"propeller"``
+        ("best" is "propeller").
+
+    Returns
+    -------
+    str
+        A key of :data:`PRESETS`.
+    """
     choice("family", family, tuple(FIDELITY_PRESETS))
     choice("fidelity", fidelity, FIDELITIES)
     return FIDELITY_PRESETS[family][fidelity]
 
 
 def describe_presets() -> str:
-    """A printable table of the presets: name, description and the fields each sets."""
+    """Return a printable table of the presets: name, description and the fields each sets."""
     width = max(len(n) for n in PRESETS)
     lines = [f"{'preset':<{width}s}  description / BEMTSettings fields set (the others keep their defaults)"]
     for p in PRESETS.values():

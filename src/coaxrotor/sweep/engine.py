@@ -50,6 +50,23 @@ OUTPUTS = {
 
 @dataclass(frozen=True)
 class ChunkResult:
+    """The values of one chunk of a sweep (:func:`evaluate_chunk`).
+
+    Parameters
+    ----------
+    index : int
+        Chunk number k.
+    i0 : int
+        First flat point index of the chunk.
+    i1 : int
+        One past its last point: the chunk covers [i0, i1).
+    values : dict
+        Output variable name (the keys of ``OUTPUTS``) -> array of the chunk's points, in the units
+        ``OUTPUTS`` states.
+    seconds : float
+        Wall time of the evaluation [s].
+    """
+
     index: int
     i0: int
     i1: int
@@ -58,6 +75,7 @@ class ChunkResult:
 
     @property
     def n_failed(self) -> int:
+        """Number of points of the chunk that did not converge."""
         return int(np.sum(~self.values["converged"]))
 
 
@@ -146,7 +164,23 @@ def _put(out, j, res, coaxial: bool):
 
 
 def evaluate_chunk(spec: SweepSpec, k: int) -> ChunkResult:
-    """Evaluate chunk k of the sweep (the unit of work of every scheduler)."""
+    """Evaluate chunk ``k`` of the sweep (the unit of work of every scheduler).
+
+    Points are grouped by their case-key values; a point that fails is marked (``converged`` false and
+    its message), never raised.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The validated sweep.
+    k : int
+        Chunk number, 0 <= k < ``spec.n_chunks``.
+
+    Returns
+    -------
+    ChunkResult
+        The chunk's output values and its wall time.
+    """
     from ..bemt import prepare_coaxial, prepare_rotor, solve_coaxial, solve_rotor
     from ..sweeps import batch_coaxial
     from ..trim import trim_coaxial, trim_rotor
