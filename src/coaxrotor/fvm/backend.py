@@ -29,11 +29,63 @@ from .cores import check_core_model
 
 
 class BiotSavartBackend(Protocol):
+    """The interface of a Biot-Savart backend (module docstring): a ``name`` and the two methods below.
+
+    Attributes
+    ----------
+    name : str
+        The registry key in :data:`BACKENDS`.
+    """
+
     name: str
 
-    def induced_velocity(self, points, seg_start, seg_end, gamma, core_radius, core_model="vatistas"): ...
+    def induced_velocity(self, points, seg_start, seg_end, gamma, core_radius, core_model="vatistas"):
+        """Velocity induced at ``points`` by straight vortex segments (Biot-Savart with a viscous core).
 
-    def influence(self, points, seg_start, seg_end, core_radius, core_model="vatistas"): ...
+        Parameters
+        ----------
+        points : array_like, shape (n, 3)
+            Target points [m].
+        seg_start : array_like, shape (m, 3)
+            Segment start points [m].
+        seg_end : array_like, shape (m, 3)
+            Segment end points [m]; the circulation is oriented start -> end.
+        gamma : array_like, shape (m,) or scalar
+            Segment circulation Gamma [m^2/s].
+        core_radius : array_like, shape (m,) or scalar
+            Viscous core radius rc [m].
+        core_model : str, optional
+            Core model (default ``"vatistas"``; see :mod:`coaxrotor.fvm.cores`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, 3)
+            Induced velocity [m/s] (the sum over the segments).
+        """
+        ...
+
+    def influence(self, points, seg_start, seg_end, core_radius, core_model="vatistas"):
+        """Velocity of each segment with unit circulation at each point (no sum): the blade influence matrices.
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 3)
+            Target points [m].
+        seg_start : array_like, shape (m, 3)
+            Segment start points [m].
+        seg_end : array_like, shape (m, 3)
+            Segment end points [m].
+        core_radius : array_like, shape (m,) or scalar
+            Viscous core radius rc [m].
+        core_model : str, optional
+            Core model (default ``"vatistas"``).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, m, 3)
+            Velocity per unit circulation [1/m] (times Gamma [m^2/s] gives m/s).
+        """
+        ...
 
 
 def _as_points(name, value):
@@ -57,6 +109,28 @@ class CPUBackend:
     name = "cpu"
 
     def induced_velocity(self, points, seg_start, seg_end, gamma, core_radius, core_model="vatistas"):
+        """Velocity induced at ``points`` by straight vortex segments (Biot-Savart with a viscous core).
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 3)
+            Target points [m].
+        seg_start : array_like, shape (m, 3)
+            Segment start points [m].
+        seg_end : array_like, shape (m, 3)
+            Segment end points [m]; the circulation is oriented start -> end.
+        gamma : array_like, shape (m,) or scalar
+            Segment circulation Gamma [m^2/s].
+        core_radius : array_like, shape (m,) or scalar
+            Viscous core radius rc [m].
+        core_model : str, optional
+            Core model (default ``"vatistas"``; see :mod:`coaxrotor.fvm.cores`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, 3)
+            Induced velocity [m/s] (the sum over the segments).
+        """
         p = _as_points("points", points)
         a = _as_points("seg_start", seg_start)
         b = _as_points("seg_end", seg_end)
@@ -70,7 +144,30 @@ class CPUBackend:
         return np.ascontiguousarray(u.T)
 
     def induced_velocity_soa(self, points, seg_start, seg_end, gamma, core_radius, core_model="vatistas", out=None):
-        """Same as :meth:`induced_velocity` with (3, n) / (3, m) C-contiguous arrays; returns (3, n)."""
+        """:meth:`induced_velocity` on structure-of-arrays inputs (no transposes), optionally in place.
+
+        Parameters
+        ----------
+        points : numpy.ndarray, shape (3, n)
+            Target points [m], C-contiguous.
+        seg_start : numpy.ndarray, shape (3, m)
+            Segment start points [m].
+        seg_end : numpy.ndarray, shape (3, m)
+            Segment end points [m].
+        gamma : numpy.ndarray, shape (m,)
+            Segment circulation [m^2/s].
+        core_radius : numpy.ndarray, shape (m,)
+            Viscous core radius [m].
+        core_model : str, optional
+            Core model (default ``"vatistas"``).
+        out : numpy.ndarray, shape (3, n), optional
+            Array to write the result into (allocated when None).
+
+        Returns
+        -------
+        numpy.ndarray, shape (3, n)
+            Induced velocity [m/s] (``out`` where given).
+        """
         check_core_model(core_model)
         n = points.shape[1]
         if out is None:
@@ -94,6 +191,26 @@ class CPUBackend:
         return out
 
     def influence(self, points, seg_start, seg_end, core_radius, core_model="vatistas"):
+        """Velocity of each segment with unit circulation at each point (no sum): the blade influence matrices.
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 3)
+            Target points [m].
+        seg_start : array_like, shape (m, 3)
+            Segment start points [m].
+        seg_end : array_like, shape (m, 3)
+            Segment end points [m].
+        core_radius : array_like, shape (m,) or scalar
+            Viscous core radius rc [m].
+        core_model : str, optional
+            Core model (default ``"vatistas"``).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, m, 3)
+            Velocity per unit circulation [1/m] (times Gamma [m^2/s] gives m/s).
+        """
         check_core_model(core_model)
         p = np.ascontiguousarray(_as_points("points", points).T)
         a = np.ascontiguousarray(_as_points("seg_start", seg_start).T)
@@ -117,7 +234,17 @@ BACKENDS = {"cpu": CPUBackend}
 
 
 def get_backend(name: str = "cpu") -> BiotSavartBackend:
-    """Backend by name (``"cpu"``; no GPU backend is shipped)."""
+    """Return a new backend by name.
+
+    Parameters
+    ----------
+    name : str, optional
+        A key of :data:`BACKENDS` (``"cpu"``, the default; no GPU backend is shipped).
+
+    Returns
+    -------
+    BiotSavartBackend
+    """
     if name not in BACKENDS:
         raise InputError("backend", name, "one of " + ", ".join(repr(k) for k in BACKENDS))
     return BACKENDS[name]()

@@ -64,8 +64,21 @@ MODES = ("fixed", "trim")
 
 
 def case_system(case: str, climb_ratio: float = 0.0):
-    """(rotor or coaxial, operating point, default thrusts) of a named case; ``climb_ratio``
-    V / (Omega R) > 0 flies it in axial climb (Harrington's tests are static)."""
+    """Return the rotor (or coaxial), operating point and default thrusts of a named case.
+
+    Parameters
+    ----------
+    case : str
+        A key of :data:`CASES`.
+    climb_ratio : float, optional
+        lambda_inf = V / (Omega R) [-]; > 0 flies the case in axial climb (Harrington's tests are
+        static; default 0).
+
+    Returns
+    -------
+    tuple
+        ``(Rotor or CoaxialRotor, OperatingPoint, default system thrusts CT [-])``.
+    """
     from dataclasses import replace as _replace
 
     from ..data.harrington import harrington_rotor, operating_point
@@ -80,7 +93,21 @@ def case_system(case: str, climb_ratio: float = 0.0):
 
 
 def settings_for_level(base: FVMSettings, parameter: str, level) -> FVMSettings:
-    """``base`` with one parameter set to ``level`` (see the module docstring for the units)."""
+    """Return ``base`` with one parameter set to ``level``.
+
+    Parameters
+    ----------
+    base : FVMSettings
+        The settings to change.
+    parameter : str
+        An FVMSettings field or one of the study's own parameters (module docstring).
+    level : float, int or str
+        The value, in degrees for ``azimuth_step`` and ``core_age_offset``, else in the field's unit.
+
+    Returns
+    -------
+    FVMSettings
+    """
     if parameter in DEGREE_PARAMETERS:
         return base.replace(**{parameter: math.radians(float(level))})
     if parameter == "free_wake_revolutions":
@@ -105,14 +132,36 @@ def convergence_study(parameter: str, levels: Sequence | None = None, case: str 
                       thrust: float | None = None, mode: str = "fixed", settings: FVMSettings | None = None,
                       collectives=None, printer: Callable[[str], None] | None = print,
                       climb_ratio: float = 0.0) -> list[dict]:  # fmt: skip
-    """Run ``case`` at every level of ``parameter`` and print the table (``printer``; None: silent).
+    """Run ``case`` at every level of ``parameter`` and print the table.
 
-    mode "fixed": at fixed collectives (``collectives`` [rad], or the uniform-inflow estimate for
-    ``thrust``, default the case's first thrust), CT and CP per level; "trim": trimmed to
-    ``thrust`` (a coaxial with torque balance), collectives and CP per level. ``settings`` is the
-    base (default ``FVMSettings()``). Returns one dict per level: level, CT, CP, CT_rotors,
-    collectives_deg, converged, message, revolutions, seconds, dCT and dCP (relative change to the
-    next level; NaN on the last)."""
+    Parameters
+    ----------
+    parameter : str
+        The parameter refined (module docstring).
+    levels : sequence, optional
+        Its values (default :data:`DEFAULT_LEVELS`; degrees for angles).
+    case : str, optional
+        A key of :data:`CASES` (default ``"harrington-2-coaxial"``).
+    thrust : float, optional
+        System thrust coefficient CT [-] (default: the case's first thrust).
+    mode : str, optional
+        ``"fixed"`` (default): at fixed collectives, CT and CP per level; ``"trim"``: trimmed to
+        ``thrust`` (a coaxial with torque balance), collectives and CP per level.
+    settings : FVMSettings, optional
+        The base settings (default ``FVMSettings()``).
+    collectives : float or tuple of float, optional
+        Fixed collectives [rad] for mode "fixed" (default: the uniform-inflow estimate for ``thrust``).
+    printer : callable or None, optional
+        Called with each line of output (default ``print``; None: silent).
+    climb_ratio : float, optional
+        lambda_inf = V / (Omega R) [-] (default 0, hover).
+
+    Returns
+    -------
+    list of dict
+        One per level: level, CT, CP, CT_rotors, collectives_deg, converged, message, revolutions,
+        seconds, dCT and dCP (relative change to the next level; NaN on the last).
+    """
     choice("mode", mode, MODES)
     system, op, thrusts = case_system(case, climb_ratio)
     target = float(thrust) if thrust is not None else thrusts[0]
@@ -152,9 +201,34 @@ def convergence_study(parameter: str, levels: Sequence | None = None, case: str 
 def periodicity_check(case: str = "harrington-1-coaxial", thrust: float | None = None, mode: str = "fixed",
                       settings: FVMSettings | None = None, climb_ratio: float = 0.0, collectives=None,
                       printer: Callable[[str], None] | None = print) -> dict:  # fmt: skip
-    """The settings' stopping rule against a run twice as long: CT and CP (and each rotor's CT) of
-    a run with ``settings`` (default ``FVMSettings()``) and of the same run with its minimum
-    revolutions doubled, and their relative differences. Returns a dict with both rows."""
+    """The settings' stopping rule against a run twice as long.
+
+    CT and CP (and each rotor's CT) of a run with ``settings`` and of the same run with its minimum
+    revolutions doubled, and their relative differences.
+
+    Parameters
+    ----------
+    case : str, optional
+        A key of :data:`CASES` (default ``"harrington-1-coaxial"``).
+    thrust : float, optional
+        System thrust coefficient CT [-] (default: the case's first thrust).
+    mode : str, optional
+        ``"fixed"`` or ``"trim"``, as in :func:`convergence_study`.
+    settings : FVMSettings, optional
+        Default ``FVMSettings()``.
+    climb_ratio : float, optional
+        lambda_inf = V / (Omega R) [-] (default 0).
+    collectives : float or tuple of float, optional
+        Fixed collectives [rad] for mode "fixed".
+    printer : callable or None, optional
+        Called with each line of output (default ``print``; None: silent).
+
+    Returns
+    -------
+    dict
+        ``rows`` (the two rows of :func:`convergence_study`), ``dCT``, ``dCP`` and ``dCT_rotors``
+        (relative differences [-]).
+    """
     base = settings if settings is not None else FVMSettings()
     n = base.effective_min_revolutions
     longer = base.replace(min_revolutions=2.0 * n, max_revolutions=max(base.max_revolutions, 2.0 * n + 1.0))
@@ -178,7 +252,22 @@ def periodicity_check(case: str = "harrington-1-coaxial", thrust: float | None =
 
 
 def format_table(parameter: str, rows: list[dict], mode: str = "fixed") -> list[str]:
-    """Markdown table of a study's rows."""
+    """Return a Markdown table of a study's rows.
+
+    Parameters
+    ----------
+    parameter : str
+        The parameter refined (the first column's heading).
+    rows : list of dict
+        The rows of :func:`convergence_study`.
+    mode : str, optional
+        ``"fixed"`` (default) or ``"trim"`` (adds the collectives [deg]).
+
+    Returns
+    -------
+    list of str
+        The table's lines.
+    """
     n_rot = len(rows[0]["CT_rotors"]) if rows else 1
     rot_cols = ["CTu", "CTl"] if n_rot == 2 else []
     ctl_cols = (["theta_u", "theta_l"] if n_rot == 2 else ["theta"]) if mode == "trim" else []
@@ -197,7 +286,13 @@ def format_table(parameter: str, rows: list[dict], mode: str = "fixed") -> list[
 
 
 def conv_number(text: str):
-    """An int, else a float, else the text (command-line levels and settings)."""
+    """Return ``text`` as an int, else a float, else the text itself (command-line levels and settings).
+
+    Parameters
+    ----------
+    text : str
+        A command-line value.
+    """
     for t in (int, float):
         try:
             return t(text)
@@ -207,6 +302,13 @@ def conv_number(text: str):
 
 
 def main(argv=None):
+    """The command line ``python -m coaxrotor.fvm.convergence PARAMETER|periodicity [options]``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default ``sys.argv[1:]``).
+    """
     ap = argparse.ArgumentParser(prog="python -m coaxrotor.fvm.convergence", description=__doc__.split("\n")[0])
     ap.add_argument("parameter")
     ap.add_argument("--case", default="harrington-2-coaxial", choices=tuple(CASES))

@@ -1,8 +1,8 @@
 """Frozen result types of the free-vortex wake solver.
 
-Conventions (THEORY.md): every coefficient uses ONE rotor's disk area A = pi R^2 and its tip speed
-Omega R; CT = T / (rho A (Omega R)^2), CQ = Q / (rho A (Omega R)^2 R), CP = CQ in coefficient form.
-Spanwise distributions are per unit r = y/R and are time averages over the last revolution
+Conventions (docs/theory.md): every coefficient uses ONE rotor's disk area A = pi R^2 and its tip
+speed Omega R; CT = T / (rho A (Omega R)^2), CQ = Q / (rho A (Omega R)^2 R), CP = CQ in coefficient
+form. Spanwise distributions are per unit r = y/R and are time averages over the last revolution
 (``averaging_revolutions`` of the settings) and over the blades of each rotor.
 """
 
@@ -20,16 +20,40 @@ from ..results import Normalisation, RotorSystem
 class WakeGeometry:
     """Snapshot of the vortex wake at one time level (for VTK output and figures).
 
-    ``filaments``: marker positions (n_lines, n_ages, 3) [m] of the trailed (tip, root and
-    optional inboard) vortex filaments; ``filament_rotor`` / ``filament_blade`` /
-    ``filament_radius`` give the rotor index (0 upper/single, 1 lower), the blade index within
-    the rotor and the release radius r = y/R of each line; ``filament_circulation`` (n_lines,
-    n_ages-1) the signed segment circulation [m^2/s] (sign: rotation sense times the circulation
-    of the bound vortex that trailed it); ``filament_core_radius`` (n_lines, n_ages-1) [m];
-    ``free_ages``: markers with age index <= free_ages are free, the rest form the far wake.
-    ``near_wake``: near-wake trailer markers (n_lines, n_ages, 3) and their rotor indices.
-    ``blades``: quarter-chord lines (n_blades, n_nodes, 3) with rotor indices.
-    ``step_angle`` Delta psi [rad]; ``time_index`` the level; ``radius`` R [m]."""
+    Parameters
+    ----------
+    filaments : numpy.ndarray, shape (n_lines, n_ages, 3)
+        Marker positions [m] of the trailed (tip, root and optional inboard) vortex filaments.
+    filament_rotor : numpy.ndarray, shape (n_lines,)
+        Rotor index of each line (0 upper or single, 1 lower).
+    filament_blade : numpy.ndarray, shape (n_lines,)
+        Blade index of each line within its rotor.
+    filament_radius : numpy.ndarray, shape (n_lines,)
+        Release radius r = y/R [-] of each line.
+    filament_circulation : numpy.ndarray, shape (n_lines, n_ages-1)
+        Signed segment circulation [m^2/s] (rotation sense times the circulation of the bound vortex
+        that trailed it).
+    filament_core_radius : numpy.ndarray, shape (n_lines, n_ages-1)
+        Viscous core radius of each segment [m].
+    free_ages : int
+        Markers with age index <= free_ages are free; the rest form the far wake.
+    near_wake : numpy.ndarray, shape (n_lines, n_ages, 3)
+        Near-wake trailer markers [m].
+    near_wake_rotor : numpy.ndarray
+        Rotor index of each near-wake line.
+    blades : numpy.ndarray, shape (n_blades, n_nodes, 3)
+        Quarter-chord lines of the blades [m].
+    blade_rotor : numpy.ndarray, shape (n_blades,)
+        Rotor index of each blade.
+    step_angle : float
+        Time step as rotor azimuth Delta psi [rad].
+    time_index : int
+        The time level of the snapshot.
+    radius : float
+        Rotor tip radius R [m].
+    rotor_planes : tuple of float
+        Axial position z of each rotor's hub plane [m] (upper first).
+    """
 
     filaments: np.ndarray
     filament_rotor: np.ndarray
@@ -52,11 +76,44 @@ class WakeGeometry:
 class FVMRotorResult:
     """One rotor of a free-vortex-wake solution (time averaged over the last revolution).
 
-    r: panel mid-span stations (y/R); inflow: total inflow ratio lambda = U_P / (Omega R) at the
-    quarter-chord line (positive down through the disk); dCT_dr, dCQ_dr per unit r; cl, cd and
-    alpha [rad] at the section; circulation [m^2/s]; collective [rad] at r = 0 (twist added).
-    CT, CQ, CP (= CQ) totals; CT_history / CQ_history: revolution averages for every simulated
-    revolution (the convergence history); rotation: "counterclockwise" or "clockwise"."""
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Panel mid-span stations r = y/R [-].
+    inflow : numpy.ndarray
+        Total inflow ratio lambda = U_P / (Omega R) [-] at the quarter-chord line (positive down
+        through the disk).
+    dCT_dr : numpy.ndarray
+        Thrust coefficient per unit r [-].
+    dCQ_dr : numpy.ndarray
+        Torque (= power) coefficient per unit r [-].
+    cl : numpy.ndarray
+        Section lift coefficient [-].
+    cd : numpy.ndarray
+        Section drag coefficient [-].
+    alpha : numpy.ndarray
+        Section angle of attack [rad].
+    circulation : numpy.ndarray
+        Bound circulation Gamma [m^2/s].
+    collective : float
+        Collective pitch at r = 0 [rad] (twist added along the blade).
+    CT : float
+        Rotor thrust coefficient [-].
+    CQ : float
+        Rotor torque coefficient [-].
+    CP : float
+        Rotor power coefficient [-] (= CQ).
+    CT_history : numpy.ndarray
+        Revolution-averaged CT of every simulated revolution (the convergence history).
+    CQ_history : numpy.ndarray
+        Revolution-averaged CQ of every simulated revolution.
+    rotation : str
+        ``"counterclockwise"`` or ``"clockwise"``.
+    n_blades : int
+        Number of blades.
+    solidity : float
+        The rotor's (thrust-weighted) solidity sigma [-].
+    """
 
     r: np.ndarray
     inflow: np.ndarray
@@ -81,23 +138,52 @@ class FVMRotorResult:
 class FVMSolution(RotorSystem):
     """Result of :func:`coaxrotor.fvm.solve_fvm` or :func:`coaxrotor.fvm.trim_fvm`.
 
-    ``converged``: the wake reached a periodic state within the tolerance (solve) or the trim
-    targets were met (trim); ``message`` says why not otherwise. ``n_iterations``: simulated rotor
-    revolutions; ``n_trim_updates``: control updates of the trim (0 for a plain solve);
-    ``residual``: the convergence measure (solve: the largest change of a rotor's CT between the
-    last two revolutions; trim: the largest normalised trim residual).
-    Normalisation: ``reference_area`` A = pi R^2 [m^2], ``tip_speed`` Omega R [m/s],
-    ``density`` [kg/m^3]. ``rotors``: one (single rotor) or two (upper, lower) FVMRotorResult;
-    CT, CQ, CP, figure_of_merit, efficiency, torque_imbalance: the system totals of the one
+    CT, CQ, CP, figure_of_merit, efficiency and torque_imbalance are the system totals of the one
     rotor-pair family :class:`coaxrotor.results.RotorSystem` (sums over the rotors, one rotor's disk
     area), as for the coaxial BEMT.
-    ``wake_contraction``: radius / R of the upper (or only) rotor's tip vortices where they cross
-    the plane ``contraction_plane_distance`` [m] below that rotor (the lower rotor's plane for a
-    coaxial, the same distance for a single rotor), averaged over the tip vortices; NaN if the wake
-    does not reach it. ``far_wake_contraction``: the developed contraction, the median tip-vortex radius / R of the
-    upper (or only) rotor over wake ages of one to two revolutions.
-    ``wake``: the final wake geometry. ``target_CT``: the trim target (None for a plain solve).
-    ``timings``: wall-clock seconds by activity."""
+
+    Parameters
+    ----------
+    converged : bool
+        The wake reached a periodic state within the tolerance (solve) or the trim targets were met (trim).
+    message : str
+        Why not, where ``converged`` is false.
+    n_iterations : int
+        Simulated rotor revolutions.
+    residual : float
+        The convergence measure (solve: the largest change of a rotor's CT between the last two
+        revolutions; trim: the largest normalised trim residual).
+    reference_area : float
+        One rotor's disk area A = pi R^2 [m^2].
+    tip_speed : float
+        Tip speed Omega R [m/s].
+    density : float
+        Air density rho [kg/m^3].
+    rotors : tuple of FVMRotorResult
+        One (single rotor) or two (upper, lower).
+    wake_contraction : float
+        Radius / R [-] of the upper (or only) rotor's tip vortices where they cross the plane
+        ``contraction_plane_distance`` below that rotor, averaged over the tip vortices; NaN if the
+        wake does not reach it.
+    far_wake_contraction : float
+        The developed contraction [-]: the median tip-vortex radius / R of the upper (or only) rotor
+        over wake ages of one to two revolutions.
+    contraction_plane_distance : float
+        Distance [m] below the upper rotor of the plane of ``wake_contraction`` (the lower rotor's plane
+        for a coaxial, the same distance for a single rotor).
+    wake : WakeGeometry or None
+        The final wake geometry (None where the settings' ``keep_wake`` is false).
+    settings : FVMSettings
+        The settings of the run.
+    target_CT : float or None, optional
+        The trim target [-] (None for a plain solve).
+    n_trim_updates : int, optional
+        Control updates of the trim (0 for a plain solve).
+    climb_ratio : float, optional
+        lambda_inf = V / (Omega R) [-] of the run.
+    timings : dict, optional
+        Wall-clock seconds by activity.
+    """
 
     converged: bool
     message: str
@@ -119,6 +205,7 @@ class FVMSolution(RotorSystem):
 
     @property
     def success(self) -> bool:
+        """Alias of ``converged`` (SciPy's name)."""
         return self.converged
 
     @property
@@ -128,16 +215,19 @@ class FVMSolution(RotorSystem):
 
     @property
     def upper(self) -> FVMRotorResult:
+        """The upper (or only) rotor's :class:`FVMRotorResult`."""
         return self.rotors[0]
 
     @property
     def lower(self) -> FVMRotorResult:
+        """The lower rotor's :class:`FVMRotorResult` (AttributeError for a single rotor)."""
         if len(self.rotors) < 2:
             raise AttributeError("a single-rotor solution has no lower rotor")
         return self.rotors[1]
 
     @property
     def rotor(self) -> FVMRotorResult:
+        """The only rotor's :class:`FVMRotorResult` (AttributeError for a coaxial)."""
         if len(self.rotors) != 1:
             raise AttributeError("a coaxial solution has .upper and .lower, not .rotor")
         return self.rotors[0]

@@ -221,6 +221,7 @@ class FVMSettings:
 
     @property
     def steps_per_revolution(self) -> int:
+        """Time steps per rotor revolution, 2 pi / ``azimuth_step`` rounded."""
         return round(2.0 * math.pi / self.azimuth_step)
 
     @classmethod
@@ -228,7 +229,17 @@ class FVMSettings:
         """Coarse settings for fast figures and tests, NOT converged: 15 deg steps, 6 revolutions
         of wake (4 free), 12 panels, 2 trailed filaments per blade (the default 4; see the
         convergence tables in docs/fvm.md: 2 filaments give about 20 % less thrust at fixed pitch
-        on Harrington rotor 2), at least 3 revolutions (not the wake's flush-through time)."""
+        on Harrington rotor 2), at least 3 revolutions (not the wake's flush-through time).
+
+        Parameters
+        ----------
+        **changes
+            Fields set over the coarse values.
+
+        Returns
+        -------
+        FVMSettings
+        """
         base = dict(
             trailed_filaments=2,
             azimuth_step=math.radians(15.0),
@@ -245,6 +256,17 @@ class FVMSettings:
         return cls(**base)
 
     def replace(self, **changes) -> "FVMSettings":
+        """Return a copy with ``changes`` applied (validated as at construction).
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value (SI, radians).
+
+        Returns
+        -------
+        FVMSettings
+        """
         return replace(self, **changes)
 
     #: fields in radians; case files may give them in degrees with a ``_deg`` suffix
@@ -253,9 +275,24 @@ class FVMSettings:
 
     @classmethod
     def from_mapping(cls, mapping, base: "FVMSettings | None" = None) -> "FVMSettings":
-        """Settings from a case-file table: keys are the field names, angles either in radians
-        (``azimuth_step``) or in degrees with a ``_deg`` suffix (``azimuth_step_deg``); ``quick = true``
-        starts from :meth:`quick`. Unknown keys raise InputError naming them."""
+        """Return settings from a case-file table.
+
+        Keys are the field names, angles either in radians (``azimuth_step``) or in degrees with a ``_deg``
+        suffix (``azimuth_step_deg``); ``quick = true`` starts from :meth:`quick`. Unknown keys raise
+        InputError naming them.
+
+        Parameters
+        ----------
+        mapping : Mapping
+            The ``[fvm]`` table (key -> value).
+        base : FVMSettings, optional
+            Settings the table's keys change (default: :meth:`quick` where ``quick = true``, else the
+            defaults).
+
+        Returns
+        -------
+        FVMSettings
+        """
         from dataclasses import fields
 
         data = dict(mapping)

@@ -16,6 +16,22 @@ class DataFileError(ValueError):
 
 @dataclass(frozen=True)
 class MeasuredPoint:
+    """One measured point of a rotor-format file (Harrington's column layout).
+
+    Parameters
+    ----------
+    configuration : str
+        ``"coaxial"`` or ``"single"``.
+    rotors_running : str
+        Which rotors ran (``"upper+lower"`` for a coaxial, ``"single"``, or as the file says).
+    tip_speed_ft_s : float
+        Tip speed Omega R [ft/s] (as measured; converted to SI by the caller).
+    CT : float
+        Thrust coefficient [-] on one rotor's disk area (system thrust for a coaxial).
+    CP : float
+        Power coefficient [-] on one rotor's disk area (system power for a coaxial).
+    """
+
     configuration: str
     rotors_running: str
     tip_speed_ft_s: float
@@ -32,17 +48,44 @@ MAX_CP = 0.1
 
 
 def read_text_lines(path) -> list[tuple[int, str]]:
-    """The non-blank, non-comment lines of a UTF-8 text file with their line numbers; a missing or
-    non-text file raises :class:`DataFileError` naming the file (and the line of a bad byte)."""
+    """Return the non-blank, non-comment lines of a UTF-8 text file with their line numbers.
+
+    A missing or non-text file raises :class:`DataFileError` naming the file (and the line of a bad byte).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (a leading byte-order mark is accepted).
+
+    Returns
+    -------
+    list of (int, str)
+        ``(line number, text)`` of each line kept, numbered from 1.
+    """
     path = str(path)
     text = read_user_text(path, DataFileError, "a CSV file", encoding="utf-8-sig")
     return [(i + 1, ln) for i, ln in enumerate(text.splitlines()) if ln.strip() and not ln.lstrip().startswith("#")]
 
 
 def read_measurements(path, skipped: list | None = None) -> list[MeasuredPoint]:
-    """The measured points of a rotor-format file. With a list ``skipped``, rows with CT <= 0 (which
-    no thrust trim can fly) are left out and their line numbers appended to it; a file with no row
-    of positive CT is then an error."""
+    """Read the measured points of a rotor-format file.
+
+    Columns ``configuration, tip_speed_ft_s, CT, CP`` (optional ``rotors_running``), ``#`` comments.
+    Values outside physical limits (tip speed above Mach 1.5, CP outside (0, 0.1], CT above 0.2) raise
+    :class:`DataFileError` naming the line.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file.
+    skipped : list, optional
+        If given, rows with CT <= 0 (which no thrust trim can fly) are left out and their line numbers
+        appended to it; a file with no row of positive CT is then an error. Without it such rows are kept.
+
+    Returns
+    -------
+    list of MeasuredPoint
+    """
     path = str(path)
     lines = read_text_lines(path)
     if not lines:
@@ -100,14 +143,37 @@ DELIMITERS = (",", ";", "\t")
 
 
 def split_fields(line: str, delimiter: str | None) -> list[str]:
-    """The fields of one line: ``delimiter`` (",", ";", tab) or, with None, runs of spaces."""
+    """Return the fields of one line.
+
+    Parameters
+    ----------
+    line : str
+        The line.
+    delimiter : str or None
+        ``","``, ``";"`` or a tab (CSV quoting honoured); None: runs of spaces.
+
+    Returns
+    -------
+    list of str
+        The fields, stripped.
+    """
     if delimiter is None:
         return line.split()
     return [f.strip() for f in next(csv.reader([line], delimiter=delimiter))]
 
 
 def detect_delimiter(header_line: str) -> str | None:
-    """The delimiter of a header line: comma, semicolon or tab where present, else spaces (None)."""
+    """Return the delimiter of a header line: comma, semicolon or tab where present, else None (spaces).
+
+    Parameters
+    ----------
+    header_line : str
+        The file's header line.
+
+    Returns
+    -------
+    str or None
+    """
     for d in DELIMITERS:
         if d in header_line:
             return d
@@ -121,6 +187,16 @@ COEFFICIENTS = {"thrust": "CT", "torque": "CQ", "power": "CP"}
 
 
 def quantity_columns() -> dict:
+    """Return the measured-quantity columns a test-stand file may hold.
+
+    Returns
+    -------
+    dict
+        Column name -> ``(quantity, rotor, kind)``: quantity ``"thrust"``, ``"torque"`` or ``"power"``;
+        rotor ``"upper"``, ``"lower"`` or ``""`` (the system, or the single rotor); kind ``"SI"`` (columns
+        ``thrust_upper_N``, ``torque_Nm``, ``power_lower_W`` in N, N m, W) or ``"coefficient"``
+        (``CT_upper``, ``CQ``, ``CP_lower``).
+    """
     out = {}
     for q, unit in QUANTITY_UNITS.items():
         for rotor in ("upper", "lower", ""):
@@ -138,7 +214,17 @@ COLLECTIVE_COLUMNS = ("collective_deg", "collective_upper_deg", "collective_lowe
 
 @dataclass(frozen=True)
 class StandRow:
-    """One row of a test-stand file: its line, every column's text, and the numbers read."""
+    """One row of a test-stand file: its line, every column's text, and the numbers read.
+
+    Parameters
+    ----------
+    line : int
+        Line number in the file (from 1).
+    text : dict
+        Column -> field text.
+    values : dict
+        Numeric column -> float, in the column's unit (NaN where empty).
+    """
 
     line: int
     text: dict  # column -> field text
@@ -147,6 +233,22 @@ class StandRow:
 
 @dataclass(frozen=True)
 class StandData:
+    """A test-stand file as read by :func:`read_stand_data`.
+
+    Parameters
+    ----------
+    path : str
+        The file.
+    header : tuple of str
+        The column names.
+    rows : tuple of StandRow
+        The rows kept.
+    quantities : tuple of str
+        The measured-quantity columns present, in :data:`QUANTITY_COLUMNS` order.
+    dropped : tuple of (int, str)
+        ``(line, reason)`` of each row left out (a non-finite value).
+    """
+
     path: str
     header: tuple
     rows: tuple  # StandRow
@@ -155,8 +257,20 @@ class StandData:
 
 
 def is_stand_header(columns) -> bool:
-    """True for a test-stand header: any per-rotor or SI column (thrust_upper_N, CT_lower, power_W,
-    CQ, ...), or rotor-format columns with an rpm column instead of tip_speed_ft_s."""
+    """Whether ``columns`` is a test-stand header rather than a rotor-format one.
+
+    A test-stand header has any per-rotor or SI column (thrust_upper_N, CT_lower, power_W, CQ, ...), or
+    rotor-format columns with an rpm column instead of tip_speed_ft_s (and no advance ratio ``J``).
+
+    Parameters
+    ----------
+    columns : iterable of str
+        The header's column names.
+
+    Returns
+    -------
+    bool
+    """
     cols = {c.strip() for c in columns}
     if any(c in QUANTITY_COLUMNS and QUANTITY_COLUMNS[c] not in (("thrust", "", "coefficient"),
                                                                  ("power", "", "coefficient")) for c in cols):
@@ -165,14 +279,26 @@ def is_stand_header(columns) -> bool:
 
 
 def read_stand_data(path) -> StandData:
-    """A test-stand file: a header naming the columns (comma, semicolon, tab or space separated,
-    ``#`` comments), one row per measured point. Columns: the measured quantities
-    (:data:`QUANTITY_COLUMNS`: ``thrust_upper_N``, ``torque_lower_Nm``, ``power_W``, ``CT_upper``,
-    ``CQ_lower``, ``CP`` ...), the rotor speed (``rpm`` or a tip speed), optional collectives
-    (``collective_deg``, ``collective_upper_deg``, ``collective_lower_deg``), optional
-    ``configuration`` / ``rotors_running`` and any other columns (e.g. to group by). Rows with an
-    empty or non-numeric measured value are kept with NaN there; the caller says why a row is
-    not compared."""
+    """Read a test-stand file.
+
+    A header naming the columns (comma, semicolon, tab or space separated, ``#`` comments), one row per
+    measured point. Columns: the measured quantities (:data:`QUANTITY_COLUMNS`: ``thrust_upper_N``,
+    ``torque_lower_Nm``, ``power_W``, ``CT_upper``, ``CQ_lower``, ``CP`` ...), the rotor speed (``rpm``
+    or a tip speed, ``tip_speed_m_s`` / ``tip_speed_ft_s``), optional collectives (``collective_deg``,
+    ``collective_upper_deg``, ``collective_lower_deg``), optional ``configuration`` / ``rotors_running``
+    and any other columns (e.g. to group by). Rows with an empty or non-numeric measured value are kept
+    with NaN there; the caller says why a row is not compared. Malformed files raise
+    :class:`DataFileError` naming the line.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+
+    Returns
+    -------
+    StandData
+    """
     path = str(path)
     lines = read_text_lines(path)
     if not lines:
