@@ -38,11 +38,37 @@ PANEL_SPACINGS = ("cosine", "uniform")
 class BladeDiscretization:
     """Spanwise discretisation of one rotor's blade (identical for all its blades).
 
-    node_r (N+1,), mid_r (N,): y/R of the panel edges and mid-spans; node_chord, mid_chord [m];
-    node_twist, mid_twist [rad]; width [m] of every panel; section arrays from
-    ``coaxrotor.airfoils.pack_sections`` for the mid-spans; band_edges (K+1,): node indices where
-    the K lumped trailed filaments leave the blade (0 = root, N = tip); panel_band (N,): the band
-    of every panel."""
+    Parameters
+    ----------
+    radius : float
+        Tip radius R [m].
+    n_blades : int
+        Number of blades Nb.
+    node_r : numpy.ndarray, shape (N+1,)
+        Panel edges r = y/R [-].
+    mid_r : numpy.ndarray, shape (N,)
+        Panel mid-spans r = y/R [-].
+    node_chord : numpy.ndarray, shape (N+1,)
+        Chord at the edges [m].
+    mid_chord : numpy.ndarray, shape (N,)
+        Chord at the mid-spans [m].
+    node_twist : numpy.ndarray, shape (N+1,)
+        Twist at the edges [rad].
+    mid_twist : numpy.ndarray, shape (N,)
+        Twist at the mid-spans [rad].
+    width : numpy.ndarray, shape (N,)
+        Span of every panel [m].
+    section_kinds : numpy.ndarray
+        Section model kinds at the mid-spans (``coaxrotor.airfoils.pack_sections``).
+    section_params : numpy.ndarray
+        Section parameters at the mid-spans (``pack_sections``).
+    section_blob : numpy.ndarray
+        Shared table data of the sections (``pack_sections``).
+    band_edges : numpy.ndarray, shape (K+1,)
+        Node indices where the K lumped trailed filaments leave the blade (0 = root, N = tip).
+    panel_band : numpy.ndarray, shape (N,)
+        The band of every panel (-1: inboard of the root release, near wake only).
+    """
 
     radius: float
     n_blades: int
@@ -61,12 +87,30 @@ class BladeDiscretization:
 
     @property
     def n_panels(self) -> int:
+        """Number of spanwise panels N."""
         return self.mid_r.size
 
 
 def discretize_blade(rotor: Rotor, n_panels: int, spacing: str = "cosine", n_filaments: int = 1) -> BladeDiscretization:
-    """Panels of ``rotor``'s blade and the K = ``n_filaments`` bands whose trailed vorticity is
-    lumped into free filaments (band edges at the nodes nearest to equal divisions of the span)."""
+    """Panels of ``rotor``'s blade and the bands whose trailed vorticity is lumped into free filaments.
+
+    Band edges are at the nodes nearest to equal divisions of the span.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The rotor (its blade's radius, root cutout, chord, twist and sections).
+    n_panels : int
+        Number of spanwise panels N (at least 4).
+    spacing : str, optional
+        ``"cosine"`` (default; clusters panels at the root and tip) or ``"uniform"``.
+    n_filaments : int, optional
+        Number K of lumped trailed filaments per blade, 1 <= K <= N (default 1).
+
+    Returns
+    -------
+    BladeDiscretization
+    """
     n = positive_int("n_panels", n_panels)
     if n < 4:
         raise InputError("n_panels", n_panels, "at least 4 panels per blade")
@@ -111,8 +155,21 @@ def discretize_blade(rotor: Rotor, n_panels: int, spacing: str = "cosine", n_fil
 
 
 def with_root_release(disc: BladeDiscretization, node: int) -> BladeDiscretization:
-    """The same discretisation with the innermost lumped filament released at ``node``; panels
-    inboard of it keep their circulation in the near wake only (no lumped part)."""
+    """Return the same discretisation with the innermost lumped filament released at ``node``.
+
+    Panels inboard of it keep their circulation in the near wake only (no lumped part).
+
+    Parameters
+    ----------
+    disc : BladeDiscretization
+        The discretisation.
+    node : int
+        Node index of the release, 0 <= node < ``disc.band_edges[1]``.
+
+    Returns
+    -------
+    BladeDiscretization
+    """
     from dataclasses import replace
 
     edges = disc.band_edges.copy()
@@ -126,7 +183,27 @@ def with_root_release(disc: BladeDiscretization, node: int) -> BladeDiscretizati
 
 @dataclass
 class BladePose:
-    """Geometry of one blade at one instant (all arrays in metres, unit vectors dimensionless)."""
+    """Geometry of one blade at one instant (positions in metres, unit vectors dimensionless).
+
+    Parameters
+    ----------
+    quarter_chord_nodes : numpy.ndarray, shape (N+1, 3)
+        Quarter-chord line at the panel edges [m] (the bound vortex).
+    trailing_edge_nodes : numpy.ndarray, shape (N+1, 3)
+        Trailing edge at the panel edges [m].
+    control_points : numpy.ndarray, shape (N, 3)
+        Three-quarter-chord points at the mid-spans [m] (flow tangency).
+    normals : numpy.ndarray, shape (N, 3)
+        Upper-surface unit normals e_n at the control points.
+    quarter_chord_mid : numpy.ndarray, shape (N, 3)
+        Quarter-chord points at the mid-spans [m].
+    tangential : numpy.ndarray, shape (3,)
+        e_t, the direction of blade motion.
+    radial : numpy.ndarray, shape (3,)
+        e_r, the span direction.
+    mid_pitch : numpy.ndarray, shape (N,)
+        Pitch theta at the mid-spans [rad] (collective plus twist).
+    """
 
     quarter_chord_nodes: np.ndarray  # (N+1, 3)
     trailing_edge_nodes: np.ndarray  # (N+1, 3)
@@ -139,7 +216,25 @@ class BladePose:
 
 
 def blade_pose(disc: BladeDiscretization, azimuth: float, rotation_sign: int, hub_height: float, collective: float) -> BladePose:
-    """Positions of the quarter-chord line, trailing edge and control points of one blade."""
+    """Positions of the quarter-chord line, trailing edge and control points of one blade (module docstring: frames).
+
+    Parameters
+    ----------
+    disc : BladeDiscretization
+        The blade's discretisation.
+    azimuth : float
+        Blade azimuth psi [rad].
+    rotation_sign : int
+        s = +1 for counterclockwise rotation seen from above, -1 for clockwise.
+    hub_height : float
+        Axial position z of the rotor's hub plane [m].
+    collective : float
+        Collective pitch at r = 0 [rad] (the twist is added).
+
+    Returns
+    -------
+    BladePose
+    """
     cp, sp = math.cos(azimuth), math.sin(azimuth)
     e_r = np.array([cp, sp, 0.0])
     e_t = rotation_sign * np.array([-sp, cp, 0.0])

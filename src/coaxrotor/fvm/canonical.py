@@ -23,7 +23,24 @@ from scipy.integrate import solve_ivp
 
 
 def straight_segment_velocity(point, start, end, circulation):
-    """Velocity [m/s] of a singular straight vortex segment (start -> end) at one point."""
+    """Velocity of a singular straight vortex segment (start -> end) at one point (Biot-Savart closed form).
+
+    Parameters
+    ----------
+    point : array_like, shape (3,)
+        Field point [m] (not on the segment's line).
+    start : array_like, shape (3,)
+        Segment start [m].
+    end : array_like, shape (3,)
+        Segment end [m].
+    circulation : float
+        Gamma [m^2/s], oriented start -> end.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        Velocity [m/s].
+    """
     p, a, b = (np.asarray(x, dtype=float) for x in (point, start, end))
     t = (b - a) / np.linalg.norm(b - a)
     foot = a + np.dot(p - a, t) * t
@@ -36,8 +53,25 @@ def straight_segment_velocity(point, start, end, circulation):
 
 
 def vortex_ring_polygon(radius: float, n_segments: int, center=(0.0, 0.0, 0.0)):
-    """Nodes (n_segments + 1, 3) of a ring in the plane z = center_z, counterclockwise seen from
-    +z (so positive circulation induces +z velocity inside and the ring moves towards +z)."""
+    """Nodes of a vortex ring discretised into straight segments.
+
+    The ring lies in the plane z = center_z, counterclockwise seen from +z (so positive circulation
+    induces +z velocity inside and the ring moves towards +z).
+
+    Parameters
+    ----------
+    radius : float
+        Ring radius [m].
+    n_segments : int
+        Number of straight segments.
+    center : array_like, shape (3,), optional
+        Ring centre [m] (default the origin).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_segments + 1, 3)
+        Node positions [m], the last equal to the first.
+    """
     theta = np.linspace(0.0, 2.0 * math.pi, n_segments + 1)
     c = np.asarray(center, dtype=float)
     nodes = np.stack([radius * np.cos(theta), radius * np.sin(theta), np.zeros_like(theta)], axis=1) + c
@@ -46,8 +80,30 @@ def vortex_ring_polygon(radius: float, n_segments: int, center=(0.0, 0.0, 0.0)):
 
 
 def helical_wake(radius, pitch, n_blades, n_turns, steps_per_turn, clockwise=False):
-    """Nodes (n_blades, n_nodes, 3) of N_b helical tip vortices leaving the rotor plane z = 0 at
-    radius R and descending by ``pitch`` per revolution (counterclockwise rotation by default)."""
+    """Nodes of N_b prescribed, non-contracting helical tip vortices.
+
+    They leave the rotor plane z = 0 at radius R and descend by ``pitch`` per revolution.
+
+    Parameters
+    ----------
+    radius : float
+        Helix radius R [m].
+    pitch : float
+        Axial descent per revolution p [m].
+    n_blades : int
+        Number of blades N_b (one helix each, equally spaced in azimuth).
+    n_turns : float
+        Length of each helix [revolutions].
+    steps_per_turn : int
+        Nodes per revolution.
+    clockwise : bool, optional
+        Clockwise rotation seen from above (default False: counterclockwise).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_blades, n_nodes, 3)
+        Node positions [m], n_nodes = round(n_turns steps_per_turn) + 1.
+    """
     n_nodes = int(round(n_turns * steps_per_turn)) + 1
     zeta = np.arange(n_nodes) * (2.0 * math.pi / steps_per_turn)
     sense = -1.0 if clockwise else 1.0
@@ -61,19 +117,56 @@ def helical_wake(radius, pitch, n_blades, n_turns, steps_per_turn, clockwise=Fal
 
 
 def vortex_cylinder_disk_velocity(circulation, pitch, n_blades):
-    """Axial velocity magnitude at the end plane of a semi-infinite vortex cylinder inside its
-    radius: gamma_t / 2 with gamma_t = N_b Gamma / p the tangential vorticity per unit length."""
+    """Axial velocity at the end plane of a semi-infinite vortex cylinder, inside its radius: gamma_t / 2.
+
+    gamma_t = N_b Gamma / p is the tangential vorticity per unit length of the helical wake it averages.
+
+    Parameters
+    ----------
+    circulation : float
+        Tip-vortex circulation Gamma [m^2/s].
+    pitch : float
+        Helix pitch per revolution p [m].
+    n_blades : int
+        Number of blades N_b.
+
+    Returns
+    -------
+    float
+        Velocity magnitude [m/s].
+    """
     return n_blades * circulation / (2.0 * pitch)
 
 
 class PrescribedFieldProblem:
-    """Markers from points rotating at radius ``radius`` (``n_lines`` of them, equally spaced) in
-    a steady analytic field resembling a contracting, accelerating, swirling slipstream:
+    """Markers released from rotating points and convected by a steady analytic field (a :class:`MarkerProblem`).
+
+    The field resembles a contracting, accelerating, swirling slipstream:
 
         v_z = -w0 (2 - exp(z / ell)),   v_rho = -beta rho exp(z / ell) (z <= 0 below the plane),
         v_theta = omega_s rho.
 
-    All lengths in metres, speeds in m/s; ``step_angle`` d [rad], ``n_ages`` ages 0..n_ages-1."""
+    Parameters
+    ----------
+    step_angle : float
+        Delta psi = Delta zeta [rad].
+    n_ages : int
+        Marker ages 0 .. n_ages-1 per line.
+    rotor_speed : float, optional
+        Omega of the release points [rad/s] (default 10).
+    radius : float, optional
+        Release radius [m] (default 1).
+    n_lines : int, optional
+        Number of release points, equally spaced in azimuth (default 2).
+    w0 : float, optional
+        Axial speed scale [m/s] (default 0.5).
+    ell : float, optional
+        Axial length scale [m] (default 0.6).
+    beta : float, optional
+        Contraction rate [1/s] (default 0.4).
+    omega_s : float, optional
+        Swirl rate [rad/s] (default 0.8).
+    """
 
     def __init__(self, step_angle, n_ages, rotor_speed=10.0, radius=1.0, n_lines=2,
                  w0=0.5, ell=0.6, beta=0.4, omega_s=0.8):  # fmt: skip
@@ -88,6 +181,18 @@ class PrescribedFieldProblem:
         self.n_evaluations = 0
 
     def field(self, x):
+        """The analytic velocity field.
+
+        Parameters
+        ----------
+        x : array_like, shape (..., 3)
+            Positions [m].
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 3)
+            Velocity [m/s].
+        """
         x = np.asarray(x, dtype=float)
         e = np.exp(np.minimum(x[..., 2], 0.0) / self.ell)
         v = np.empty_like(x)
@@ -97,13 +202,43 @@ class PrescribedFieldProblem:
         return v
 
     def release_point(self, psi):
+        """Return the release points of the lines at rotor azimuth ``psi``.
+
+        Parameters
+        ----------
+        psi : array_like
+            Azimuth [rad] of line 0.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., n_lines, 3)
+            Positions [m].
+        """
         psi = np.asarray(psi, dtype=float)[..., None] + 2.0 * math.pi * np.arange(self.n_lines) / self.n_lines
         return np.stack([self.radius * np.cos(psi), self.radius * np.sin(psi), np.zeros_like(psi)], axis=-1)
 
     def boundary(self, k):
+        """Return the age-0 positions at time level ``k``: one (n_lines, 3) array [m] in a list (one family).
+
+        Parameters
+        ----------
+        k : int
+            Time level.
+        """
         return [self.release_point(k * self.step_angle)]
 
     def velocity(self, k, positions, final):
+        """Return the field's velocity [m/s] at every marker of ``positions`` (counts the evaluations).
+
+        Parameters
+        ----------
+        k : int
+            Time level (unused: the field is steady).
+        positions : list of numpy.ndarray
+            Marker positions [m], one array per family.
+        final : bool
+            Whether ``positions`` is the accepted geometry of level k (unused here).
+        """
         self.n_evaluations += 1
         return [self.field(p) for p in positions]
 
@@ -111,7 +246,18 @@ class PrescribedFieldProblem:
         """Exact r(k, l) for l = 0..n_ages-1, shape (n_lines, n_ages, 3).
 
         The field is axisymmetric, so every marker's path is a rotation of the path of a marker
-        released at angle 0; that path is integrated once (DOP853, rtol 1e-12) with dense output."""
+        released at angle 0; that path is integrated once (DOP853, rtol 1e-12) with dense output.
+
+        Parameters
+        ----------
+        k : int
+            Time level.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_lines, n_ages, 3)
+            Exact marker positions [m].
+        """
         t = np.arange(self.n_ages) * self.step_angle / self.rotor_speed
         sol = solve_ivp(
             lambda _, y: self.field(y), (0.0, max(t[-1], 1e-12)), np.array([self.radius, 0.0, 0.0]),

@@ -54,13 +54,35 @@ RING_SPEED_CONSTANT = {
 
 
 def check_core_model(model: str) -> str:
+    """Return ``model`` if it is a known core model, else raise InputError naming "core_model".
+
+    Parameters
+    ----------
+    model : str
+        ``"vatistas"``, ``"scully"``, ``"rankine"`` or ``"lamb-oseen"``.
+    """
     if model not in CORE_MODELS:
         raise InputError("core_model", model, "one of " + ", ".join(repr(m) for m in CORE_MODELS))
     return model
 
 
 def swirl_ratio(model: str, h, core_radius):
-    """v_theta / (Gamma / (2 pi h)) of a straight vortex at distance h [m] (numpy, broadcast)."""
+    """Swirl profile v_theta / (Gamma / (2 pi h)) of a straight vortex (module docstring; numpy, broadcast).
+
+    Parameters
+    ----------
+    model : str
+        Core model.
+    h : array_like
+        Distance from the vortex axis [m].
+    core_radius : array_like
+        Core radius rc [m].
+
+    Returns
+    -------
+    numpy.ndarray
+        The ratio [-] (1 far from the core).
+    """
     check_core_model(model)
     h = np.asarray(h, dtype=float)
     rc = np.asarray(core_radius, dtype=float)
@@ -74,7 +96,24 @@ def swirl_ratio(model: str, h, core_radius):
 
 
 def ring_speed(circulation: float, ring_radius: float, core_radius: float, model: str) -> float:
-    """Self-induced speed [m/s] of a thin vortex ring with the given core (Saffman's formula)."""
+    """Self-induced speed of a thin vortex ring (Saffman): U = Gamma / (4 pi R) [ln(8R/a) - C].
+
+    Parameters
+    ----------
+    circulation : float
+        Ring circulation Gamma [m^2/s].
+    ring_radius : float
+        Ring radius R [m].
+    core_radius : float
+        Core radius a [m].
+    model : str
+        Core model (sets C, :data:`RING_SPEED_CONSTANT`).
+
+    Returns
+    -------
+    float
+        Speed [m/s] along the ring's axis.
+    """
     check_core_model(model)
     return circulation / (4.0 * math.pi * ring_radius) * (
         math.log(8.0 * ring_radius / core_radius) - RING_SPEED_CONSTANT[model]
@@ -82,14 +121,44 @@ def ring_speed(circulation: float, ring_radius: float, core_radius: float, model
 
 
 def local_cutoff_length(core_radius, model: str):
-    """Arc length delta such that cutting the singular Biot-Savart integral at +-delta around a point
-    of a thin ring reproduces the ring speed with the given core: ln(4R/delta) = ln(8R/a) - C, i.e.
-    delta = a exp(C) / 2 (see :mod:`coaxrotor.fvm.wake` for its use in the self-induction term)."""
+    """Cut-off arc length delta of the local self-induction of a curved filament.
+
+    Cutting the singular Biot-Savart integral at +-delta around a point of a thin ring reproduces the
+    ring speed with the given core: ln(4R/delta) = ln(8R/a) - C, i.e. delta = a exp(C) / 2 (see
+    :mod:`coaxrotor.fvm.filaments` for its use in the self-induction term).
+
+    Parameters
+    ----------
+    core_radius : array_like
+        Core radius a [m].
+    model : str
+        Core model (sets C).
+
+    Returns
+    -------
+    numpy.ndarray
+        delta [m].
+    """
     return np.asarray(core_radius, dtype=float) * math.exp(RING_SPEED_CONSTANT[model]) / 2.0
 
 
 def eddy_viscosity_factor(circulation, kinematic_viscosity: float, squire_coefficient: float):
-    """Squire's delta = 1 + a1 |Gamma| / nu (vortex Reynolds number Re_v = |Gamma| / nu)."""
+    """Squire's eddy-viscosity factor delta = 1 + a1 |Gamma| / nu (vortex Reynolds number Re_v = |Gamma| / nu).
+
+    Parameters
+    ----------
+    circulation : array_like
+        Vortex circulation Gamma [m^2/s].
+    kinematic_viscosity : float
+        nu [m^2/s].
+    squire_coefficient : float
+        a1 [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        delta [-].
+    """
     return 1.0 + squire_coefficient * np.abs(np.asarray(circulation, dtype=float)) / kinematic_viscosity
 
 
@@ -103,10 +172,32 @@ def core_radius(
     age_offset: float = math.radians(30.0),
     initial_radius: float | None = None,
 ):
-    """Viscous core radius [m] at wake age zeta [rad] (module docstring).
+    """Viscous core radius at wake age zeta (module docstring): rc = sqrt(4 alpha_L delta nu (zeta + zeta_0) / Omega).
 
-    ``initial_radius`` r0 [m], when given, replaces the age offset: rc^2 = r0^2 + 4 alpha_L delta nu
-    zeta / Omega. Broadcasts over ``wake_age`` and ``circulation`` [m^2/s]."""
+    Broadcasts over ``wake_age`` and ``circulation``.
+
+    Parameters
+    ----------
+    wake_age : array_like
+        Wake age zeta [rad].
+    circulation : array_like
+        Vortex circulation Gamma [m^2/s] (Squire's factor).
+    kinematic_viscosity : float
+        nu [m^2/s].
+    rotor_speed : float
+        Omega [rad/s].
+    squire_coefficient : float, optional
+        a1 [-] (default 6.5e-5).
+    age_offset : float, optional
+        Effective origin offset zeta_0 [rad] (default 30 deg).
+    initial_radius : float, optional
+        r0 [m]; when given it replaces the age offset: rc^2 = r0^2 + 4 alpha_L delta nu zeta / Omega.
+
+    Returns
+    -------
+    numpy.ndarray
+        rc [m].
+    """
     delta = eddy_viscosity_factor(circulation, kinematic_viscosity, squire_coefficient)
     growth = 4.0 * LAMB_OSEEN_ALPHA * delta * kinematic_viscosity / rotor_speed
     age = np.asarray(wake_age, dtype=float)
