@@ -30,7 +30,20 @@ from .. import __version__
 
 
 def provenance_lines(case_text: str | None = None, extra: dict | None = None) -> list[str]:
-    """Comment lines recording the package version, the time and (optionally) the resolved case."""
+    """Return comment lines recording the package version, the time (UTC) and, optionally, the resolved case.
+
+    Parameters
+    ----------
+    case_text : str, optional
+        The resolved case file, quoted line by line under ``# case:``.
+    extra : dict, optional
+        Further ``# key: value`` lines.
+
+    Returns
+    -------
+    list of str
+        Lines starting with ``#``, without newlines.
+    """
     now = _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat()
     lines = [f"# written by coaxrotor {__version__} at {now}"]
     for k, v in (extra or {}).items():
@@ -42,6 +55,20 @@ def provenance_lines(case_text: str | None = None, extra: dict | None = None) ->
 
 
 def atomic_write_text(path, text: str) -> Path:
+    """Write ``text`` as UTF-8 to ``path`` atomically (:func:`atomic_write_bytes`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (its folder is created if needed).
+    text : str
+        The content.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
@@ -50,7 +77,7 @@ _TMP_RE = re.compile(r"^\..+\.(\d+)-[0-9a-f]{8}\.tmp(\.\w+)?$")
 
 
 def file_mode() -> int:
-    """The mode a new file gets from the user's umask: 0666 & ~umask."""
+    """Return the mode a new file gets from the user's umask: 0666 & ~umask."""
     mask = os.umask(0o022)
     os.umask(mask)
     return 0o666 & ~mask
@@ -81,8 +108,18 @@ def _pid_running(pid: int) -> bool:
 
 
 def remove_stale_temporaries(folder) -> int:
-    """Remove the temporaries (``.NAME.<pid>-<random>.tmp``) left in ``folder`` by processes that
-    no longer run (a killed run). Returns how many were removed."""
+    """Remove the temporaries (``.NAME.<pid>-<random>.tmp``) left in ``folder`` by processes that no longer run.
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The output folder (nothing happens if it does not exist).
+
+    Returns
+    -------
+    int
+        How many were removed.
+    """
     folder = Path(folder)
     n = 0
     if not folder.is_dir():
@@ -99,7 +136,20 @@ def remove_stale_temporaries(folder) -> int:
 
 
 def atomic_write_bytes(path, data: bytes) -> Path:
-    """Write to a temporary file in the same folder, then rename it into place."""
+    """Write ``data`` to a temporary file in the same folder, then rename it into place.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (its folder is created if needed).
+    data : bytes
+        The content.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = _temporary(path.parent, path.name)
@@ -115,8 +165,23 @@ def atomic_write_bytes(path, data: bytes) -> Path:
 
 
 def check_output_folder(path, what: str = "--out") -> Path:
-    """Check, before any computation, that ``path`` can be an output folder: not an existing file,
-    under a writable existing folder. Raises :class:`OutputError` (a one-line message) otherwise."""
+    """Check, before any computation, that ``path`` can be an output folder.
+
+    It must not be an existing file and must lie under a writable existing folder; otherwise
+    :class:`OutputError` (a one-line message) is raised.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The output folder (it need not exist yet).
+    what : str, optional
+        How the messages name it (default ``"--out"``).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as a Path.
+    """
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise OutputError(f"{what} {path}: exists and is not a folder")
@@ -166,15 +231,25 @@ class _FolderLock:
 
 
 class OutputSet:
-    """The output files of one run, written as temporaries and committed together with a manifest
-    (``run.json``) written last; see the module docstring. Use as a context manager: leaving it
-    with an exception (an error, Ctrl-C, a SIGTERM turned into SystemExit) removes the temporaries
-    and, if this set created the folder and it is empty, the folder.
+    """The output files of one run, written as temporaries and committed together with a manifest.
+
+    The manifest (``run.json``) is written last; see the module docstring. Use as a context manager:
+    leaving it with an exception (an error, Ctrl-C, a SIGTERM turned into SystemExit) removes the
+    temporaries and, if this set created the folder and it is empty, the folder.
 
     >>> with OutputSet(out, "run") as s:
     ...     s.add_text("points.csv", text)
     ...     s.add_file("sweep.nc", lambda tmp: ds.to_netcdf(tmp))
     ...     s.commit()
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The output folder (created on the first file).
+    command : str
+        The command that writes the set, recorded in the manifest.
+    info : dict, optional
+        Further manifest entries (JSON-serialisable).
     """
 
     def __init__(self, folder, command: str, info: dict | None = None):
@@ -199,6 +274,15 @@ class OutputSet:
             raise ValueError(f"output file {name!r} added twice")
 
     def add_bytes(self, name: str, data: bytes) -> None:
+        """Stage a file with the given content (written now to a hidden temporary).
+
+        Parameters
+        ----------
+        name : str
+            File name in the folder (no path separators, not hidden, not ``run.json``, not added before).
+        data : bytes
+            The content.
+        """
         self._check_name(name)
         self._prepare()
         fd, tmp = _temporary(self.folder, name)
@@ -208,11 +292,29 @@ class OutputSet:
         self.digests[name] = hashlib.sha256(data).hexdigest()
 
     def add_text(self, name: str, text: str) -> None:
+        """Stage a text file, encoded as UTF-8 (:meth:`add_bytes`).
+
+        Parameters
+        ----------
+        name : str
+            File name in the folder.
+        text : str
+            The content.
+        """
         self.add_bytes(name, text.encode("utf-8"))
 
     def add_file(self, name: str, write) -> None:
-        """``write(tmp_path)`` writes the file (a library writer); the temporary keeps the name's
-        suffix (``.tmp.vtp``) for writers that pick the format from it."""
+        """Stage a file written by a library writer.
+
+        Parameters
+        ----------
+        name : str
+            File name in the folder.
+        write : callable
+            ``write(tmp_path)`` writes the file; the temporary keeps the name's suffix (``.tmp.vtp``) for
+            writers that pick the format from it. If it returns another existing path, that file is
+            moved onto the temporary.
+        """
         self._check_name(name)
         self._prepare()
         fd, tmp = _temporary(self.folder, name, Path(name).suffix)
@@ -229,7 +331,15 @@ class OutputSet:
         self.digests[name] = h.hexdigest()
 
     def commit(self) -> list[Path]:
-        """Rename every file into place and write the manifest last (under the folder lock)."""
+        """Rename every staged file into place and write the manifest last (under the folder lock).
+
+        Files the previous manifest listed that this set did not write are removed.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The files written (the manifest not included).
+        """
         self._prepare()
         now = _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat()
         manifest_path = self.folder / MANIFEST
@@ -263,6 +373,7 @@ class OutputSet:
         return out
 
     def abort(self) -> None:
+        """Remove the staged temporaries (and the folder, if this set created it and it is empty)."""
         for tmp in self.staged.values():
             try:
                 tmp.unlink()
@@ -285,6 +396,23 @@ class OutputSet:
 
 
 def csv_text(header: Sequence[str], rows: Iterable[Sequence], comments: Sequence[str] = ()) -> str:
+    """Return a CSV table as text: comment lines, the header, then the rows.
+
+    Floats are written as the shortest repr that round-trips (NaN as ``nan``).
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column names.
+    rows : iterable of sequence
+        The rows.
+    comments : sequence of str, optional
+        Lines written first (e.g. :func:`provenance_lines`).
+
+    Returns
+    -------
+    str
+    """
     buf = io.StringIO()
     for c in comments:
         buf.write(c.rstrip("\n") + "\n")
@@ -310,20 +438,71 @@ def _fmt(v):
 
 
 def write_csv(path, header, rows, comments=()) -> Path:
+    """Write a CSV table atomically (:func:`csv_text`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    header : sequence of str
+        Column names.
+    rows : iterable of sequence
+        The rows.
+    comments : sequence of str, optional
+        Lines written first.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     return atomic_write_text(path, csv_text(header, rows, comments))
 
 
 def write_json(path, obj) -> Path:
+    """Write ``obj`` as indented JSON atomically (numpy scalars as floats).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    obj : object
+        JSON-serialisable data.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     return atomic_write_text(path, json.dumps(obj, indent=2, default=float) + "\n")
 
 
 def figure_png(fig) -> bytes:
-    """A matplotlib figure rendered as PNG bytes."""
+    """Return a matplotlib figure rendered as PNG bytes (130 dpi, tight bounding box).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=130, bbox_inches="tight")
     return buf.getvalue()
 
 
 def save_figure(fig, path) -> Path:
-    """Render a matplotlib figure to PNG bytes, then write atomically."""
+    """Render a matplotlib figure to PNG bytes, then write them atomically.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or os.PathLike
+        The PNG file.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     return atomic_write_bytes(path, figure_png(fig))
