@@ -13,7 +13,19 @@ import numpy as np
 
 
 class InputError(ValueError):
-    """Invalid input: the message names the field, the value and the expectation."""
+    """Invalid input: the message names the field, the value and the expectation.
+
+    The message reads ``"<field> = <value>: expected <expected>"``.
+
+    Parameters
+    ----------
+    field : str
+        The field (or case-file key) that is wrong.
+    value : object
+        The value received (shown shortened when long).
+    expected : str
+        What was expected, e.g. ``"a positive number"``.
+    """
 
     def __init__(self, field: str, value: Any, expected: str):
         self.field = field
@@ -54,6 +66,15 @@ def _not_a_real_number(value: Any) -> bool:
 
 
 def finite_float(field: str, value: Any) -> float:
+    """Return ``value`` as a finite float, else raise InputError (strings, booleans and complex refused).
+
+    Parameters
+    ----------
+    field : str
+        The field's name, for the message.
+    value : object
+        The value received.
+    """
     if _not_a_real_number(value):
         raise InputError(field, value, "a real number (not a string, boolean or complex)")
     try:
@@ -68,6 +89,15 @@ def finite_float(field: str, value: Any) -> float:
 
 
 def positive(field: str, value: Any) -> float:
+    """Return ``value`` as a finite float > 0, else raise InputError.
+
+    Parameters
+    ----------
+    field : str
+        The field's name, for the message.
+    value : object
+        The value received.
+    """
     out = finite_float(field, value)
     if out <= 0.0:
         raise InputError(field, value, "a positive number")
@@ -75,6 +105,15 @@ def positive(field: str, value: Any) -> float:
 
 
 def non_negative(field: str, value: Any) -> float:
+    """Return ``value`` as a finite float >= 0, else raise InputError.
+
+    Parameters
+    ----------
+    field : str
+        The field's name, for the message.
+    value : object
+        The value received.
+    """
     out = finite_float(field, value)
     if out < 0.0:
         raise InputError(field, value, "a number >= 0")
@@ -82,6 +121,23 @@ def non_negative(field: str, value: Any) -> float:
 
 
 def in_range(field: str, value: Any, low: float, high: float, *, low_open=False, high_open=False) -> float:
+    """Return ``value`` as a finite float inside [low, high], else raise InputError.
+
+    Parameters
+    ----------
+    field : str
+        The field's name, for the message.
+    value : object
+        The value received.
+    low : float
+        Lower bound.
+    high : float
+        Upper bound.
+    low_open : bool, optional
+        Exclude ``low`` (default False).
+    high_open : bool, optional
+        Exclude ``high`` (default False).
+    """
     out = finite_float(field, value)
     lo_ok = out > low if low_open else out >= low
     hi_ok = out < high if high_open else out <= high
@@ -93,8 +149,21 @@ def in_range(field: str, value: Any, low: float, high: float, *, low_open=False,
 
 
 def positive_int(field: str, value: Any, maximum: int | None = None, what: str = "") -> int:
-    """A whole number >= 1 (a float with an integral value, e.g. 2.0, is returned as the int 2;
-    callers store the returned int). ``maximum``: a limit on the size, ``what`` says why."""
+    """Return ``value`` as a whole number >= 1, else raise InputError.
+
+    A float with an integral value (2.0) is returned as the int 2; callers store the returned int.
+
+    Parameters
+    ----------
+    field : str
+        The field's name, for the message.
+    value : object
+        The value received.
+    maximum : int, optional
+        A limit on the size.
+    what : str, optional
+        Why the limit (quoted in the message).
+    """
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
         if isinstance(value, (float, np.floating)) and math.isfinite(value) and float(value).is_integer():
             value = int(value)
@@ -108,8 +177,25 @@ def positive_int(field: str, value: Any, maximum: int | None = None, what: str =
 
 
 def limited(field: str, value: Any, low: float, high: float, unit: str = "", why: str = "") -> float:
-    """A finite number inside the physical limits [low, high] (a value outside can only be a
-    mistake); the message quotes the limits in ``unit`` and says ``why``."""
+    """Return ``value`` as a finite float inside the physical limits [low, high], else raise InputError.
+
+    A value outside can only be a mistake; the message quotes the limits in ``unit`` and says ``why``.
+
+    Parameters
+    ----------
+    field : str
+        The field's name, for the message.
+    value : object
+        The value received.
+    low : float
+        Lower limit.
+    high : float
+        Upper limit.
+    unit : str, optional
+        Unit of the limits, for the message.
+    why : str, optional
+        What the limits are, for the message.
+    """
     out = finite_float(field, value)
     if not low <= out <= high:
         u = f" {unit}" if unit else ""
@@ -118,6 +204,17 @@ def limited(field: str, value: Any, low: float, high: float, unit: str = "", why
 
 
 def finite_array(field: str, value: Any, *, ndim: int = 1) -> np.ndarray:
+    """Return ``value`` as a read-only float array of ``ndim`` dimensions with finite entries, else raise InputError.
+
+    Parameters
+    ----------
+    field : str
+        The field's name, for the message.
+    value : object
+        The value received.
+    ndim : int, optional
+        Required number of dimensions (default 1).
+    """
     if isinstance(value, (str, bytes)):
         raise InputError(field, value, "an array of real numbers (not a string)")
     try:
@@ -139,6 +236,17 @@ def finite_array(field: str, value: Any, *, ndim: int = 1) -> np.ndarray:
 
 
 def choice(field: str, value: Any, options: tuple[str, ...]) -> str:
+    """Return ``value`` if it is one of ``options``, else raise InputError listing them.
+
+    Parameters
+    ----------
+    field : str
+        The field's name, for the message.
+    value : object
+        The value received.
+    options : tuple of str
+        The accepted values.
+    """
     if value not in options:
         raise InputError(field, value, "one of " + ", ".join(repr(o) for o in options))
     return value

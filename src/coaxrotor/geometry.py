@@ -1,7 +1,7 @@
 """Rotor geometry: Blade, Rotor, CoaxialRotor. Frozen, validated on construction, SI units.
 
-Radial positions are non-dimensional, r = y / R (THEORY.md). Chord is in metres, twist in radians
-(positive nose-up, added to the collective pitch). A distribution can be given as
+Radial positions are non-dimensional, r = y / R (docs/theory.md, Conventions). Chord is in metres,
+twist in radians (positive nose-up, added to the collective pitch). A distribution can be given as
 
 * a number (constant along the span),
 * a callable ``f(r) -> value`` of the non-dimensional radius (vectorised), or
@@ -57,18 +57,27 @@ class Blade:
 
     Parameters
     ----------
-    radius : tip radius R [m].
-    n_blades : number of blades N_b (>= 1); stored on the blade so a Blade describes a rotor's
-        planform fully (solidity needs it).
-    chord : chord c [m] (number, callable of r, or array at ``stations``).
-    twist : built-in twist [rad] added to the collective (number, callable, or array); 0 = untwisted.
-    root_cutout : r_0 = start of the lifting blade (0 <= r_0 < 1).
-    section : a section model (see ``coaxrotor.airfoils``), or a callable ``f(r) -> SectionModel``
-        for a section that varies along the span, or a sequence of models, one per entry of
-        ``stations``, in which case each discretised station takes the nearest defined section.
-    stations : r values for array distributions (strictly increasing, inside [0, 1]).
-    thickness : optional thickness ratio t/c along the span (number, callable or array), for
-        section models that depend on it.
+    radius : float
+        Tip radius R [m] (1 mm to 1 km).
+    n_blades : int
+        Number of blades N_b (1 to 100); stored on the blade so a Blade describes a rotor's planform
+        fully (solidity needs it).
+    chord : float, callable or array_like
+        Chord c [m] (number, callable of r, or array at ``stations``); positive and below R over the
+        lifting span.
+    twist : float, callable or array_like, optional
+        Built-in twist [rad] added to the collective (number, callable, or array); 0 (default) = untwisted.
+    root_cutout : float, optional
+        r_0 [-], the start of the lifting blade (0 <= r_0 < 1; default 0).
+    section : SectionModel, callable or sequence of SectionModel, optional
+        A section model (see ``coaxrotor.airfoils``; default :class:`AnalyticSection`), or a callable
+        ``f(r) -> SectionModel`` for a section that varies along the span, or a sequence of models,
+        one per entry of ``stations``, in which case each discretised station takes the nearest one.
+    stations : array_like, optional
+        r values [-] of the array distributions (strictly increasing, inside [0, 1]).
+    thickness : float, callable or array_like, optional
+        Thickness ratio t/c [-] along the span (number, callable or array), for section models that
+        depend on it.
     """
 
     radius: float
@@ -132,20 +141,49 @@ class Blade:
 
     # distributions ---------------------------------------------------------------------------
     def chord_at(self, r) -> np.ndarray:
-        """Chord [m] at non-dimensional radius r."""
+        """Return the chord c [m] at non-dimensional radius ``r``.
+
+        Parameters
+        ----------
+        r : array_like
+            r = y/R [-].
+        """
         return _eval_distribution("chord", self.chord, self.stations, r)
 
     def twist_at(self, r) -> np.ndarray:
-        """Built-in twist [rad] at r."""
+        """Return the built-in twist [rad] at ``r``.
+
+        Parameters
+        ----------
+        r : array_like
+            r = y/R [-].
+        """
         return _eval_distribution("twist", self.twist, self.stations, r)
 
     def thickness_at(self, r) -> np.ndarray | None:
+        """Return the thickness ratio t/c [-] at ``r``, or None where the blade gives no thickness.
+
+        Parameters
+        ----------
+        r : array_like
+            r = y/R [-].
+        """
         if self.thickness is None:
             return None
         return _eval_distribution("thickness", self.thickness, self.stations, r)
 
     def section_at(self, r: float) -> SectionModel:
-        """Section model at one radius."""
+        """Return the section model at one radius.
+
+        Parameters
+        ----------
+        r : float
+            r = y/R [-] (for a sequence of sections: the nearest station's).
+
+        Returns
+        -------
+        SectionModel
+        """
         if isinstance(self.section, (list, tuple)):
             return self.section[int(np.argmin(np.abs(self.stations - r)))]
         if callable(self.section) and not isinstance(self.section, SectionModel):
@@ -156,7 +194,13 @@ class Blade:
         return self.section
 
     def solidity_at(self, r) -> np.ndarray:
-        """Local solidity sigma(r) = N_b c(r) / (pi R)."""
+        """Return the local solidity sigma(r) = N_b c(r) / (pi R) [-].
+
+        Parameters
+        ----------
+        r : array_like
+            r = y/R [-].
+        """
         return self.n_blades * self.chord_at(r) / (math.pi * self.radius)
 
     @cached_property
@@ -168,9 +212,21 @@ class Blade:
 
     @property
     def disk_area(self) -> float:
+        """Disk area A = pi R^2 [m^2]."""
         return math.pi * self.radius**2
 
     def replace(self, **changes) -> "Blade":
+        """Return a copy with ``changes`` applied (validated as at construction).
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value.
+
+        Returns
+        -------
+        Blade
+        """
         from dataclasses import replace
 
         return replace(self, **changes)
@@ -178,7 +234,15 @@ class Blade:
 
 @dataclass(frozen=True)
 class Rotor:
-    """A rotor: a blade and its rotation sense (seen from above, thrust up)."""
+    """A rotor: a blade and its rotation sense (seen from above, thrust up).
+
+    Parameters
+    ----------
+    blade : Blade
+        The blade (every blade of the rotor is identical).
+    rotation : str, optional
+        ``"counterclockwise"`` (default) or ``"clockwise"``.
+    """
 
     blade: Blade
     rotation: str = "counterclockwise"
@@ -190,22 +254,27 @@ class Rotor:
 
     @property
     def radius(self) -> float:
+        """Tip radius R [m]."""
         return self.blade.radius
 
     @property
     def n_blades(self) -> int:
+        """Number of blades N_b."""
         return self.blade.n_blades
 
     @property
     def solidity(self) -> float:
+        """Thrust-weighted solidity sigma_e [-] of this rotor (:attr:`Blade.solidity`)."""
         return self.blade.solidity
 
     @property
     def disk_area(self) -> float:
+        """Disk area A = pi R^2 [m^2]."""
         return self.blade.disk_area
 
     @property
     def rotation_sign(self) -> int:
+        """+1 for counterclockwise rotation, -1 for clockwise."""
         return 1 if self.rotation == "counterclockwise" else -1
 
 
@@ -215,12 +284,19 @@ class CoaxialRotor:
 
     Parameters
     ----------
-    upper, lower : the rotors (opposite rotation senses are required: a coaxial is contra-rotating).
-    separation : axial distance between the rotor planes [m] (>= 0); used by the free-vortex wake.
-    wake_contraction : r_c, radius of the upper rotor's contracted wake at the lower rotor over R,
-        in (0, 1] (ideal 2**-0.5 = 0.707; the paper uses 0.82 in hover and 0.95 in cruise).
-    index_angle : azimuth of the lower rotor's reference blade relative to the upper's at t = 0 [rad]
-        (free-vortex wake).
+    upper : Rotor
+        The upper rotor.
+    lower : Rotor
+        The lower rotor: the opposite rotation sense (a coaxial is contra-rotating) and the same radius
+        (coefficients use one rotor's disk area).
+    separation : float, optional
+        Axial distance between the rotor planes [m] (>= 0; default 0); used by the free-vortex wake.
+    wake_contraction : float, optional
+        r_c [-], the radius of the upper rotor's contracted wake at the lower rotor over R, in (0, 1]
+        (ideal 2**-0.5 = 0.707; the paper uses 0.82 in hover, the default, and 0.95 in cruise).
+    index_angle : float, optional
+        Azimuth of the lower rotor's reference blade relative to the upper's at t = 0 [rad]
+        (free-vortex wake; default 0).
     """
 
     upper: Rotor
@@ -250,17 +326,31 @@ class CoaxialRotor:
 
     @property
     def radius(self) -> float:
+        """Tip radius R [m] (both rotors')."""
         return self.upper.radius
 
     def with_wake_contraction(self, wake_contraction: float) -> "CoaxialRotor":
-        """The same coaxial with another r_c (e.g. the paper's 0.95 in axial flight, or a value
-        taken from a free-wake run): the one way to change it, for every solver."""
+        """Return the same coaxial with another r_c: the one way to change it, for every solver.
+
+        For example the paper's 0.95 in axial flight, or a value taken from a free-wake run.
+
+        Parameters
+        ----------
+        wake_contraction : float
+            r_c [-], in (0, 1].
+
+        Returns
+        -------
+        CoaxialRotor
+            ``self`` where r_c is unchanged.
+        """
         if wake_contraction == self.wake_contraction:
             return self
         return replace(self, wake_contraction=wake_contraction)
 
     @property
     def disk_area(self) -> float:
+        """One rotor's disk area A = pi R^2 [m^2] (the reference of every coefficient)."""
         return self.upper.disk_area
 
     @property
