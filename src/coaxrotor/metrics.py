@@ -17,11 +17,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .momentum import ideal_power
-from .results import CoaxialResult, RotorResult
+
+if TYPE_CHECKING:  # annotations only: results imports this module (its figures of merit)
+    from .results import CoaxialResult, RotorResult
 
 SQRT2 = math.sqrt(2.0)
 
@@ -360,7 +363,8 @@ def coaxial_figures_of_merit(result: CoaxialResult) -> CoaxialFiguresOfMerit:
     -------
     CoaxialFiguresOfMerit
     """
-    cu, cl, cp = result.upper.CT, result.lower.CT, result.CP
+    # the rotors' thrusts on the system's basis (the same where both rotors run at one speed)
+    cu, cl, cp = result.upper.CT, result.on_system_basis(result.lower)[0], result.CP
     return CoaxialFiguresOfMerit(
         float(figure_of_merit_coleman(cu + cl, cp)),
         float(figure_of_merit_equal_sharing(cu + cl, cp)),

@@ -19,6 +19,7 @@ FT = 0.3048  # m per foot
 # physical limits on the operating state: a value outside can only be a mistake (units, a typo)
 DEFAULT_MAX_TIP_MACH = 1.5  # tip speed over the speed of sound; OperatingPoint(max_tip_mach=...) overrides it
 MAX_CLIMB_RATIO = 3.0  # |V| / (Omega R): a propeller at J = 3 pi (climb) or a rotor in a dive (descent)
+LOWER_SPEED_RATIO_LIMITS = (0.2, 5.0)  # Omega_lower / Omega_upper of a coaxial on two motors
 MAX_DENSITY = 2000.0  # [kg/m^3] (water: 1000)
 MAX_VISCOSITY = 1.0  # [Pa s]
 SPEED_OF_SOUND_LIMITS = (1.0, 1.0e4)  # [m/s]
@@ -68,6 +69,12 @@ class OperatingPoint:
     Exactly one of ``tip_speed`` [m/s] (Omega R) or ``rotor_speed`` [rad/s] (Omega) is given; the
     other follows from the rotor radius (:meth:`rotor_speed_for`, :meth:`tip_speed_for`).
     ``climb_speed`` V_inf [m/s] is the axial speed, positive in climb (flow down through the disk).
+    ``lower_speed_ratio`` is Omega_lower / Omega_upper for a coaxial whose rotors run at their own
+    speeds (a test rig with a motor per rotor; default 1, a geared pair): ``tip_speed`` /
+    ``rotor_speed`` are then the upper rotor's, the lower rotor turns at ``lower_speed_ratio`` times
+    it (:meth:`lower_tip_speed_for`), and the system coefficients use the upper rotor's tip speed
+    (each rotor's own coefficients its own; docs/theory.md, "Rotors at different speeds"). A single
+    rotor ignores it.
 
     Physical limits (a value outside can only be a mistake): the tip Mach number at most
     ``max_tip_mach`` (default 1.5; raise it explicitly for a supersonic-tip study), and
@@ -80,6 +87,7 @@ class OperatingPoint:
     climb_speed: float = 0.0
     atmosphere: Atmosphere = Atmosphere()
     max_tip_mach: float = DEFAULT_MAX_TIP_MACH
+    lower_speed_ratio: float = 1.0
 
     def __post_init__(self):
         if (self.tip_speed is None) == (self.rotor_speed is None):
@@ -105,6 +113,14 @@ class OperatingPoint:
                 raise InputError("rotor_speed", self.rotor_speed,
                                  f"at most {v_max / MIN_RADIUS:.4g} rad/s (Mach {self.max_tip_mach:g} at the tip of "
                                  f"the smallest rotor, R = {MIN_RADIUS:g} m)")
+        ratio = limited("lower_speed_ratio", self.lower_speed_ratio, *LOWER_SPEED_RATIO_LIMITS, "",
+                        "the lower rotor's speed over the upper rotor's, Omega_lower / Omega_upper")
+        object.__setattr__(self, "lower_speed_ratio", float(ratio))
+        if self.tip_speed is not None and ratio > 1.0 and self.tip_speed * ratio > v_max:
+            raise InputError("lower_speed_ratio", self.lower_speed_ratio,
+                             f"a lower-rotor tip speed of at most Mach {self.max_tip_mach:g} = {v_max:.4g} m/s (got "
+                             f"{self.tip_speed * ratio:.4g} m/s, Mach {self.tip_speed * ratio / a:.3g}; set "
+                             "max_tip_mach to allow more)")
         climb = finite_float("climb_speed", self.climb_speed)
         v_tip = self.tip_speed if self.tip_speed is not None else v_max
         if abs(climb) > MAX_CLIMB_RATIO * v_tip:
@@ -125,6 +141,10 @@ class OperatingPoint:
             return float(self.tip_speed)
         return float(self.rotor_speed) * radius
 
+    def lower_tip_speed_for(self, radius: float) -> float:
+        """The lower rotor's Omega_l R [m/s] of a coaxial (``lower_speed_ratio`` times the upper's)."""
+        return self.tip_speed_for(radius) * self.lower_speed_ratio
+
     def climb_ratio(self, radius: float) -> float:
         """lambda_inf = V_inf / (Omega R) (the paper's 'tip speed ratio' in axial flight)."""
         return self.climb_speed / self.tip_speed_for(radius)
@@ -138,3 +158,14 @@ class OperatingPoint:
         from dataclasses import replace
 
         return replace(self, climb_speed=float(climb_ratio) * self.tip_speed_for(radius))
+
+
+def require_equal_rotor_speeds(operating: OperatingPoint, what: str) -> None:
+    """Raise :class:`~coaxrotor.InputError` where a coaxial operating point has rotors at different
+    speeds (``operating.lower_speed_ratio`` not 1) and ``what`` (a solver, named in the message) runs
+    both rotors at one speed."""
+    ratio = getattr(operating, "lower_speed_ratio", 1.0)
+    if ratio != 1.0:
+        raise InputError("operating.lower_speed_ratio", ratio, f"1 (equal rotor speeds): {what} runs both rotors at "
+                         "one speed (rotors at their own speeds: solve_coaxial, trim_coaxial, the case-file run and "
+                         "validate)")

@@ -178,9 +178,21 @@ class RotorResult(Dimensional):
         }
 
 
-def _system_total(name: str, doc: str) -> property:
-    """A property summing one total over the rotors of a system."""
-    return property(lambda self: float(sum(getattr(r, name) for r in self.rotors)), doc=doc)
+def speed_ratio(rotor, reference) -> float:
+    """Omega R of ``rotor`` over that of ``reference`` from their normalisations (1 where either has
+    none, or where both run at one tip speed)."""
+    n, ref = getattr(rotor, "normalisation", None), getattr(reference, "normalisation", None)
+    if n is None or ref is None or n is ref or n.tip_speed == ref.tip_speed:
+        return 1.0
+    return n.tip_speed / ref.tip_speed
+
+
+def _system_total(name: str, power: int, doc: str) -> property:
+    """A property summing one total over the rotors of a system on the system's normalisation: each
+    rotor's coefficient times (its Omega R over the system's)^power (2 for thrust and torque, 3 for
+    power; 1 for every rotor where the rotors run at one speed)."""
+    return property(lambda self: float(sum(getattr(r, name) * self.speed_ratio_of(r) ** power
+                                           for r in self.rotors)), doc=doc)
 
 
 class RotorSystem(Dimensional):
@@ -191,7 +203,13 @@ class RotorSystem(Dimensional):
     then lower, each with CT, CQ, CP and solidity on ONE rotor's disk area), ``upper`` and
     ``lower`` (a pair), ``climb_ratio`` and ``normalisation``. System coefficients are sums over
     the rotors: CT = CTu + CTl = CW. The figures of merit are computed once, in
-    :mod:`coaxrotor.metrics`."""
+    :mod:`coaxrotor.metrics`.
+
+    Where the rotors of a coaxial run at different speeds (``OperatingPoint.lower_speed_ratio``
+    s = Omega_l / Omega_u), each rotor's own coefficients use its own tip speed and the system's use
+    the upper rotor's (``normalisation``): CT = CTu + s^2 CTl, CQ = CQu + s^2 CQl, CP = CPu + s^3 CPl
+    (then CP differs from CQ), i.e. the totals of the dimensional thrust, torque and power;
+    :meth:`on_system_basis` gives a rotor's coefficients on the system's basis."""
 
     __slots__ = ()
 
@@ -199,20 +217,31 @@ class RotorSystem(Dimensional):
     def is_coaxial(self) -> bool:
         return len(self.rotors) == 2
 
-    CT = _system_total("CT", "System thrust coefficient CTu + CTl (one rotor's disk area).")
-    CQ = _system_total("CQ", "System torque coefficient CQu + CQl.")
-    CP = _system_total("CP", "System power coefficient CPu + CPl (= CQ).")
-    solidity = _system_total("solidity", "System solidity sigma_u + sigma_l.")
+    def speed_ratio_of(self, rotor) -> float:
+        """A rotor's tip speed over the system's reference tip speed (1 at one rotor speed)."""
+        return speed_ratio(rotor, self)
+
+    def on_system_basis(self, rotor) -> tuple[float, float, float]:
+        """(CT, CQ, CP) of one rotor of the system on the system's normalisation (its own where the
+        rotors run at one speed)."""
+        k = self.speed_ratio_of(rotor)
+        return rotor.CT * k**2, rotor.CQ * k**2, rotor.CP * k**3
+
+    CT = _system_total("CT", 2, "System thrust coefficient CTu + CTl (one rotor's disk area).")
+    CQ = _system_total("CQ", 2, "System torque coefficient CQu + CQl.")
+    CP = _system_total("CP", 3, "System power coefficient CPu + CPl (= CQ at one rotor speed).")
+    solidity = _system_total("solidity", 0, "System solidity sigma_u + sigma_l.")
 
     @property
     def torque_imbalance(self) -> float:
-        """CQu - CQl (zero at torque balance)."""
-        return self.upper.CQ - self.lower.CQ
+        """CQu - CQl on the system's basis (zero at torque balance: equal torques [N m])."""
+        return self.upper.CQ - self.on_system_basis(self.lower)[1]
 
     @property
     def thrust_sharing(self) -> float:
-        """CTu / CTl."""
-        return self.upper.CT / self.lower.CT if self.lower.CT != 0 else math.inf
+        """CTu / CTl, the ratio of the rotors' thrusts (on the system's basis)."""
+        low = self.on_system_basis(self.lower)[0]
+        return self.upper.CT / low if low != 0 else math.inf
 
     @property
     def extracts_energy(self) -> bool:
@@ -288,15 +317,15 @@ class CoaxialResult(RotorSystem):
 
     @property
     def CP_induced(self) -> float:
-        return self.upper.CP_induced + self.lower.CP_induced
+        return self.upper.CP_induced + self.lower.CP_induced * self.speed_ratio_of(self.lower) ** 3
 
     @property
     def CP_profile(self) -> float:
-        return self.upper.CP_profile + self.lower.CP_profile
+        return self.upper.CP_profile + self.lower.CP_profile * self.speed_ratio_of(self.lower) ** 3
 
     @property
     def CP_useful(self) -> float:
-        return self.upper.CP_useful + self.lower.CP_useful
+        return self.upper.CP_useful + self.lower.CP_useful * self.speed_ratio_of(self.lower) ** 3
 
     @property
     def climb_ratio(self) -> float:
@@ -329,8 +358,8 @@ class CoaxialResult(RotorSystem):
 
     @property
     def CP_swirl(self) -> float:
-        """Swirl kinetic-energy loss left behind the pair, int lambda_l w^2 r dr."""
-        return self._swirl_loss(self.lower, self.lower_outgoing_swirl)
+        """Swirl kinetic-energy loss left behind the pair, int lambda_l w^2 r dr (system basis)."""
+        return self._swirl_loss(self.lower, self.lower_outgoing_swirl) * self.speed_ratio_of(self.lower) ** 3
 
     @property
     def CP_swirl_upper(self) -> float:
@@ -377,9 +406,10 @@ def energy_check(upper, lower) -> tuple[bool, str]:
         if rotor.CP < 0.0:
             notes.append(f"{name} rotor windmilling (CP = {rotor.CP:.3g}, CT = {rotor.CT:.3g}): it takes power "
                          f"from the flow")
-    induced = upper.CP_induced + lower.CP_induced
-    created = induced < -1e-9 * max(abs(upper.CP) + abs(lower.CP), 1e-12)
-    cw, cp = upper.CT + lower.CT, upper.CP + lower.CP
+    k = speed_ratio(lower, upper)  # the lower rotor's coefficients on the upper's basis (1 at one speed)
+    induced = upper.CP_induced + lower.CP_induced * k**3
+    created = induced < -1e-9 * max(abs(upper.CP) + abs(lower.CP * k**3), 1e-12)
+    cw, cp = upper.CT + lower.CT * k**2, upper.CP + lower.CP * k**3
     from .metrics import figure_of_merit_coleman
 
     fm = float(figure_of_merit_coleman(cw, cp)) if (cw > 0 and cp > 0) else 0.0
@@ -389,7 +419,7 @@ def energy_check(upper, lower) -> tuple[bool, str]:
                         f"ideal CW^1.5/sqrt 2 of one disk area), outside the model's validity")
     elif created:
         notes.insert(0, f"energy created: the pair's induced power is negative (CP_induced = {induced:.3g}, "
-                        f"CP = {upper.CP + lower.CP:.3g}): the lower rotor takes more power from the upper "
+                        f"CP = {cp:.3g}): the lower rotor takes more power from the upper "
                         f"slipstream than the upper rotor put into it, outside the model's validity")
     return bool(created), "; ".join(notes)
 

@@ -95,7 +95,12 @@ class CoaxialEvaluator:
 
     The derivatives are exact for the paper's one-way coupling; with ``upper_inflow=
     "lower-induced"`` the lower-to-upper coupling term is left out of the Jacobian (Newton then
-    converges linearly; the bracketing fallback does not need derivatives)."""
+    converges linearly; the bracketing fallback does not need derivatives).
+
+    Totals and derivatives are on the upper rotor's basis: where the lower rotor turns at
+    s = ``air.lower_speed_ratio`` times the upper's, its thrust and torque coefficients (its own
+    tip speed) are multiplied by s^2, so that CTu + CTl is the system thrust and CQu - CQl the
+    torque imbalance in one unit."""
 
     def __init__(self, prep: PreparedCoaxial, air: RotorAir, settings: BEMTSettings):
         self.prep = prep
@@ -103,7 +108,8 @@ class CoaxialEvaluator:
         self.settings = settings
         self.rc = prep.coaxial.wake_contraction
         self.upper = RotorEvaluator(prep.upper, air, settings)
-        self.lower = RotorEvaluator(prep.lower, air, settings)
+        self.lower = RotorEvaluator(prep.lower, air.for_lower(), settings)
+        self.speed_ratio = air.lower_speed_ratio
         self.mutual = settings.upper_inflow == "lower-induced"
         self.coupling_residual = 0.0
         self.cold = False  # True: every evaluation as solve_coaxial (see run)
@@ -121,6 +127,12 @@ class CoaxialEvaluator:
         CTl, CQl, dCTl_l, dCQl_l = self.lower.load(cl, cs.lam_in_l, cs.out_l)
         self._chain = cs.chain
         dCTl_u, dCQl_u = self._lower_wrt_upper()
+        s = self.speed_ratio
+        if s != 1.0:  # the lower rotor's own coefficients on the upper's basis (the chain rule through
+            # its incoming velocities, which are 1/s of the upper's units, brings one 1/s)
+            s2 = s * s
+            CTl, CQl, dCTl_l, dCQl_l = CTl * s2, CQl * s2, dCTl_l * s2, dCQl_l * s2
+            dCTl_u, dCQl_u = dCTl_u * s, dCQl_u * s
         return (CTu, CQu, CTl, CQl), (dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l)
 
     def _lower_wrt_upper(self):

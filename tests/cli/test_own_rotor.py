@@ -331,3 +331,109 @@ def test_single_rotor_rows_of_a_coaxial_case_run_that_rotor_alone(coax_case, tmp
     (p,) = obj["points"]
     assert p["group"] == "single (lower)" and p["collective_upper_deg"] == pytest.approx(4.0)
     assert p["error"]["CT_lower"] == pytest.approx(1 / 1.1 - 1, abs=1e-9) and abs(p["error"]["CQ_lower"]) < 1e-9
+
+
+UNEQUAL = 'rotor_speed_rpm = [3000, 4000, 5000]\nlower_rotor_speed_rpm = [3039, 3960, 5050]'
+
+
+def test_unequal_rotor_speeds_run_and_validate(tmp_path, capsys):
+    """A rig with a motor per rotor: the lower rotor up to 1.3% off the upper's speed. `run` writes
+    each rotor's speed and its SI values on its own speed; `validate` solves each row at both rotors'
+    speeds (rpm_upper, rpm_lower columns) and finds the known factors; without the lower rotor's
+    speed the same data show the speed difference as an error."""
+    write_polar(tmp_path / "inboard.dat", 5.7, -1.5, 0.013, 0.9)
+    write_polar(tmp_path / "outboard.dat", 6.1, -2.5, 0.009, 0.7)
+    case = tmp_path / "pair.toml"
+    case.write_text(COAX.format(rho=RHO, speeds=UNEQUAL), encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["run", str(case), "--out", str(out), "--quiet"]) == 0
+    assert "rotor_speed_lower_rpm" in capsys.readouterr().out
+    rows = read_points(out)
+    assert [float(r["rotor_speed_lower_rpm"]) for r in rows] == pytest.approx([3039.0, 3960.0, 5050.0])
+    area = math.pi * 0.2**2
+    for r in rows:
+        vu = float(r["rotor_speed_rpm"]) * 2 * math.pi / 60 * 0.2
+        vl = float(r["rotor_speed_lower_rpm"]) * 2 * math.pi / 60 * 0.2
+        assert float(r["tip_speed_lower_m_s"]) == pytest.approx(vl)
+        for rotor, v in (("upper", vu), ("lower", vl)):  # each rotor's coefficients on its own tip speed
+            assert float(r[f"thrust_{rotor}_N"]) == pytest.approx(float(r[f"CT_{rotor}"]) * RHO * area * v**2)
+            assert float(r[f"power_{rotor}_W"]) == pytest.approx(float(r[f"CP_{rotor}"]) * RHO * area * v**3)
+        # the system's on the upper rotor's
+        assert float(r["thrust_N"]) == pytest.approx(float(r["CT"]) * RHO * area * vu**2)
+        assert float(r["power_W"]) == pytest.approx(float(r["CP"]) * RHO * area * vu**3)
+        assert float(r["CQ_upper_minus_lower"]) * RHO * area * vu**2 * 0.2 == pytest.approx(
+            float(r["torque_upper_Nm"]) - float(r["torque_lower_Nm"]), rel=1e-9, abs=1e-12)
+    # 'measurements': the model's per-rotor values times known factors, with both rotors' speeds
+    factors = [1.02, 0.97, 1.01]
+    cols = ["thrust_upper_N", "thrust_lower_N", "torque_upper_Nm", "torque_lower_Nm"]
+    lines = ["# synthetic fixed-pitch test, a motor per rotor", " ".join(["rpm_upper", "rpm_lower"] + cols)]
+    for r, f in zip(rows, factors):
+        lines.append(" ".join([r["rotor_speed_rpm"], r["rotor_speed_lower_rpm"]]
+                              + [f"{float(r[c]) * f:.10g}" for c in cols]))
+    data = tmp_path / "stand.txt"
+    data.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    capsys.readouterr()
+    assert main(["validate", "--rotor", str(case), "--data", str(data), "--json"]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert [p["rpm_lower"] for p in obj["points"]] == pytest.approx([3039.0, 3960.0, 5050.0])
+    for p, f in zip(obj["points"], factors):
+        for c in cols:
+            assert p["error"][c] == pytest.approx(1 / f - 1, abs=1e-7)
+    assert main(["validate", "--rotor", str(case), "--data", str(data)]) == 0
+    text = capsys.readouterr().out
+    assert "rpm l" in text and "3039.0" in text
+    # the same data with the lower rotor at the upper's speed (1.3% slower at 3000 rpm): its thrust
+    # falls by more than the dynamic pressure's (3000/3039)^2, the upper slipstream meeting the
+    # slower blades at a larger inflow angle
+    same = tmp_path / "same.txt"
+    same.write_text("\n".join([lines[0], " ".join(["rpm"] + cols)] + [" ".join([ln.split()[0]] + ln.split()[2:])
+                                                                      for ln in lines[2:]]) + "\n", encoding="utf-8")
+    plain = tmp_path / "plain.toml"
+    plain.write_text(COAX.format(rho=RHO, speeds="rotor_speed_rpm = [3000, 4000, 5000]"), encoding="utf-8")
+    assert main(["validate", "--rotor", str(plain), "--data", str(same), "--json"]) == 0
+    obj2 = json.loads(capsys.readouterr().out)
+    p0 = obj2["points"][0]
+    assert p0["error"]["thrust_upper_N"] == pytest.approx(1 / 1.02 - 1, abs=1e-7)  # the upper rotor is unchanged
+    shift = (1 + p0["error"]["thrust_lower_N"]) * 1.02  # model(equal speeds) / model(lower at 3039 rpm)
+    assert 0.9 < shift < (3000 / 3039) ** 2
+
+
+@pytest.mark.parametrize("speeds, expected", [
+    ("lower_rotor_speed_rpm = [3000]", "go with a speed sweep of the upper rotor"),
+    ("rotor_speed_rpm = [3000, 4000]\nlower_rotor_speed_rpm = [3000]", "2 values, one per run.rotor_speed_rpm"),
+    ("rotor_speed_rpm = [3000, 4000]\nlower_rotor_speed_rpm = [3000, 40000]",
+     "run.lower_rotor_speed_rpm[1] = 40000: the lower rotor's speed"),
+    ("rotor_speed_rpm = [3000]\nlower_rotor_speed_rpm = [100]", "[0.2, 5]"),
+])
+def test_lower_rotor_speed_errors_name_the_key(tmp_path, capsys, speeds, expected):
+    write_polar(tmp_path / "inboard.dat", 5.7, -1.5, 0.013, 0.9)
+    write_polar(tmp_path / "outboard.dat", 6.1, -2.5, 0.009, 0.7)
+    case = tmp_path / "pair.toml"
+    case.write_text(COAX.format(rho=RHO, speeds=speeds), encoding="utf-8")
+    assert main(["run", str(case), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert expected in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+
+
+def test_rotor_speeds_in_the_rotor_tables(tmp_path):
+    from coaxrotor.io.case import CaseError, load_case
+
+    write_polar(tmp_path / "inboard.dat", 5.7, -1.5, 0.013, 0.9)
+    write_polar(tmp_path / "outboard.dat", 6.1, -2.5, 0.009, 0.7)
+    text = COAX.format(rho=RHO, speeds="").replace("[coaxial]", "[upper]\nrotor_speed_rpm = 4000\n[lower]\n"
+                                                                 "rotor_speed_rpm = 4050\n[coaxial]")
+    case = tmp_path / "pair.toml"
+    case.write_text(text, encoding="utf-8")
+    c = load_case(case)
+    assert c.operating.rotor_speed == pytest.approx(4000 * math.pi / 30)
+    assert c.operating.lower_speed_ratio == pytest.approx(4050 / 4000)
+    case.write_text(text.replace("[operating]", "[operating]\nrotor_speed_rpm = 4000"), encoding="utf-8")
+    with pytest.raises(CaseError, match="upper.rotor_speed_rpm and operating.rotor_speed_rpm"):
+        load_case(case)
+    case.write_text(text.replace("rotor_speed_rpm = 4050", "rotor_speed_rpm = 40000"), encoding="utf-8")
+    with pytest.raises(CaseError, match=r"lower.rotor_speed_rpm = 40000: the lower rotor's speed"):
+        load_case(case)
+    case.write_text(text.replace("rotor_speed_rpm = 4050", "rpm = 4050"), encoding="utf-8")
+    with pytest.raises(CaseError, match="lower.rpm = 4050: expected one of tip_speed"):
+        load_case(case)

@@ -252,7 +252,7 @@ class RotorAir:
     (:func:`solve_stations`, :func:`rotor_result`) that the trims, the optimum design and the
     contra-rotating propeller model build on."""
 
-    __slots__ = ("tip_speed", "density", "viscosity", "sound", "climb_ratio")
+    __slots__ = ("tip_speed", "density", "viscosity", "sound", "climb_ratio", "lower_speed_ratio", "_lower")
 
     def __init__(self, operating: OperatingPoint, radius: float):
         if not isinstance(operating, OperatingPoint):
@@ -262,6 +262,24 @@ class RotorAir:
         self.viscosity = operating.atmosphere.viscosity
         self.sound = operating.atmosphere.speed_of_sound
         self.climb_ratio = operating.climb_speed / self.tip_speed
+        self.lower_speed_ratio = operating.lower_speed_ratio
+        self._lower = self if self.lower_speed_ratio == 1.0 else None
+
+    def for_lower(self) -> "RotorAir":
+        """The lower rotor's air of a coaxial: this one, or where the rotors run at different speeds
+        (``lower_speed_ratio`` s = Omega_l / Omega_u) the same air at the tip speed s Omega R and
+        climb ratio V_c / (s Omega R). The lower rotor's stations and coefficients are then in its own
+        tip-speed units; the coaxial solver converts the velocities between the rotors (a velocity
+        u in the upper rotor's units is u / s in the lower's)."""
+        if self._lower is None:
+            low = object.__new__(RotorAir)
+            low.tip_speed = self.tip_speed * self.lower_speed_ratio
+            low.density, low.viscosity, low.sound = self.density, self.viscosity, self.sound
+            low.climb_ratio = self.climb_ratio / self.lower_speed_ratio
+            low.lower_speed_ratio = 1.0
+            low._lower = low
+            self._lower = low
+        return self._lower
 
 
 def solve_stations(prep: PreparedRotor, air: RotorAir, theta: np.ndarray, lam_in: np.ndarray, settings: BEMTSettings,
@@ -382,6 +400,17 @@ def lower_incoming_inflow(prep: PreparedCoaxial, upper_out: np.ndarray, climb_ra
     )
 
 
+def lower_in_own_units(lam_in: np.ndarray, vt_in: np.ndarray, speed_ratio: float):
+    """The velocities arriving at the lower rotor (upper rotor's Omega R units, from
+    :func:`lower_incoming_inflow`) in the lower rotor's own units, for a lower rotor turning at
+    ``speed_ratio`` s = Omega_l / Omega_u times the upper's: both divided by s (unchanged at s = 1).
+    The slipstream mapping is linear in these velocities, so the chain-rule derivatives of the trims
+    scale by 1/s too."""
+    if speed_ratio == 1.0:
+        return lam_in, vt_in
+    return lam_in / speed_ratio, vt_in / speed_ratio
+
+
 def solve_coaxial(coaxial, operating: OperatingPoint, collective_upper: float, collective_lower: float,
                   settings: BEMTSettings = BEMTSettings()) -> CoaxialResult:
     """Coaxial rotor at fixed collectives [rad]: upper rotor by Eq. 15, lower by Eqs. 18-19, with the
@@ -419,6 +448,8 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
     lam_in_u = np.full(prep.upper.r.size, air.climb_ratio)
     mutual = settings.upper_inflow == "lower-induced"
     G = prep.lower_to_upper() if mutual else None
+    air_l = air.for_lower()
+    s = air.lower_speed_ratio
     prev_delta = None
     n_pass = 0
     resid = 0.0
@@ -427,11 +458,13 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
         out_u = solve_stations(prep.upper, air, th_u, lam_in_u, settings, g_u)
         lam_in_l, vt_in_l, idx, w, inside, _src, rc = lower_incoming_inflow(
             prep, out_u, air.climb_ratio, settings, lam_in_u if mutual else None)
-        out_l = solve_stations(prep.lower, air, th_l, lam_in_l, settings, g_l, vt_in_l)
+        lam_in_l, vt_in_l = lower_in_own_units(lam_in_l, vt_in_l, s)
+        out_l = solve_stations(prep.lower, air_l, th_l, lam_in_l, settings, g_l, vt_in_l)
         if not mutual:
             break
         g_u, g_l = out_u[K.O_LAM], out_l[K.O_LAM]
-        target = air.climb_ratio + G @ (out_l[K.O_LAM] - lam_in_l)
+        # the lower rotor's induced inflow (its own units) in the upper rotor's units: times s
+        target = air.climb_ratio + G @ ((out_l[K.O_LAM] - lam_in_l) * s)
         delta = target - lam_in_u
         resid = float(np.max(np.abs(delta)))
         if resid <= MUTUAL_TOLERANCE or n_pass >= MUTUAL_MAX_PASSES:
@@ -466,7 +499,7 @@ def _coaxial_from_angles(prep, air, cu, cl_, settings, trim=None, **kw) -> Coaxi
     th_u = cu + prep.upper.twist
     th_l = cl_ + prep.lower.twist
     up = rotor_result(prep.upper, air, cu, th_u, cs.lam_in_u, cs.out_u)
-    lo = rotor_result(prep.lower, air, cl_, th_l, cs.lam_in_l, cs.out_l)
+    lo = rotor_result(prep.lower, air.for_lower(), cl_, th_l, cs.lam_in_l, cs.out_l)
     coupled = resid <= 1e-10
     converged = kw.pop("converged", up.converged and lo.converged and coupled)
     message = kw.pop("message", None)

@@ -39,7 +39,7 @@ from ..bemt import kernels as BK
 from ..bemt.solver import BEMTSettings, PreparedRotor, RotorAir, rotor_result, lower_incoming_inflow, prepare_coaxial
 from ..controls import solve_scalar
 from ..geometry import Blade, CoaxialRotor, Rotor
-from ..operating import OperatingPoint
+from ..operating import OperatingPoint, require_equal_rotor_speeds
 from ..results import CoaxialResult, RotorResult, TrimInfo
 from . import kernels as DK
 
@@ -314,6 +314,7 @@ def ideal_coaxial(coaxial: CoaxialRotor, operating: OperatingPoint, CT: float, m
         raise InputError("CT", CT, "a positive system thrust coefficient")
     if not isinstance(coaxial, CoaxialRotor):
         raise InputError("coaxial", coaxial, "a coaxrotor.CoaxialRotor")
+    require_equal_rotor_speeds(operating, "the ideal (inverse) coaxial design")
     rc = coaxial.wake_contraction if wake_contraction is None else in_range(
         "wake_contraction", wake_contraction, 0.0, 1.0, low_open=True)
     dcoax = CoaxialRotor(Rotor(_design_blade(coaxial.upper.blade, design_lift), coaxial.upper.rotation),

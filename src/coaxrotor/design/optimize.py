@@ -49,7 +49,7 @@ from ..bemt import BEMTSettings
 from ..bemt.solver import RotorAir, prepare_coaxial
 from ..geometry import DEFAULT_WAKE_CONTRACTION, Blade, CoaxialRotor, Rotor
 from ..metrics import composite_efficiency, figure_of_merit_thrust_sharing, propulsive_efficiency
-from ..operating import OperatingPoint
+from ..operating import OperatingPoint, require_equal_rotor_speeds
 from .ideal import REFERENCE_RADIUS
 from .sensitivity import coaxial_sensitivities
 
@@ -80,6 +80,7 @@ class DesignCondition:
     def __post_init__(self):
         if not isinstance(self.operating, OperatingPoint):
             raise InputError(f"condition {self.name!r}: operating", self.operating, "a coaxrotor.OperatingPoint")
+        require_equal_rotor_speeds(self.operating, f"the design optimiser (condition {self.name!r})")
         v = finite_float(f"condition {self.name!r}: CT", self.CT)
         if not v > 0:
             raise InputError(f"condition {self.name!r}: CT", self.CT, "a positive thrust coefficient")

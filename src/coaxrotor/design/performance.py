@@ -94,7 +94,7 @@ def torque_balanced(coaxial, operating: OperatingPoint, mean_collective: float,
 
 
 def _imbalance(res) -> float:
-    return abs(res.upper.CQ - res.lower.CQ) / max(abs(res.upper.CQ), 1e-300)
+    return abs(res.torque_imbalance) / max(abs(res.upper.CQ), 1e-300)
 
 
 def balanced_sweep(coaxial, operating: OperatingPoint, mean_collectives: Sequence[float],

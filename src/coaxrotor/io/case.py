@@ -87,6 +87,10 @@ rotation = "clockwise"       # seen from above: "clockwise" or "counterclockwise
 
 [lower]
 rotation = "counterclockwise"  # must be opposite to the upper rotor's
+# rotor_speed_rpm = 1540     # a rotor speed of its own (a rig with a motor per rotor; or tip_speed [m/s],
+                             # tip_speed_ft_s, rotor_speed [rad/s]); default: the upper rotor's. The upper
+                             # rotor's own speed may go in [upper] instead of [operating]. Coefficients: each
+                             # rotor's on its own tip speed, the system's on the upper rotor's
 
 [coaxial]
 separation = 0.71            # axial distance between the rotor planes [m] (default 0)
@@ -124,7 +128,8 @@ trim = "torque-balance"      # coaxial trim: "torque-balance" or "equal-thrust" 
 # collective_lower_deg = [4.5, 6.5, 8.5]  # mode = "collective", coaxial: lower collective(s) [deg] (default: same)
 # rotor_speed_rpm = [1000, 1200]          # a rotor-speed sweep (or tip_speed / tip_speed_ft_s = [...]) in place
                              # of [operating]'s speed: every CT or collective at every speed (speed the outer
-                             # loop); one speed for both rotors of a coaxial (a speed per rotor is not supported yet)
+                             # loop); the upper rotor's, and the lower's too unless [lower] gives its own or
+# lower_rotor_speed_rpm = [1010, 1215]    # the lower rotor's speed at each speed of the sweep (or lower_tip_speed...)
 
 # [fvm]                      # free-vortex wake options for `coaxrotor fvm` (coaxrotor.fvm.FVMSettings fields;
 # azimuth_step_deg = 10.0    # angles with _deg); e.g. the azimuth step [deg] (default 10),
@@ -162,6 +167,9 @@ class RunSpec:
     tip_speeds: tuple = ()  # [m/s] a rotor-speed sweep ([run] rotor_speed_rpm / tip_speed / tip_speed_ft_s)
     speed_key: str = ""  # the [run] key the sweep was given with
     speeds_given: tuple = ()  # the sweep's values as written (in the key's unit)
+    lower_tip_speeds: tuple = ()  # [m/s] the lower rotor's speed at each speed of the sweep ([run] lower_*)
+    lower_speed_key: str = ""
+    lower_speeds_given: tuple = ()
 
     @property
     def n_points(self) -> int:
@@ -180,13 +188,22 @@ class Case:
     run: RunSpec
     raw: dict = field(default_factory=dict)
     notes: tuple = ()  # what the case file changed on request (e.g. extend_to_tip), said in the run output
+    lower_tip_speed: float | None = None  # [m/s] a coaxial's lower rotor at its own fixed speed ([lower])
 
     def operating_points(self):
         """The operating point of each rotor speed of the run (one: ``[operating]``'s; a
-        ``[run]`` speed sweep: each speed in turn, the climb speed and atmosphere kept)."""
+        ``[run]`` speed sweep: each speed in turn, the climb speed and atmosphere kept). A coaxial
+        whose lower rotor has its own speed (``[lower]``, or ``[run] lower_rotor_speed_rpm`` beside
+        the sweep) gets ``lower_speed_ratio`` = Omega_l / Omega_u at each point."""
         if not self.run.tip_speeds:
             return [self.operating]
-        return [replace(self.operating, tip_speed=v, rotor_speed=None) for v in self.run.tip_speeds]
+        return [self.sweep_point(i) for i in range(len(self.run.tip_speeds))]
+
+    def sweep_point(self, i: int) -> OperatingPoint:
+        """The operating point at speed ``i`` of the ``[run]`` speed sweep."""
+        v = self.run.tip_speeds[i]
+        low = self.run.lower_tip_speeds[i] if self.run.lower_tip_speeds else self.lower_tip_speed
+        return replace(self.operating, tip_speed=v, rotor_speed=None, lower_speed_ratio=1.0 if low is None else low / v)
 
 
 # problem-size and physical limits of a case file (a value outside can only be a mistake; the
@@ -773,11 +790,13 @@ RUN_SPEED_KEYS = {"rotor_speed_rpm": 2 * math.pi / 60, "tip_speed": 1.0, "tip_sp
 SPEED_KEYS = ("tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed")
 
 
-def run_speeds(path, run_t: dict, radius: float):
-    """A ``[run]`` rotor-speed sweep: (tip speeds [m/s], the key given), or ((), "")."""
-    given = [k for k in RUN_SPEED_KEYS if k in run_t]
+def run_speeds(path, run_t: dict, radius: float, prefix: str = ""):
+    """A ``[run]`` rotor-speed sweep: (tip speeds [m/s], the key given, the values as written), or
+    ((), "", ()); ``prefix = "lower_"`` reads the lower rotor's sweep (``lower_rotor_speed_rpm``...)."""
+    given = [prefix + k for k in RUN_SPEED_KEYS if prefix + k in run_t]
     if len(given) > 1:
-        raise CaseError(f"{path}: run: give one of {', '.join(RUN_SPEED_KEYS)} for a speed sweep (found {given})")
+        raise CaseError(f"{path}: run: give one of {', '.join(prefix + k for k in RUN_SPEED_KEYS)} for a speed sweep "
+                        f"(found {given})")
     if not given:
         return (), "", ()
     k = given[0]
@@ -785,7 +804,8 @@ def run_speeds(path, run_t: dict, radius: float):
     if isinstance(v, list) and len(v) > MAX_POINTS:
         raise _err(path, "run." + k, v, f"at most {MAX_POINTS:,} speeds per run")
     arr = np.atleast_1d(_num_or_list(path, "run." + k, v, positive=True))
-    f = RUN_SPEED_KEYS[k] * (radius if k == "rotor_speed_rpm" else 1.0)
+    base = k[len(prefix):]
+    f = RUN_SPEED_KEYS[base] * (radius if base == "rotor_speed_rpm" else 1.0)
     return tuple(float(x) * f for x in arr), k, tuple(v if isinstance(v, list) else [v])
 
 
@@ -793,9 +813,20 @@ def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
     """The ``[run]`` table: thrust targets (each in (0, 0.2]) or collectives (in [-90, 90] deg),
     optionally at each rotor speed of a sweep (``rotor_speed_rpm``, ``tip_speed`` or
     ``tip_speed_ft_s`` = a list: every target at every speed, the speed the outer loop)."""
-    check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg"} | set(RUN_SPEED_KEYS),
-               "run.")
+    check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg"} | set(RUN_SPEED_KEYS)
+               | {"lower_" + k for k in RUN_SPEED_KEYS}, "run.")
     speeds, speed_key, given = run_speeds(path, run_t, radius)
+    low_speeds, low_key, low_given = run_speeds(path, run_t, radius, "lower_")
+    if low_key:
+        if kind == "single":
+            raise CaseError(f"{path}: run.{low_key} is for a coaxial (case.type = \"coaxial\")")
+        if not speed_key:
+            raise CaseError(f"{path}: run.{low_key}: the lower rotor's speeds go with a speed sweep of the upper rotor "
+                            f"(run.{low_key[len('lower_'):]} = [...], one lower speed per upper speed); a fixed lower "
+                            "speed goes in [lower]")
+        if len(low_speeds) != len(speeds):
+            raise _err(path, "run." + low_key, run_t[low_key], f"{len(speeds)} values, one per run.{speed_key}")
+    lower = dict(lower_tip_speeds=low_speeds, lower_speed_key=low_key, lower_speeds_given=low_given)
     mode = run_t.get("mode", "thrust")
     if mode not in ("thrust", "collective"):
         raise _err(path, "run.mode", mode, '"thrust" or "collective"')
@@ -826,7 +857,8 @@ def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
         cts = as_tuple("CT")
         if not cts:
             raise CaseError(f"{path}: run.CT is required with mode = \"thrust\"")
-        return RunSpec("thrust", CT=cts, trim=trim, tip_speeds=speeds, speed_key=speed_key, speeds_given=given)
+        return RunSpec("thrust", CT=cts, trim=trim, tip_speeds=speeds, speed_key=speed_key, speeds_given=given,
+                       **lower)
     lim = dict(low=-COLLECTIVE_LIMIT_DEG, high=COLLECTIVE_LIMIT_DEG, unit="deg")
     cols = as_tuple("collective_deg", math.pi / 180, **lim)
     if not cols:
@@ -838,7 +870,7 @@ def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
         raise _err(path, "run.collective_lower_deg", run_t.get("collective_lower_deg"),
                    f"{len(cols)} values, one per collective_deg")
     return RunSpec("collective", collective=cols, collective_lower=lows, trim=trim, tip_speeds=speeds,
-                   speed_key=speed_key, speeds_given=given)
+                   speed_key=speed_key, speeds_given=given, **lower)
 
 
 def load_case(path, preset: str | None = None) -> Case:
@@ -876,13 +908,21 @@ def _load_case(path, preset):
     if "section" in blade_t:
         table_of(path, blade_t, "section", "blade.")
 
+    rotor_speeds = {}  # "upper"/"lower" -> (key, value) of a coaxial rotor's own speed
+
     def merged_blade(name):
         t = table_of(path, raw, name)
         speed = [k for k in (*SPEED_KEYS, "rpm") if k in t]
+        if speed and (name == "single" or speed[0] == "rpm"):
+            raise CaseError(f"{path}: {name}.{speed[0]} = {_shown(t[speed[0]])}: " + (
+                "the rotor speed of a single rotor goes in [operating] (or a sweep in [run])" if name == "single" else
+                f"expected one of {', '.join(SPEED_KEYS)} for this rotor's own speed"))
+        if len(speed) > 1:
+            raise CaseError(f"{path}: {name}: give one of {', '.join(SPEED_KEYS)} for this rotor's speed (found "
+                            f"{speed})")
         if speed:
-            raise CaseError(f"{path}: {name}.{speed[0]} = {_shown(t[speed[0]])}: a rotor speed of its own for one rotor "
-                            "is not supported yet (the coaxial BEMT runs both rotors at one speed); give one speed in "
-                            "[operating], or a sweep in [run] (rotor_speed_rpm = [...])")
+            rotor_speeds[name] = (speed[0], t[speed[0]])
+            t = {k: v for k, v in t.items() if k != speed[0]}
         check_keys(path, t, ROTOR_KEYS, f"{name}.")
         if "rotation" in t and t["rotation"] not in ("clockwise", "counterclockwise"):
             raise _err(path, f"{name}.rotation", t["rotation"], '"clockwise" or "counterclockwise"')
@@ -946,6 +986,7 @@ def _load_case(path, preset):
     run_t = table_of(path, raw, "run")
     spec = parse_run(path, run_t, kind, rotor.radius)
     op_t = table_of(path, raw, "operating")
+    op_t, lower_tip = _rotor_speeds(path, op_t, spec, rotor_speeds, rotor.radius)
     if spec.tip_speeds:
         own = [k for k in SPEED_KEYS if k in op_t]
         if own:
@@ -960,8 +1001,67 @@ def _load_case(path, preset):
                 raise CaseError(msg.replace("operating.tip_speed", f"run.{spec.speed_key}")) from None
         operating = operating_point(path, {**op_t, "tip_speed": spec.tip_speeds[0]}, rotor.radius)
     else:
-        operating = operating_point(path, op_t, rotor.radius)
+        operating = _named_speed_errors(lambda: operating_point(path, op_t, rotor.radius), rotor_speeds.get("upper"),
+                                        "upper")
+    if lower_tip is not None and not spec.tip_speeds:
+        k, v = rotor_speeds["lower"]
+        try:
+            operating = replace(operating, lower_speed_ratio=lower_tip / operating.tip_speed_for(rotor.radius))
+        except InputError as e:
+            raise CaseError(f"{path}: lower.{k} = {_shown(v)}: the lower rotor's speed: expected {e.expected}") from None
     settings = parse_solver(path, table_of(path, raw, "solver"), preset)
     if "fvm" in raw:
         table_of(path, raw, "fvm")
-    return Case(path, str(case_t.get("name", Path(path).stem)), kind, rotor, operating, settings, spec, raw)
+    case = Case(path, str(case_t.get("name", Path(path).stem)), kind, rotor, operating, settings, spec, raw,
+                lower_tip_speed=lower_tip)
+    if spec.tip_speeds and (lower_tip is not None or spec.lower_tip_speeds):
+        for i in range(len(spec.tip_speeds)):  # the speed ratio's limits and the lower tip's Mach, in the user's key
+            try:
+                case.sweep_point(i)
+            except InputError as e:
+                where, given = ((f"run.{spec.lower_speed_key}[{i}]", spec.lower_speeds_given[i]) if spec.lower_tip_speeds
+                                else (f"lower.{rotor_speeds['lower'][0]}", rotor_speeds["lower"][1]))
+                raise CaseError(f"{path}: {where} = {_shown(given)}: the lower rotor's speed (with run."
+                                f"{spec.speed_key}[{i}] = {_shown(spec.speeds_given[i])}): expected {e.expected}") from None
+    return case
+
+
+def _tip_speed_of(key: str, value: float, radius: float) -> float:
+    """A rotor speed given with one of :data:`SPEED_KEYS` as a tip speed Omega R [m/s]."""
+    return {"tip_speed": value, "tip_speed_ft_s": value * FT, "rotor_speed_rpm": value * 2 * math.pi / 60 * radius,
+            "rotor_speed": value * radius}[key]
+
+
+def _rotor_speeds(path, op_t: dict, spec: RunSpec, rotor_speeds: dict, radius: float):
+    """The upper rotor's speed from ``[upper]`` moved into the operating table (one place only:
+    ``[operating]``, ``[upper]`` or a ``[run]`` sweep), and the lower rotor's own fixed tip speed
+    [m/s] from ``[lower]`` (None: the upper's). Returns (operating table, lower tip speed)."""
+    own = [k for k in SPEED_KEYS if k in op_t]
+    if "upper" in rotor_speeds:
+        k, v = rotor_speeds["upper"]
+        if own:
+            raise CaseError(f"{path}: upper.{k} and operating.{own[0]}: give the upper rotor's speed in [operating] or "
+                            "[upper], not both")
+        if spec.tip_speeds:
+            raise CaseError(f"{path}: upper.{k} and run.{spec.speed_key}: give the upper rotor's speed in [upper] or a "
+                            "speed sweep in [run], not both")
+        op_t = {**op_t, k: v}
+    lower_tip = None
+    if "lower" in rotor_speeds:
+        k, v = rotor_speeds["lower"]
+        if spec.lower_speed_key:
+            raise CaseError(f"{path}: lower.{k} and run.{spec.lower_speed_key}: give the lower rotor's speed in [lower] "
+                            "or a sweep in [run], not both")
+        lower_tip = _tip_speed_of(k, float(parse_number(path, f"lower.{k}", v, positive=True)), radius)
+    return op_t, lower_tip
+
+
+def _named_speed_errors(build, upper_speed, name):
+    """``build()``, with a speed error of ``operating.<key>`` renamed to ``<name>.<key>`` where the
+    speed was given in the rotor's own table."""
+    try:
+        return build()
+    except CaseError as e:
+        if upper_speed is None:
+            raise
+        raise CaseError(str(e).replace(f"operating.{upper_speed[0]}", f"{name}.{upper_speed[0]}")) from None

@@ -207,7 +207,8 @@ def quantity_columns() -> dict:
 
 
 QUANTITY_COLUMNS = quantity_columns()
-SPEED_COLUMNS = {"rpm": 1.0, "rotor_speed_rpm": 1.0}
+SPEED_COLUMNS = {"rpm": 1.0, "rotor_speed_rpm": 1.0, "rpm_upper": 1.0, "rotor_speed_upper_rpm": 1.0}  # the (upper) rotor's
+LOWER_SPEED_COLUMNS = {"rpm_lower": 1.0, "rotor_speed_lower_rpm": 1.0}  # a coaxial's lower rotor on its own motor
 TIP_SPEED_COLUMNS = {"tip_speed": 1.0, "tip_speed_m_s": 1.0, "tip_speed_ft_s": 0.3048}
 COLLECTIVE_COLUMNS = ("collective_deg", "collective_upper_deg", "collective_lower_deg")
 
@@ -284,7 +285,8 @@ def read_stand_data(path) -> StandData:
     A header naming the columns (comma, semicolon, tab or space separated, ``#`` comments), one row per
     measured point. Columns: the measured quantities (:data:`QUANTITY_COLUMNS`: ``thrust_upper_N``,
     ``torque_lower_Nm``, ``power_W``, ``CT_upper``, ``CQ_lower``, ``CP`` ...), the rotor speed (``rpm``
-    or a tip speed, ``tip_speed_m_s`` / ``tip_speed_ft_s``), optional collectives (``collective_deg``,
+    or a tip speed, ``tip_speed_m_s`` / ``tip_speed_ft_s``; a coaxial on two motors: ``rpm_upper`` and
+    ``rpm_lower``), optional collectives (``collective_deg``,
     ``collective_upper_deg``, ``collective_lower_deg``), optional ``configuration`` / ``rotors_running``
     and any other columns (e.g. to group by). Rows with an empty or non-numeric measured value are kept
     with NaN there; the caller says why a row is not compared. Malformed files raise
@@ -313,7 +315,8 @@ def read_stand_data(path) -> StandData:
     dup = sorted({h for h in header if header.count(h) > 1})
     if dup:
         raise DataFileError(f"{path}: line {lines[0][0]}: column(s) {', '.join(dup)} given twice")
-    numeric = set(quantities) | set(SPEED_COLUMNS) | set(TIP_SPEED_COLUMNS) | set(COLLECTIVE_COLUMNS)
+    numeric = (set(quantities) | set(SPEED_COLUMNS) | set(LOWER_SPEED_COLUMNS) | set(TIP_SPEED_COLUMNS)
+               | set(COLLECTIVE_COLUMNS))
     rows, dropped = [], []
     for lineno, ln in lines[1:]:
         f = split_fields(ln, delim)

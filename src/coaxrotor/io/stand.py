@@ -14,7 +14,9 @@ the power. :func:`compare_stand` takes a :class:`~coaxrotor.io.measurements.Stan
 
 SI columns are compared with the model's SI values at the row's rotor speed in the case's
 atmosphere (density, viscosity, speed of sound), coefficient columns with its coefficients (one
-rotor's disk area, rotorcraft convention). Errors are relative, (model - measured) / measured;
+rotor's disk area, rotorcraft convention). A coaxial whose rotors run on their own motors gives
+each rotor's speed (``rpm_upper``/``rpm`` and ``rpm_lower``, else the case's lower-rotor speed);
+per-rotor coefficients are then on each rotor's own tip speed, the system's on the upper rotor's. Errors are relative, (model - measured) / measured;
 RMS per group (a column the user names, default configuration and rotors running) and overall,
 per quantity. Every row left out is listed with the reason.
 """
@@ -28,6 +30,7 @@ import numpy as np
 
 from .measurements import (
     COLLECTIVE_COLUMNS,
+    LOWER_SPEED_COLUMNS,
     QUANTITY_COLUMNS,
     SPEED_COLUMNS,
     TIP_SPEED_COLUMNS,
@@ -44,7 +47,7 @@ class StandPoint:
     group: str
     configuration: str
     rotors_running: str
-    rpm: float
+    rpm: float  # the (upper) rotor's
     collective_upper_deg: float
     collective_lower_deg: float
     measured: dict  # column -> value
@@ -52,6 +55,7 @@ class StandPoint:
     error: dict  # column -> (model - measured) / measured
     converged: bool
     message: str
+    rpm_lower: float = math.nan  # a coaxial's lower rotor (the same as rpm at one rotor speed)
 
 
 @dataclass(frozen=True)
@@ -104,12 +108,13 @@ def _model_value(res, column, single_rotor_name):
 
 def compare_stand(rotor, data: StandData, settings, atmosphere, *, mode: str | None = None, case_run=None,
                   default_tip_speed: float | None = None, group_by: str | None = None,
-                  trim: str = "torque-balance") -> StandComparison:
+                  trim: str = "torque-balance", lower_speed_ratio: float = 1.0) -> StandComparison:
     """Compare the model (a ``Rotor`` or ``CoaxialRotor``) with a test-stand file (module docstring).
 
     ``case_run``: the case's :class:`~coaxrotor.io.case.RunSpec` (collectives for fixed pitch);
     ``default_tip_speed`` [m/s]: the speed of rows without an rpm or tip-speed column (the case's,
-    or ``--rpm``)."""
+    or ``--rpm``); ``lower_speed_ratio``: Omega_l / Omega_u of a coaxial's rows without a lower-rotor
+    rpm column (the case's)."""
     from ..bemt import solve_coaxial, solve_rotor
     from ..bemt.solver import prepare_coaxial, prepare_rotor
     from ..geometry import CoaxialRotor
@@ -129,6 +134,9 @@ def compare_stand(rotor, data: StandData, settings, atmosphere, *, mode: str | N
     rho = atmosphere.density
     speed_col = next((c for c in SPEED_COLUMNS if c in data.header), None)
     tip_col = next((c for c in TIP_SPEED_COLUMNS if c in data.header), None)
+    lower_col = next((c for c in LOWER_SPEED_COLUMNS if c in data.header), None)
+    if lower_col is not None and speed_col is None:
+        raise DataFileError(f"{path}: a {lower_col} column goes with the upper rotor's rpm column (rpm_upper or rpm)")
     if speed_col is None and tip_col is None and default_tip_speed is None:
         raise DataFileError(f"{path}: no rpm, tip_speed or tip_speed_ft_s column: give --rpm, or a case file with a rotor speed")
     cols_here = {c for c in COLLECTIVE_COLUMNS if c in data.header}
@@ -160,10 +168,19 @@ def compare_stand(rotor, data: StandData, settings, atmosphere, *, mode: str | N
         if not (tip > 0):
             dropped.append((row.line, f"no positive rotor speed ({speed_col or tip_col} = {t.get(speed_col or tip_col)!r})"))
             continue
+        ratio = lower_speed_ratio
+        if lower_col is not None and math.isfinite(v[lower_col]):
+            ratio = v[lower_col] / rpm
+        if not (ratio > 0):
+            dropped.append((row.line, f"no positive lower-rotor speed ({lower_col} = {t.get(lower_col)!r})"))
+            continue
+        if conf == "single" and "lower" in running and ratio != 1.0:  # the lower rotor alone, at its own speed
+            tip, rpm, ratio = tip * ratio, rpm * ratio, 1.0
         try:
-            op = OperatingPoint(tip_speed=tip, atmosphere=atmosphere)
+            op = OperatingPoint(tip_speed=tip, atmosphere=atmosphere, lower_speed_ratio=ratio if conf == "coaxial" else 1.0)
         except Exception as e:  # the tip Mach limit, named in the reason
-            dropped.append((row.line, f"rotor speed {rpm:.6g} rpm: {' '.join(str(e).split())}"))
+            dropped.append((row.line, f"rotor speed {rpm:.6g} rpm (lower rotor {rpm * ratio:.6g} rpm): "
+                                      f"{' '.join(str(e).split())}"))
             continue
         unit_T = rho * area * tip**2
         measured = {c: v[c] for c in data.quantities}
@@ -197,7 +214,8 @@ def compare_stand(rotor, data: StandData, settings, atmosphere, *, mode: str | N
             elif conf == "coaxial" and all(math.isfinite(measured.get(c, math.nan)) for c in ("thrust_upper_N", "thrust_lower_N")):
                 ct, target = (measured["thrust_upper_N"] + measured["thrust_lower_N"]) / unit_T, ()
             elif conf == "coaxial" and all(math.isfinite(measured.get(c, math.nan)) for c in ("CT_upper", "CT_lower")):
-                ct, target = measured["CT_upper"] + measured["CT_lower"], ()
+                # each rotor's coefficient on its own tip speed: the system's on the upper rotor's
+                ct, target = measured["CT_upper"] + measured["CT_lower"] * op.lower_speed_ratio ** 2, ()
             else:
                 dropped.append((row.line, "no thrust to trim to (CT or thrust_N empty or missing)"))
                 continue
@@ -225,7 +243,7 @@ def compare_stand(rotor, data: StandData, settings, atmosphere, *, mode: str | N
         group = t[group_by] if group_by else f"{conf} ({running})"
         points.append(StandPoint(row.line, group, conf, running, rpm, math.degrees(cu), math.degrees(cl)
                                  if math.isfinite(cl) else math.nan, measured, model, error, bool(res.converged),
-                                 res.message))
+                                 res.message, rpm * op.lower_speed_ratio if conf == "coaxial" else math.nan))
     quantities = tuple(c for c in data.quantities if any(c in p.error for p in points))
     summary = []
     groups = list(dict.fromkeys(p.group for p in points))
