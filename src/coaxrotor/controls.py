@@ -36,11 +36,18 @@ RELATIVE_TOLERANCE = 1e-10  # the trims' default on scaled residuals (the paper:
 class ControlResiduals:
     """One evaluation of a trim: residuals, their Jacobian and how to judge them.
 
-    values : residuals g(x) (n,).
-    jacobian : dg/dx (n, n), or None where the model gives none.
-    norm : the scaled residual norm compared with the tolerance.
-    newton_usable : False stops Newton (e.g. a rotor past stall, thrust falling with collective).
-    settled : False while the inner solves have not converged (a trim converges only when settled).
+    Parameters
+    ----------
+    values : tuple of float
+        Residuals g(x), n of them (scaled as the caller chooses, e.g. relative thrust error).
+    jacobian : tuple or None
+        dg/dx, n x n (nested tuples, row-major), or None where the model gives none.
+    norm : float
+        The scaled residual norm compared with the tolerance.
+    newton_usable : bool, optional
+        False stops Newton (e.g. a rotor past stall, thrust falling with collective). Default True.
+    settled : bool, optional
+        False while the inner solves have not converged (a trim converges only when settled). Default True.
     """
 
     values: tuple
@@ -52,7 +59,25 @@ class ControlResiduals:
 
 @dataclass(frozen=True)
 class ControlSolution:
-    """Outcome of a trim: the controls reached, whether the residuals met the tolerance, how."""
+    """Outcome of a trim: the controls reached, whether the residuals met the tolerance, and how.
+
+    Parameters
+    ----------
+    x : tuple of float
+        The controls reached (e.g. collectives [rad]).
+    converged : bool
+        The scaled residual met the tolerance (and the inner solves settled).
+    n_evaluations : int
+        Residual evaluations used.
+    residual : float
+        The final scaled residual norm.
+    method : str
+        ``"newton"`` or ``"bracketing"``.
+    message : str
+        ``"converged"``, or why not.
+    samples : tuple, optional
+        ``(xs, gs)`` of a failed scan, for the caller's explanation (empty otherwise).
+    """
 
     x: tuple
     converged: bool
@@ -64,9 +89,25 @@ class ControlSolution:
 
 
 def newton_step(values, jacobian, max_step: float = math.inf):
-    """The Newton step s solving J s = -g, scaled down so that max|s| <= ``max_step``; None where J
-    is singular or not finite. 1x1 and 2x2 systems are solved in closed form on Python floats (the
-    trims' sizes; a trim's own overhead counts against its speed), larger ones by LU."""
+    """The Newton step s solving J s = -g, scaled down so that max|s| <= ``max_step``.
+
+    1x1 and 2x2 systems are solved in closed form on Python floats (the trims' sizes; a trim's own
+    overhead counts against its speed), larger ones by LU.
+
+    Parameters
+    ----------
+    values : sequence of float or numpy.ndarray
+        Residuals g, n of them.
+    jacobian : nested sequence or numpy.ndarray
+        dg/dx, n x n.
+    max_step : float, optional
+        Largest control change of any component (in the controls' unit, e.g. rad; default unlimited).
+
+    Returns
+    -------
+    numpy.ndarray or None
+        The step s (n,), or None where J is singular or not finite.
+    """
     g = [float(v) for v in np.ravel(values)] if isinstance(values, np.ndarray) else [float(v) for v in values]
     n = len(g)
     if n == 1:
@@ -106,14 +147,39 @@ def _flat(nested):
 def solve_newton(evaluate: Callable[[np.ndarray], ControlResiduals], x0, low: float, high: float, *,
                  tolerance: float = RELATIVE_TOLERANCE, max_evaluations: int = 60, max_step: float = 0.1,
                  max_halvings: int = 10) -> tuple[ControlSolution, ControlResiduals]:
-    """Damped Newton-Raphson on n controls within [low, high].
+    """Damped Newton-Raphson on n controls within [low, high] (the paper's trim-Jacobian iteration).
 
     Each step is limited to ``max_step`` and halved until the scaled residual norm decreases (so a
-    nearly singular Jacobian cannot make the iteration oscillate); Newton stops when an evaluation
-    is not ``newton_usable``, the Jacobian is singular or no halving helps. ``evaluate`` receives
-    the controls as a tuple of floats. Returns the solution and the last accepted evaluation (the
-    caller's model is left at the last evaluated point, which is the accepted one unless a rejected
-    trial came last: callers re-evaluate when they need it)."""
+    nearly singular Jacobian cannot make the iteration oscillate); Newton stops when an evaluation is
+    not ``newton_usable``, the Jacobian is singular or no halving helps.
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(x) -> ControlResiduals``, x the controls as a tuple of floats.
+    x0 : array_like
+        Starting controls (clipped into [low, high]).
+    low : float
+        Lower bound of every control (e.g. a collective [rad]).
+    high : float
+        Upper bound of every control.
+    tolerance : float, optional
+        Converged when the scaled residual norm <= tolerance and the evaluation is settled
+        (default :data:`RELATIVE_TOLERANCE`).
+    max_evaluations : int, optional
+        Largest number of evaluations (default 60).
+    max_step : float, optional
+        Largest change of a control per step (default 0.1, in the controls' unit).
+    max_halvings : int, optional
+        Step halvings tried before Newton gives up (default 10).
+
+    Returns
+    -------
+    tuple of (ControlSolution, ControlResiduals)
+        The solution and the last accepted evaluation (the caller's model is left at the last
+        evaluated point, which is the accepted one unless a rejected trial came last: callers
+        re-evaluate when they need it).
+    """
     x = tuple(min(max(float(v), low), high) for v in np.ravel(x0))
     cur = evaluate(x)
     n_eval = 1
@@ -146,8 +212,27 @@ def solve_newton(evaluate: Callable[[np.ndarray], ControlResiduals], x0, low: fl
 
 
 def find_brackets(f: Callable[[float], float], low: float, high: float, n: int = 24, *, first_only: bool = True):
-    """Sign changes of f on an n-point grid over [low, high]: a list of (a, b) intervals (only the
-    first with ``first_only``) and the samples (xs, values)."""
+    """Sign changes of ``f`` on an n-point grid over [low, high].
+
+    Parameters
+    ----------
+    f : callable
+        ``f(x) -> float``.
+    low : float
+        Start of the grid.
+    high : float
+        End of the grid.
+    n : int, optional
+        Grid points (default 24).
+    first_only : bool, optional
+        Stop at the first sign change (default True).
+
+    Returns
+    -------
+    tuple
+        ``(intervals, (xs, values))``: a list of (a, b) intervals with a sign change and the samples
+        evaluated.
+    """
     xs = np.linspace(low, high, n)
     vals = []
     found = []
@@ -166,12 +251,29 @@ class _NonFinite(Exception):
 
 
 def bracketed_root(f: Callable[[float], float], a: float, b: float, xtol: float = 1e-13):
-    """Brent's method on a sign-change interval; returns (x, n_function_calls).
+    """Brent's method on a sign-change interval [a, b].
 
-    Never raises for the function's sake: where f at the ends does not change sign (a bracket
-    found on another evaluation of a path-dependent function) or f is not finite somewhere inside,
-    the finite sample with the smallest |f| is returned (the midpoint where there is none), so the
-    caller judges the residual at x and reports a trim that was not met."""
+    Never raises for the function's sake: where f at the ends does not change sign (a bracket found on
+    another evaluation of a path-dependent function) or f is not finite somewhere inside, the finite
+    sample with the smallest |f| is returned (the midpoint where there is none), so the caller judges
+    the residual at x and reports a trim that was not met.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(x) -> float``.
+    a : float
+        One end of the interval.
+    b : float
+        The other end.
+    xtol : float, optional
+        Absolute tolerance on x (default 1e-13).
+
+    Returns
+    -------
+    tuple of (float, int)
+        The root x and the number of calls of f.
+    """
     calls = [0]
     best = [0.5 * (a + b), math.inf]
 
@@ -196,16 +298,50 @@ def solve_scalar(evaluate: Callable[[float], tuple], x0: float, low: float, high
                  max_step: float = math.inf, max_newton: int = 40, scan_points: int = 24,
                  scan_range: tuple | None = None, prefer: float | None = None,
                  xtol: float = 1e-13) -> ControlSolution:
-    """One control x in [low, high] with g(x) = 0, ``evaluate(x) -> (g, dg/dx)``; converged when
-    |g| <= tolerance * scale.
+    """One control x in [low, high] with g(x) = 0.
 
     Safeguarded Newton: once the residual has changed sign, the interval is kept and a step that
     leaves it is replaced by bisection. Before a sign change is seen, a step that leaves [low, high],
-    a non-finite slope, or (with ``increasing``: g must rise with x, as thrust with collective) a
-    slope <= 0 ends Newton; then a scan over ``scan_range`` (default [low, high]) looks for a sign
-    change and Brent's method finds the root (the first, or the one nearest ``prefer``, e.g. the
-    previous point of a continuation). Without one, the sample closest to zero is returned
-    with ``converged = False`` and the scan's samples for the caller's message."""
+    a non-finite slope, or (with ``increasing``) a slope <= 0 ends Newton; then a scan over
+    ``scan_range`` looks for a sign change and Brent's method finds the root. Without one, the sample
+    closest to zero is returned with ``converged = False`` and the scan's samples for the caller's
+    message.
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(x) -> (g, dg/dx)``.
+    x0 : float
+        Starting value (clipped into [low, high]).
+    low : float
+        Lower bound of x (e.g. a collective [rad]).
+    high : float
+        Upper bound of x.
+    tolerance : float, optional
+        Converged when |g| <= tolerance * scale (default :data:`RELATIVE_TOLERANCE`).
+    scale : float, optional
+        Scale of g (default 1).
+    increasing : bool, optional
+        g must rise with x (as thrust with collective): a slope <= 0 ends Newton. Default False.
+    max_step : float, optional
+        Largest Newton step (default unlimited).
+    max_newton : int, optional
+        Largest number of Newton evaluations (default 40).
+    scan_points : int, optional
+        Grid points of the scan (default 24).
+    scan_range : tuple of float, optional
+        (low, high) of the scan (default [low, high]).
+    prefer : float, optional
+        Pick the sign change nearest this x (e.g. the previous point of a continuation) rather than
+        the first.
+    xtol : float, optional
+        Brent's absolute tolerance on x (default 1e-13).
+
+    Returns
+    -------
+    ControlSolution
+        ``x`` is a 1-tuple.
+    """
     x = min(max(float(x0), low), high)
     x_neg = x_pos = None  # latest samples with g < 0 and g > 0: a sign-change interval once both exist
     n = 0
