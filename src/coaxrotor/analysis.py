@@ -19,8 +19,26 @@ from .trim import CollectiveRange, trim_coaxial, trim_rotor
 
 def interference_factors(coaxial, operating: OperatingPoint, result: CoaxialResult,
                          settings: BEMTSettings = BEMTSettings()) -> CoaxialInducedFactors:
-    """kappa_net, kappa_int, kappa_upper, kappa_lower of a coaxial solution; runs the lower rotor
-    alone, trimmed to its coaxial thrust (THEORY.md: kappa_int is interference only)."""
+    """Induced power factors kappa_net, kappa_int, kappa_upper, kappa_lower of a coaxial solution.
+
+    Runs the lower rotor alone, trimmed to its coaxial thrust (docs/theory.md, Metrics: kappa_int is
+    interference only).
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The coaxial that ``result`` was computed for.
+    operating : OperatingPoint
+        Its flight condition.
+    result : CoaxialResult
+        The coaxial solution.
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``, the paper's).
+
+    Returns
+    -------
+    CoaxialInducedFactors
+    """
     prep = prepare_coaxial(coaxial, settings)
     iso = trim_rotor(prep.lower, operating, result.lower.CT, settings)
     return coaxial_induced_factors(result, iso)
@@ -28,17 +46,57 @@ def interference_factors(coaxial, operating: OperatingPoint, result: CoaxialResu
 
 @dataclass(frozen=True)
 class HoverSweep:
-    """Trimmed hover (or climb) solutions over a list of thrust coefficients."""
+    """Trimmed hover (or climb) solutions over a list of thrust coefficients.
+
+    Parameters
+    ----------
+    target_CT : numpy.ndarray
+        The thrust coefficients asked for [-] (the system's for a coaxial).
+    results : tuple
+        RotorResult or CoaxialResult per point.
+    converged : numpy.ndarray of bool
+        Whether each trim converged.
+    """
 
     target_CT: np.ndarray
     results: tuple  # RotorResult or CoaxialResult per point
     converged: np.ndarray
 
     def values(self, fn) -> np.ndarray:
+        """Return ``fn(result)`` of every point, NaN where the trim did not converge.
+
+        Parameters
+        ----------
+        fn : callable
+            ``fn(result) -> float``, e.g. ``lambda r: r.CP``.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         return np.array([fn(r) if c else np.nan for r, c in zip(self.results, self.converged)])
 
 
 def sweep_single(rotor, operating, targets, settings=BEMTSettings(), collective_range=CollectiveRange()) -> HoverSweep:
+    """Trim a single rotor to each thrust coefficient of ``targets``.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The rotor.
+    operating : OperatingPoint
+        Flight condition.
+    targets : sequence of float
+        Thrust coefficients CT [-].
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``, the paper's).
+    collective_range : CollectiveRange, optional
+        Collective limits [rad] the trims search (default -10 .. 40 deg).
+
+    Returns
+    -------
+    HoverSweep
+    """
     prep = prepare_rotor(rotor, settings)
     res = tuple(trim_rotor(prep, operating, float(t), settings, collective_range) for t in targets)
     return HoverSweep(np.asarray(targets, float), res, np.array([r.converged for r in res]))
@@ -46,6 +104,27 @@ def sweep_single(rotor, operating, targets, settings=BEMTSettings(), collective_
 
 def sweep_coaxial(coaxial, operating, targets, mode="torque-balance", settings=BEMTSettings(),
                   collective_range=CollectiveRange()) -> HoverSweep:
+    """Trim a coaxial to each system thrust coefficient of ``targets``.
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The coaxial.
+    operating : OperatingPoint
+        Flight condition.
+    targets : sequence of float
+        System thrust coefficients CW = CTu + CTl [-].
+    mode : str, optional
+        ``"torque-balance"`` (CQu = CQl, default) or ``"equal-thrust"``.
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``, the paper's).
+    collective_range : CollectiveRange, optional
+        Collective limits [rad] the trims search (default -10 .. 40 deg).
+
+    Returns
+    -------
+    HoverSweep
+    """
     prep = prepare_coaxial(coaxial, settings)
     res = tuple(trim_coaxial(prep, operating, float(t), mode, settings, collective_range) for t in targets)
     return HoverSweep(np.asarray(targets, float), res, np.array([r.converged for r in res]))
@@ -54,6 +133,34 @@ def sweep_coaxial(coaxial, operating, targets, mode="torque-balance", settings=B
 # ---- comparison with measurements -------------------------------------------------------------
 @dataclass(frozen=True)
 class PointComparison:
+    """One measured point against the model (:func:`compare_with_measurements`).
+
+    Parameters
+    ----------
+    configuration : str
+        ``"coaxial"`` or ``"single"``.
+    rotors_running : str
+        Which rotors ran.
+    tip_speed_ft_s : float
+        Tip speed [ft/s], as measured.
+    CT : float
+        Measured thrust coefficient [-] (the model is trimmed to it).
+    CP_measured : float
+        Measured power coefficient [-].
+    CP_model : float
+        The model's power coefficient [-] (NaN where the trim failed).
+    relative_error : float
+        (model - measured) / measured [-].
+    converged : bool
+        The trim converged.
+    message : str
+        The trim's message.
+    collective_upper : float
+        Upper (or the single rotor's) collective [rad].
+    collective_lower : float
+        Lower collective [rad] (NaN for single runs).
+    """
+
     configuration: str
     rotors_running: str
     tip_speed_ft_s: float
@@ -69,6 +176,24 @@ class PointComparison:
 
 @dataclass(frozen=True)
 class SetSummary:
+    """Errors of one measured set (configuration, rotors running, tip speed).
+
+    Parameters
+    ----------
+    configuration : str
+        ``"coaxial"`` or ``"single"``.
+    rotors_running : str
+        Which rotors ran.
+    tip_speed_ft_s : float
+        Tip speed [ft/s].
+    n : int
+        Converged points.
+    rms_error : float
+        RMS relative CP error [-] (a fraction) over the converged points.
+    max_abs_error : float
+        Largest |relative CP error| [-].
+    """
+
     configuration: str
     rotors_running: str
     tip_speed_ft_s: float
@@ -79,10 +204,33 @@ class SetSummary:
 
 @dataclass(frozen=True)
 class Comparison:
+    """A model compared with measured points.
+
+    Parameters
+    ----------
+    points : tuple of PointComparison
+        Every point compared.
+    summary : tuple of SetSummary
+        One per measured set, in the order first met.
+    """
+
     points: tuple[PointComparison, ...]
     summary: tuple[SetSummary, ...]
 
     def summary_for(self, rotors_running: str, tip_speed_ft_s: float) -> SetSummary:
+        """Return the summary of one set (KeyError if there is none).
+
+        Parameters
+        ----------
+        rotors_running : str
+            Which rotors ran.
+        tip_speed_ft_s : float
+            Tip speed [ft/s].
+
+        Returns
+        -------
+        SetSummary
+        """
         for s in self.summary:
             if s.rotors_running == rotors_running and math.isclose(s.tip_speed_ft_s, tip_speed_ft_s):
                 return s
@@ -92,12 +240,30 @@ class Comparison:
 def compare_with_measurements(coaxial: CoaxialRotor, points, settings: BEMTSettings = BEMTSettings(),
                               *, min_CT: float = 0.0, max_CT_over_sigma: float = math.inf,
                               atmosphere=None) -> Comparison:
-    """Trim the model to each measured thrust as that configuration was flown (torque balance for a
-    coaxial, the rotor alone otherwise) and compare CP.
+    """Trim the model to each measured thrust as that configuration was flown and compare CP.
 
-    ``points``: objects with configuration, rotors_running, tip_speed_ft_s, CT, CP (e.g.
-    :func:`coaxrotor.data.harrington.load_measurements`). Points with CT <= ``min_CT`` or with
-    CT/sigma above ``max_CT_over_sigma`` (sigma of the rotors running) are skipped."""
+    Torque balance for a coaxial, the rotor alone otherwise.
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The model.
+    points : iterable
+        Objects with configuration, rotors_running, tip_speed_ft_s, CT, CP (e.g.
+        :func:`coaxrotor.cases.harrington.load_measurements` or :class:`coaxrotor.io.measurements.MeasuredPoint`).
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``).
+    min_CT : float, optional
+        Points with CT <= min_CT [-] are skipped (default 0).
+    max_CT_over_sigma : float, optional
+        Points with CT / sigma above it (sigma of the rotors running) are skipped (default no limit).
+    atmosphere : Atmosphere, optional
+        Air (default ``Atmosphere()``, ISA sea level).
+
+    Returns
+    -------
+    Comparison
+    """
     from .operating import FT, Atmosphere
 
     atm = atmosphere if atmosphere is not None else Atmosphere()
@@ -137,12 +303,31 @@ def compare_with_measurements(coaxial: CoaxialRotor, points, settings: BEMTSetti
 
 def torque_balanced_collective_sweep(coaxial, operating, collectives_upper, settings: BEMTSettings = BEMTSettings(),
                                      lower_offset_range=(math.radians(-8.0), math.radians(15.0))):
-    """For each upper collective [rad], the lower collective that balances the torque (CQu = CQl),
-    found by the trim driver's bracketing (a scan for sign changes, then Brent's method) on the lower
-    collective; the thrust is whatever results. Unlike a thrust
-    trim this follows the rotor through stall, where thrust falls as the collective rises (the
-    fold-back of the paper's Figs. 32-33). Returns a tuple of CoaxialResult; a point with no
-    balance in the range has converged=False and says so."""
+    """For each upper collective, the lower collective that balances the torque (CQu = CQl).
+
+    Found by the trim driver's bracketing (a scan for sign changes, then Brent's method) on the lower
+    collective; the thrust is whatever results. Unlike a thrust trim this follows the rotor through
+    stall, where thrust falls as the collective rises (the fold-back of the paper's Figs. 32-33).
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The coaxial.
+    operating : OperatingPoint
+        Flight condition.
+    collectives_upper : array_like
+        Upper collectives [rad].
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``).
+    lower_offset_range : tuple of float, optional
+        Range of the lower collective relative to the upper [rad] (default -8 .. 15 deg).
+
+    Returns
+    -------
+    tuple of CoaxialResult
+        One per upper collective; a point with no balance in the range has ``converged=False`` and
+        says so.
+    """
     from .bemt import solve_coaxial
 
     prep = prepare_coaxial(coaxial, settings)
