@@ -33,7 +33,27 @@ STORE_NAME = "sweep.zarr"
 
 @dataclass(frozen=True)
 class SweepSummary:
-    """What a sweep run did: points, failures, time and where the results are."""
+    """What a sweep run did: points, failures, time and where the results are.
+
+    Parameters
+    ----------
+    store : str
+        Path of the zarr store.
+    n_points : int
+        Points of the sweep.
+    n_chunks : int
+        Chunks of the sweep.
+    n_chunks_run : int
+        Chunks evaluated by this run.
+    n_chunks_skipped : int
+        Chunks already done in the store (resumed).
+    n_failed : int
+        Points that did not converge, in the chunks run.
+    wall_s : float
+        Wall time of the run [s].
+    scheduler : str
+        The scheduler used, in words.
+    """
 
     store: str
     n_points: int
@@ -46,10 +66,12 @@ class SweepSummary:
 
     @property
     def points_per_s(self) -> float:
+        """Points evaluated per second of wall time (NaN for a zero-time run)."""
         done = self.n_points * (self.n_chunks_run / max(self.n_chunks, 1))
         return done / self.wall_s if self.wall_s > 0 else float("nan")
 
     def text(self) -> str:
+        """Return a one-line summary of the run."""
         return (f"{self.n_points:,} points in {self.n_chunks} chunks ({self.n_chunks_run} run, "
                 f"{self.n_chunks_skipped} already done), {self.n_failed:,} failed point(s) in the chunks run, "
                 f"{self.wall_s:.1f} s ({self.points_per_s:,.0f} points/s, {self.scheduler}); results in {self.store}")
@@ -92,7 +114,21 @@ def _open_store(spec: SweepSpec, path: Path, resume: bool):
 
 @dataclass(frozen=True)
 class ChunkDone:
-    """What a task returns to the driver: the chunk's numbers, not its data (written by the task)."""
+    """What a task returns to the driver: the chunk's numbers, not its data (written by the task).
+
+    Parameters
+    ----------
+    index : int
+        Chunk number.
+    i0 : int
+        First point of the chunk.
+    i1 : int
+        One past its last point.
+    n_failed : int
+        Points of the chunk that did not converge.
+    seconds : float
+        Wall time of the evaluation [s].
+    """
 
     index: int
     i0: int
@@ -115,9 +151,22 @@ def _write_data(store: str, spec: SweepSpec, res: ChunkResult):
 
 
 def evaluate_and_store(payload, k: int) -> ChunkDone:
-    """The task of every scheduler: evaluate chunk k and write it to the store, where it runs (a
-    worker on a shared filesystem, or this process); the driver then marks it done. Only a few
-    numbers travel back, so the driver's memory and network do not grow with the sweep."""
+    """The task of every scheduler: evaluate chunk ``k`` and write it to the store, where it runs.
+
+    It runs on a worker on a shared filesystem, or in this process; the driver then marks the chunk
+    done. Only a few numbers travel back, so the driver's memory and network do not grow with the sweep.
+
+    Parameters
+    ----------
+    payload : tuple of (SweepSpec, str)
+        The sweep and the store's path (scattered once to every worker).
+    k : int
+        Chunk number.
+
+    Returns
+    -------
+    ChunkDone
+    """
     spec, store = payload
     res = evaluate_chunk(spec, k)
     _write_data(store, spec, res)
@@ -127,9 +176,35 @@ def evaluate_and_store(payload, k: int) -> ChunkDone:
 def run_sweep(spec: SweepSpec, out_dir, *, scheduler: str | None = None, workers: int | None = None,
               resume: bool = True, progress: bool = True, max_chunks: int | None = None,
               figure: bool = True, client=None) -> SweepSummary:
-    """Evaluate every pending chunk of ``spec`` into ``out_dir/sweep.zarr``; see the module docstring.
-    ``max_chunks`` stops after that many chunks (a partial run, resumed by the next call);
-    ``client``: a ``distributed.Client`` to use (and leave open) instead of ``scheduler``."""
+    """Evaluate every pending chunk of ``spec`` into ``out_dir/sweep.zarr`` (module docstring).
+
+    Also writes ``summary.json`` and, when the sweep has a ``[figure]`` and every chunk is done, the figure.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    out_dir : str or os.PathLike
+        Output folder (created if needed).
+    scheduler : str, optional
+        None (default): a local Dask cluster; an address ``tcp://host:port``; or ``"synchronous"``.
+    workers : int, optional
+        Worker processes of a local cluster (default: one per CPU).
+    resume : bool, optional
+        Skip chunks marked done in a store of the same sweep (default True); False recomputes them.
+    progress : bool, optional
+        Show a progress bar (default True).
+    max_chunks : int, optional
+        Stop after that many chunks (a partial run, resumed by the next call).
+    figure : bool, optional
+        Draw the ``[figure]`` when the sweep is complete (default True).
+    client : distributed.Client, optional
+        A client to use (and leave open) instead of ``scheduler``.
+
+    Returns
+    -------
+    SweepSummary
+    """
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise SweepError(f"--out {out}: exists and is not a folder")
@@ -183,12 +258,35 @@ def _run_dask(spec, store, pending, finished, scheduler, workers, client=None) -
 
 
 def map_tasks(fn, items, on_result, *, scheduler=None, workers=None, client=None, shared=None) -> str:
-    """The sweep engine's scheduling, for any task: ``fn(shared, item)`` for each item on Dask (a
-    local cluster by default, ``scheduler`` an address, or ``client``), at most two tasks per worker
-    in flight, ``on_result(result)`` called here as each finishes (in completion order).
-    ``scheduler="synchronous"`` runs them in this process, in order. Returns a label of the
-    scheduler used. Serves :func:`run_sweep` (chunks) and the optimiser's multi-start
-    (:func:`coaxrotor.design.optimize.optimise_multistart`)."""
+    """The sweep engine's scheduling, for any task: ``fn(shared, item)`` for each item on Dask.
+
+    A local cluster by default, ``scheduler`` an address, or ``client``; at most two tasks per worker
+    in flight, ``on_result(result)`` called here as each finishes (in completion order). Serves
+    :func:`run_sweep` (chunks) and the optimiser's multi-start
+    (:func:`coaxrotor.design.optimize.optimise_multistart`).
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(shared, item) -> result``, picklable for Dask.
+    items : iterable
+        The work items.
+    on_result : callable
+        Called with each result in this process.
+    scheduler : str, optional
+        None (default): a local cluster; an address; or ``"synchronous"`` (this process, in order).
+    workers : int, optional
+        Worker processes of a local cluster (default: one per CPU).
+    client : distributed.Client, optional
+        A client to use (and leave open).
+    shared : object, optional
+        Data every task receives (scattered once).
+
+    Returns
+    -------
+    str
+        A label of the scheduler used.
+    """
     items = list(items)
     if client is None and (scheduler == "synchronous" or not items):
         for it in items:
@@ -232,15 +330,32 @@ def map_tasks(fn, items, on_result, *, scheduler=None, workers=None, client=None
 
 
 def coordinate_name(axis: str) -> str:
-    """The Dataset coordinate of an axis (the axis name; the thrust axis CT is ``target_CT``, beside
-    the computed ``CT``)."""
+    """Return the Dataset coordinate of an axis: the axis name, except ``target_CT`` for the thrust axis CT (beside the computed ``CT``).
+
+    Parameters
+    ----------
+    axis : str
+        The axis name.
+    """
     return "target_CT" if axis == "CT" else axis
 
 
 def open_sweep(path):
-    """A sweep store as an :class:`xarray.Dataset`: a grid sweep with one dimension per axis (named
-    by the axis, coordinates its values), a sampled sweep along ``point`` with the axes as
-    coordinates; every output with its units; points not yet computed are NaN (``chunk_done``)."""
+    """Open a sweep store as an :class:`xarray.Dataset`.
+
+    A grid sweep has one dimension per axis (named by the axis, coordinates its values), a sampled
+    sweep runs along ``point`` with the axes as coordinates; every output carries its units; points
+    not yet computed are NaN (``chunks_done`` in the attributes).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The ``sweep.zarr`` store.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
     import xarray as xr
     import zarr
 

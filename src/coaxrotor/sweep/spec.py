@@ -59,6 +59,22 @@ class SweepError(CaseError):
 
 @dataclass(frozen=True)
 class Axis:
+    """One axis of a sweep (the module docstring gives the names it may take).
+
+    Parameters
+    ----------
+    name : str
+        A run axis (``CT``, ``collective_deg``, ``collective_lower_deg``) or a dotted case-file key.
+    values : tuple, optional
+        The grid values, in the key's unit (degrees where the key ends in ``_deg``).
+    low : float, optional
+        Lower end of a sampled range.
+    high : float, optional
+        Upper end of a sampled range.
+    integer : bool, optional
+        Round sampled values (e.g. a blade count). Default False.
+    """
+
     name: str
     values: tuple | None = None  # grid values
     low: float | None = None  # sampled range
@@ -67,6 +83,7 @@ class Axis:
 
     @property
     def is_run_axis(self) -> bool:
+        """True for an axis the evaluation reads (CT or a collective), not a case-file key."""
         return self.name in RUN_AXES
 
 
@@ -74,8 +91,30 @@ class Axis:
 class SweepSpec:
     """A validated sweep: the base case's TOML document, the axes and how points are evaluated.
 
-    ``base`` is the case document with relative file paths made absolute (so a worker anywhere
-    on a shared filesystem reads the same files); ``case_path`` the base case file."""
+    Parameters
+    ----------
+    path : str
+        The sweep file.
+    case_path : str
+        The base case file.
+    base : dict
+        The case document with relative file paths made absolute (so a worker anywhere on a shared
+        filesystem reads the same files).
+    evaluate : str
+        What each point is, one of :data:`EVALUATIONS`.
+    sampling : str
+        ``"grid"``, ``"lhs"`` or ``"sobol"``.
+    axes : tuple of Axis
+        The axes, in the order written.
+    n_points : int
+        Number of points.
+    seed : int
+        Seed of the sampled designs.
+    chunk_size : int
+        Points per task (the unit of scheduling, storage and resume).
+    figure : dict
+        The optional ``[figure]`` table (metric, x, y), empty when none.
+    """
 
     path: str
     case_path: str
@@ -97,20 +136,41 @@ class SweepSpec:
 
     @property
     def n_chunks(self) -> int:
+        """Number of chunks, ceil(n_points / chunk_size)."""
         return -(-self.n_points // self.chunk_size)
 
     def chunk_range(self, k: int) -> tuple[int, int]:
+        """Return the flat point range ``(i0, i1)`` of chunk ``k`` (points i0 .. i1-1).
+
+        Parameters
+        ----------
+        k : int
+            Chunk number, 0 <= k < n_chunks.
+        """
         return k * self.chunk_size, min((k + 1) * self.chunk_size, self.n_points)
 
     def fingerprint(self) -> str:
-        """A hash of everything that decides the results (to refuse resuming another sweep's store)."""
+        """Return a hash of everything that decides the results (to refuse resuming another sweep's store)."""
         doc = {"base": self.base, "evaluate": self.evaluate, "sampling": self.sampling, "n": self.n_points,
                "seed": self.seed, "chunk": self.chunk_size,
                "axes": [(a.name, a.values, a.low, a.high, a.integer) for a in self.axes]}
         return hashlib.sha256(json.dumps(doc, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
     def axis_values(self, i0: int, i1: int) -> dict:
-        """{axis name: values of points i0..i1-1} (numbers as float arrays, text as object arrays)."""
+        """Return the axis values of points i0 .. i1-1.
+
+        Parameters
+        ----------
+        i0 : int
+            First point.
+        i1 : int
+            One past the last point.
+
+        Returns
+        -------
+        dict
+            Axis name -> values (numbers as float arrays, text as object arrays).
+        """
         idx = np.arange(i0, i1)
         out = {}
         if self.sampling == "grid":
@@ -193,8 +253,21 @@ def _is_number(v) -> bool:
 
 
 def load_sweep(path) -> SweepSpec:
-    """Read and validate a sweep file (:class:`SweepError`, one line, for anything wrong; the base
-    case is checked at the corners of the sweep before anything runs: see :func:`check_corners`)."""
+    """Read and validate a sweep file.
+
+    Anything wrong raises :class:`SweepError` (one line): unknown tables or keys, a missing base
+    case, an evaluation that does not fit the axes or the base case's ``case.type``. The values of
+    the case-key axes are validated by the case parser when each point is built.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep TOML file.
+
+    Returns
+    -------
+    SweepSpec
+    """
     path = str(path)
     raw = read_toml(path)
     extra = set(raw) - {"sweep", "axes", "figure"}
@@ -264,7 +337,22 @@ def load_sweep(path) -> SweepSpec:
 
 
 def case_document(spec: SweepSpec, values: dict) -> dict:
-    """The base case document with the case-key axes set to ``values`` ({axis: value})."""
+    """Return the base case document with the case-key axes set to ``values``.
+
+    A key ending in ``_scale`` multiplies the base value or distribution of that key.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    values : dict
+        Axis name -> value of one point (run axes are ignored here).
+
+    Returns
+    -------
+    dict
+        A new TOML document (the base is not changed).
+    """
     doc = copy.deepcopy(spec.base)
     for name, v in values.items():
         if name in RUN_AXES:
