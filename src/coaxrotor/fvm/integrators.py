@@ -57,12 +57,14 @@ r(k-1, l-1) -> r(k, l), stays in the inertial frame.
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from typing import Protocol, Sequence
 
 import numpy as np
 from numba import njit
 
 from .._validation import InputError, choice, finite_float
+from .state import Evaluation, WakeState
 
 #: PC2B constant c of Bhagwat & Leishman's published scheme: 1/8 follows from averaging the
 #: second-order backward psi differences over ages l and l-1 (module docstring). Other constants
@@ -84,26 +86,68 @@ def _rotate(x: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
 
 
 class MarkerProblem(Protocol):
-    """What an integrator needs from a wake problem."""
+    """What an integrator needs from a wake problem: the state's derivative and its boundary.
+
+    ``derivative(state, accept)`` returns an :class:`~coaxrotor.fvm.state.Evaluation`: the velocity
+    [m/s] at every marker of ``state`` (its whole geometry at level ``state.time_index``) and the
+    state to continue from. ``accept`` is True when the positions are the accepted (corrected)
+    geometry of the level, so the problem may commit what it solved there (the rotor wake's
+    filament strengths); False for predicted geometries. The state is never modified.
+    ``boundary(k, state)`` gives the age-0 positions [m] at level k, one (n_lines, 3) array per
+    family. Rotating-frame schemes also read ``rotation_senses`` (per family, +1 or -1 per line)."""
 
     #: dt = step_angle / rotor_speed [s]; step_angle = Delta psi = Delta zeta [rad]
     step_angle: float
     rotor_speed: float
 
-    def boundary(self, k: int) -> list[np.ndarray]:
-        """Age-0 positions at time level k, one (n_lines, 3) array per family."""
+    def boundary(self, k: int, state: WakeState) -> list[np.ndarray]:
+        """Age-0 positions [m] at time level k, one (n_lines, 3) array per family."""
 
-    def velocity(self, k: int, positions: list[np.ndarray], final: bool) -> list[np.ndarray]:
-        """Velocity [m/s] at every marker of ``positions`` (the whole geometry at level k).
+    def derivative(self, state: WakeState, accept: bool) -> Evaluation:
+        """Velocities [m/s] at the markers of ``state`` and the state to continue from."""
 
-        ``final`` is True when ``positions`` is the accepted (corrected) geometry of level k, so the
-        problem may record loads; False for predicted geometries."""
+
+class PositionProblem:
+    """A problem whose velocity depends on the marker positions only, ``velocity(k, positions, final)``
+    and ``boundary(k)`` (the canonical problems of ``coaxrotor.fvm.canonical``), as a
+    :class:`MarkerProblem` (its states carry positions only).
+
+    Parameters
+    ----------
+    problem : object
+        With ``step_angle`` [rad], ``rotor_speed`` [rad/s], ``boundary(k)``,
+        ``velocity(k, positions, final)`` and, for the rotating frame, ``rotation_senses``."""
+
+    def __init__(self, problem):
+        self.problem = problem
+        self.step_angle = problem.step_angle
+        self.rotor_speed = problem.rotor_speed
+
+    @property
+    def rotation_senses(self):
+        return getattr(self.problem, "rotation_senses", None)
+
+    def boundary(self, k: int, state: WakeState) -> list[np.ndarray]:
+        return self.problem.boundary(k)
+
+    def derivative(self, state: WakeState, accept: bool) -> Evaluation:
+        return Evaluation(self.problem.velocity(state.time_index, list(state.positions), accept), state)
 
 
 def _shift(prev: np.ndarray, inc: np.ndarray, dt: float) -> np.ndarray:
     """r(k, l) = r(k-1, l-1) + dt inc(k-1, l-1) for l >= 1 (age 0 left for the boundary)."""
     out = np.empty_like(prev)
     out[:, 1:] = prev[:, :-1] + dt * inc[:, :-1]
+    return out
+
+
+def _characteristic_step(prev, velocities, bound, dt) -> list[np.ndarray]:
+    """Explicit step along the characteristics, every family, age 0 from ``bound``."""
+    out = []
+    for p, v, b in zip(prev, velocities, bound):
+        r = _shift(p, v, dt)
+        r[:, 0] = b
+        out.append(r)
     return out
 
 
@@ -120,13 +164,50 @@ def _pc2b_sweep(new, base, r1, r2, r3, c):
                 new[i, l, q] = (base[i, l, q] + c * (hist + t_prev)) * inv
 
 
-class PredictorCorrector:
+class _Scheme(ABC):
+    """What every scheme shares: ``advance`` (state in, next state out) and, for position-only
+    problems (the canonical tests), a convenience that keeps one state between calls."""
+
+    n_sweeps: int
+
+    @abstractmethod
+    def advance(self, problem: MarkerProblem, state: WakeState) -> tuple[WakeState, Evaluation]:
+        """March ``state`` (level k-1) to level k.
+
+        Returns (the state at level k, the accepted evaluation of level k-1: its velocities, blade
+        solution and committed state). ``state`` is not modified; the new state keeps the two
+        previous levels in ``older``."""
+
+    # --- convenience for position-only problems: ``initialize`` then ``step`` ------------------
+    def initialize(self, positions: Sequence[np.ndarray], older: Sequence[Sequence[np.ndarray]] = ()):
+        """Hold the state of level 0 with ``positions`` [m] (one array per family) and optionally
+        the levels before it (newest first), for :meth:`step`."""
+        self.state = WakeState(time_index=0, positions=positions, older=list(older)[:2])
+
+    @property
+    def positions(self) -> list[np.ndarray]:
+        """Positions [m] of the held state (:meth:`initialize`, :meth:`step`)."""
+        return list(self.state.positions)
+
+    def step(self, problem, k: int) -> list[np.ndarray]:
+        """Advance the held state to level ``k`` for a position-only ``problem`` (``boundary(k)``,
+        ``velocity(k, positions, final)``: :class:`PositionProblem`); returns the new positions [m]."""
+        self.state, _ = self.advance(PositionProblem(problem), self.state.replace(time_index=k - 1))
+        return self.positions
+
+
+class PredictorCorrector(_Scheme):
     """PC2B (``constant`` c != 0) or PC2C (c = 0); see the module docstring.
 
-    ``frame`` "inertial" takes the fixed-age differences on the inertial positions, as published;
-    "rotating" takes them in the frame that turns with the blades that trailed each line (the
-    problem's ``rotation_senses``): the older levels and the off-characteristic corner velocities
-    are rotated about the shaft to the current blade azimuth first."""
+    Parameters
+    ----------
+    constant : float
+        c in [0, 0.5); 1/8 is the published PC2B (``PC2B_CONSTANT``).
+    frame : str
+        "inertial" takes the fixed-age differences on the inertial positions, as published;
+        "rotating" takes them in the frame that turns with the blades that trailed each line (the
+        problem's ``rotation_senses``): the older levels and the off-characteristic corner
+        velocities are rotated about the shaft to the current blade azimuth first."""
 
     n_sweeps = 2
 
@@ -137,7 +218,6 @@ class PredictorCorrector:
         self.constant = c
         self.frame = choice("marching_frame", frame, MARCHING_FRAMES)
         self.name = "pc2c" if c == 0.0 else "pc2b"
-        self.history: list[list[np.ndarray]] = []  # levels k-1, k-2, k-3 (newest first)
         self._rot_cache: dict = {}
 
     def _rotations(self, problem, fam: int, n_lines: int):
@@ -154,28 +234,20 @@ class PredictorCorrector:
             self._rot_cache[key] = got
         return got
 
-    def initialize(self, positions: Sequence[np.ndarray], older: Sequence[Sequence[np.ndarray]] = ()):
-        """Set level 0 (and optionally the levels before it, newest first)."""
-        self.history = [[np.array(p, dtype=float) for p in positions]]
-        for level in list(older)[:2]:
-            self.history.append([np.array(p, dtype=float) for p in level])
-
-    @property
-    def positions(self) -> list[np.ndarray]:
-        return self.history[0]
-
-    def step(self, problem: MarkerProblem, k: int) -> list[np.ndarray]:
+    def advance(self, problem: MarkerProblem, state: WakeState) -> tuple[WakeState, Evaluation]:
+        k = state.time_index + 1
         dt = problem.step_angle / problem.rotor_speed
-        prev = self.history[0]
-        v_old = problem.velocity(k - 1, prev, True)
-        bound = problem.boundary(k)
-        pred = []
-        for p, v, b in zip(prev, v_old, bound):
-            r = _shift(p, v, dt)
-            r[:, 0] = b
-            pred.append(r)
-        v_new = problem.velocity(k, pred, False)
-        c = self.constant if len(self.history) >= 3 else 0.0
+        prev = state.positions
+        accepted = problem.derivative(state, True)
+        bound = problem.boundary(k, accepted.state)
+        older = (prev,) + state.older[:1]
+        predicted = accepted.state.replace(time_index=k, positions=_characteristic_step(prev, accepted.velocities, bound, dt),
+                                           older=older)  # fmt: skip
+        guess = problem.derivative(predicted, False)
+        v_old, v_new = accepted.velocities, guess.velocities
+        # levels k-1, k-2, k-3 for the psi differences
+        history = (prev,) + state.older
+        c = self.constant if len(history) >= 3 else 0.0
         out = []
         rotating = self.frame == "rotating"
         for fam, (p, vo, vn, b) in enumerate(zip(prev, v_old, v_new, bound)):
@@ -192,43 +264,28 @@ class PredictorCorrector:
             if c == 0.0:
                 new[:, 1:] = base[:, 1:]
             elif rotating:
-                h = self.history
+                h = history
                 _pc2b_sweep(new, base, _rotate(h[0][fam], *rots[1]), _rotate(h[1][fam], *rots[2]),
                             _rotate(h[2][fam], *rots[3]), c)  # fmt: skip
             else:
-                _pc2b_sweep(new, base, self.history[0][fam], self.history[1][fam], self.history[2][fam], c)
+                _pc2b_sweep(new, base, history[0][fam], history[1][fam], history[2][fam], c)
             out.append(new)
-        self.history = [out] + self.history[:2]
-        return out
+        return guess.state.replace(positions=out), accepted
 
 
-class ExplicitEuler:
-    """First-order explicit scheme along the characteristics (one sweep per step)."""
+class ExplicitEuler(_Scheme):
+    """First-order explicit scheme along the characteristics (one velocity sweep per step)."""
 
     name = "euler"
     n_sweeps = 1
 
-    def __init__(self):
-        self.history: list[list[np.ndarray]] = []
-
-    def initialize(self, positions, older=()):
-        self.history = [[np.array(p, dtype=float) for p in positions]]
-
-    @property
-    def positions(self) -> list[np.ndarray]:
-        return self.history[0]
-
-    def step(self, problem: MarkerProblem, k: int) -> list[np.ndarray]:
+    def advance(self, problem: MarkerProblem, state: WakeState) -> tuple[WakeState, Evaluation]:
+        k = state.time_index + 1
         dt = problem.step_angle / problem.rotor_speed
-        prev = self.history[0]
-        v_old = problem.velocity(k - 1, prev, True)
-        out = []
-        for p, v, b in zip(prev, v_old, problem.boundary(k)):
-            r = _shift(p, v, dt)
-            r[:, 0] = b
-            out.append(r)
-        self.history = [out]
-        return out
+        accepted = problem.derivative(state, True)
+        bound = problem.boundary(k, accepted.state)
+        out = _characteristic_step(state.positions, accepted.velocities, bound, dt)
+        return accepted.state.replace(time_index=k, positions=out, older=(state.positions,) + state.older[:1]), accepted
 
 
 def make_integrator(name: str = "pc2b", pc2b_constant: float = DEFAULT_PC2B_CONSTANT, frame: str = "inertial"):
