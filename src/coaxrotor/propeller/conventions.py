@@ -6,7 +6,7 @@ diameter:
     J = V / (n D),   CT_prop = T / (rho n^2 D^4),   CP_prop = P / (rho n^3 D^5),   CQ_prop = Q / (rho n^2 D^5),
     efficiency eta = T V / P = J CT_prop / CP_prop.
 
-Inside the package every coefficient is on the rotorcraft convention of THEORY.md (one rotor's disk
+Inside the package every coefficient is on the rotorcraft convention of docs/theory.md (one rotor's disk
 area A = pi R^2 and its tip speed Omega R):  CT = T / (rho A (Omega R)^2), CP = P / (rho A (Omega R)^3),
 lambda_inf = V / (Omega R). With Omega = 2 pi n and R = D/2, rho A (Omega R)^2 = rho pi^3 n^2 D^4 / 4 and
 rho A (Omega R)^3 = rho pi^4 n^3 D^5 / 4, hence (exactly)
@@ -43,7 +43,13 @@ def _arr(x):
 
 
 def rotor_speed_from_rpm(rpm) -> float:
-    """Omega [rad/s] from revolutions per minute."""
+    """Return Omega [rad/s] from revolutions per minute.
+
+    Parameters
+    ----------
+    rpm : float
+        Rotational speed [rev/min] (> 0).
+    """
     r = finite_float("rpm", rpm)
     if r <= 0:
         raise InputError("rpm", rpm, "a positive rotational speed [rev/min]")
@@ -51,31 +57,76 @@ def rotor_speed_from_rpm(rpm) -> float:
 
 
 def rpm_from_rotor_speed(rotor_speed: float) -> float:
-    """Revolutions per minute from Omega [rad/s]."""
+    """Return revolutions per minute from Omega [rad/s].
+
+    Parameters
+    ----------
+    rotor_speed : float
+        Omega [rad/s] (> 0).
+    """
     return float(positive("rotor_speed", rotor_speed)) * 60.0 / (2.0 * math.pi)
 
 
 def advance_ratio(speed, rotor_speed, diameter):
-    """J = V / (n D) with n = Omega / (2 pi) [rev/s]; V [m/s], Omega [rad/s], D [m]."""
+    """Return the advance ratio J = V / (n D) [-], with n = Omega / (2 pi) [rev/s].
+
+    Parameters
+    ----------
+    speed : array_like
+        Axial speed V [m/s].
+    rotor_speed : array_like
+        Omega [rad/s].
+    diameter : array_like
+        Diameter D [m].
+    """
     n = np.asarray(rotor_speed, dtype=float) / (2.0 * math.pi)
     return _arr(np.asarray(speed, dtype=float) / (n * np.asarray(diameter, dtype=float)))
 
 
 def climb_ratio_from_advance_ratio(J):
-    """lambda_inf = V / (Omega R) = J / pi."""
+    """Return lambda_inf = V / (Omega R) = J / pi [-].
+
+    Parameters
+    ----------
+    J : array_like
+        Advance ratio [-].
+    """
     return _arr(np.asarray(J, dtype=float) / J_PER_CLIMB_RATIO)
 
 
 def advance_ratio_from_climb_ratio(climb_ratio):
-    """J = pi lambda_inf."""
+    """Return J = pi lambda_inf [-].
+
+    Parameters
+    ----------
+    climb_ratio : array_like
+        lambda_inf = V / (Omega R) [-].
+    """
     return _arr(np.asarray(climb_ratio, dtype=float) * J_PER_CLIMB_RATIO)
 
 
 def operating_point(advance_ratio_J: float, rpm: float, diameter: float,
                     atmosphere: Atmosphere = Atmosphere()) -> OperatingPoint:
-    """The OperatingPoint of a propeller running at advance ratio J and ``rpm`` [rev/min]:
-    Omega = 2 pi rpm / 60, V = J n D (axial speed, positive towards the propeller's thrust side
-    moving forward, i.e. the climb direction of THEORY.md)."""
+    """Return the OperatingPoint of a propeller running at advance ratio J and ``rpm``.
+
+    Omega = 2 pi rpm / 60, V = J n D (axial speed, positive towards the propeller's thrust side moving
+    forward, i.e. the climb direction of docs/theory.md).
+
+    Parameters
+    ----------
+    advance_ratio_J : float
+        J = V / (n D) [-].
+    rpm : float
+        Rotational speed [rev/min].
+    diameter : float
+        Diameter D [m].
+    atmosphere : Atmosphere, optional
+        Air (default ISA sea level).
+
+    Returns
+    -------
+    OperatingPoint
+    """
     J = finite_float("advance_ratio", advance_ratio_J)
     D = positive("diameter", diameter)
     omega = rotor_speed_from_rpm(rpm)
@@ -86,8 +137,16 @@ def operating_point(advance_ratio_J: float, rpm: float, diameter: float,
 class PropellerCoefficients:
     """Propeller-convention coefficients (numbers or arrays of equal shape).
 
-    J : advance ratio V/(n D); CT_prop : T/(rho n^2 D^4); CP_prop : P/(rho n^3 D^5).
     Build from rotorcraft coefficients with :meth:`from_rotor`, convert back with :meth:`to_rotor`.
+
+    Parameters
+    ----------
+    J : float or numpy.ndarray
+        Advance ratio V / (n D) [-].
+    CT_prop : float or numpy.ndarray
+        T / (rho n^2 D^4) [-].
+    CP_prop : float or numpy.ndarray
+        P / (rho n^3 D^5) [-].
     """
 
     J: float | np.ndarray
@@ -100,7 +159,21 @@ class PropellerCoefficients:
 
     @classmethod
     def from_rotor(cls, CT, CP, climb_ratio) -> "PropellerCoefficients":
-        """From CT = T/(rho A (Omega R)^2), CP = P/(rho A (Omega R)^3) and lambda_inf."""
+        """Convert rotorcraft coefficients to the propeller convention (exact factors of the module docstring).
+
+        Parameters
+        ----------
+        CT : array_like
+            T / (rho A (Omega R)^2) [-].
+        CP : array_like
+            P / (rho A (Omega R)^3) [-].
+        climb_ratio : array_like
+            lambda_inf = V / (Omega R) [-].
+
+        Returns
+        -------
+        PropellerCoefficients
+        """
         return cls(
             J=np.asarray(climb_ratio, dtype=float) * J_PER_CLIMB_RATIO,
             CT_prop=np.asarray(CT, dtype=float) * CT_PROP_PER_CT,
@@ -108,7 +181,13 @@ class PropellerCoefficients:
         )
 
     def to_rotor(self) -> tuple:
-        """(CT, CP, climb_ratio) on the rotorcraft convention (THEORY.md)."""
+        """Return ``(CT, CP, climb_ratio)`` on the rotorcraft convention (docs/theory.md, Conventions).
+
+        Returns
+        -------
+        tuple
+            CT [-], CP [-] and lambda_inf [-], numbers or arrays.
+        """
         return (
             _arr(np.asarray(self.CT_prop) / CT_PROP_PER_CT),
             _arr(np.asarray(self.CP_prop) / CP_PROP_PER_CP),
@@ -129,11 +208,31 @@ class PropellerCoefficients:
         return _arr(np.where(cp == 0.0, np.nan, eta))
 
     def thrust(self, density: float, rpm: float, diameter: float):
-        """T [N] = CT_prop rho n^2 D^4."""
+        """Return the thrust T [N] = CT_prop rho n^2 D^4.
+
+        Parameters
+        ----------
+        density : float
+            Air density rho [kg/m^3].
+        rpm : float
+            Rotational speed [rev/min].
+        diameter : float
+            Propeller diameter D [m].
+        """
         n = rotor_speed_from_rpm(rpm) / (2.0 * math.pi)
         return _arr(np.asarray(self.CT_prop) * density * n**2 * diameter**4)
 
     def power(self, density: float, rpm: float, diameter: float):
-        """P [W] = CP_prop rho n^3 D^5."""
+        """Return the shaft power P [W] = CP_prop rho n^3 D^5.
+
+        Parameters
+        ----------
+        density : float
+            Air density rho [kg/m^3].
+        rpm : float
+            Rotational speed [rev/min].
+        diameter : float
+            Propeller diameter D [m].
+        """
         n = rotor_speed_from_rpm(rpm) / (2.0 * math.pi)
         return _arr(np.asarray(self.CP_prop) * density * n**3 * diameter**5)

@@ -53,6 +53,13 @@ AIRFOILS = {
 
 
 def cache_path(airfoil: str) -> Path:
+    """Return the shipped polar cache file of ``airfoil``.
+
+    Parameters
+    ----------
+    airfoil : str
+        A key of :data:`AIRFOILS`.
+    """
     return DATA_DIR / f"{airfoil}_neuralfoil_polars.csv"
 
 
@@ -66,7 +73,15 @@ def _require():
 
 
 def airfoil_shape(airfoil: str, thickness: float | None = None):
-    """The aerosandbox Airfoil of one cache entry (Clark Y scaled to ``thickness``)."""
+    """Return the aerosandbox Airfoil of one cache entry (Clark Y ordinates scaled to ``thickness``).
+
+    Parameters
+    ----------
+    airfoil : str
+        A key of :data:`AIRFOILS`.
+    thickness : float, optional
+        Thickness ratio t/c [-] to scale the ordinates to (None: unscaled).
+    """
     asb, _ = _require()
     base = asb.Airfoil(AIRFOILS[airfoil][0])
     if thickness is None:
@@ -76,10 +91,24 @@ def airfoil_shape(airfoil: str, thickness: float | None = None):
 
 
 def flat_face_slope(airfoil: str = "clarky", x_range=(0.3, 0.95)) -> tuple[float, float]:
-    """(slope of the lower surface relative to the chord line, thickness ratio) of the unscaled
-    section, by least squares over ``x_range``: for the Clark Y the lower surface is flat aft of
-    about 25% chord, and the chord line (leading to trailing edge) is inclined to that flat face by
-    atan(slope); with proportional ordinates the slope scales with t/c."""
+    """Return the slope of the lower surface relative to the chord line, and the thickness ratio, of the unscaled section.
+
+    By least squares over ``x_range``: for the Clark Y the lower surface is flat aft of about 25%
+    chord, and the chord line (leading to trailing edge) is inclined to that flat face by atan(slope);
+    with proportional ordinates the slope scales with t/c.
+
+    Parameters
+    ----------
+    airfoil : str, optional
+        A key of :data:`AIRFOILS` (default ``"clarky"``).
+    x_range : tuple of float, optional
+        Chordwise range x/c of the fit (default 0.3 .. 0.95).
+
+    Returns
+    -------
+    tuple of (float, float)
+        The slope [-] and t/c [-].
+    """
     base = airfoil_shape(airfoil)
     c = np.asarray(base.coordinates)
     ile = int(np.argmin(c[:, 0]))
@@ -91,7 +120,27 @@ def flat_face_slope(airfoil: str = "clarky", x_range=(0.3, 0.95)) -> tuple[float
 
 def neuralfoil_polars(airfoil: str, thickness: float | None, reynolds: Sequence[float],
                       alpha_deg: Sequence[float] = CACHE_ALPHA_DEG, transition: str = "tripped") -> dict:
-    """Incompressible polars {cl, cd, cm, confidence: (n_re, n_alpha), reynolds, alpha_deg}."""
+    """Return NeuralFoil's incompressible polars of one section.
+
+    Parameters
+    ----------
+    airfoil : str
+        A key of :data:`AIRFOILS`.
+    thickness : float or None
+        t/c [-] to scale to (None: unscaled).
+    reynolds : sequence of float
+        Chord Reynolds numbers [-].
+    alpha_deg : sequence of float, optional
+        Angles of attack [deg] (default ``CACHE_ALPHA_DEG``).
+    transition : str, optional
+        ``"tripped"`` (default) or ``"free"`` (``TRANSITIONS``).
+
+    Returns
+    -------
+    dict
+        ``cl``, ``cd``, ``cm``, ``confidence`` as (n_re, n_alpha) arrays [-], and the ``reynolds`` and
+        ``alpha_deg`` [deg] grids.
+    """
     asb, nf = _require()
     af = airfoil_shape(airfoil, thickness)
     re = np.asarray(reynolds, dtype=float)
@@ -107,8 +156,25 @@ def neuralfoil_polars(airfoil: str, thickness: float | None, reynolds: Sequence[
 
 
 def build_cache(airfoil: str, path=None, transitions=("tripped", "free")) -> Path:
-    """Generate and write one airfoil's polar cache (the layout of ``coaxrotor.airfoils.generated``:
-    columns transition, thickness, reynolds, alpha_deg, cl, cd, cm, confidence)."""
+    """Generate and write one airfoil's polar cache.
+
+    The layout of ``coaxrotor.airfoils.generated``: columns transition, thickness, reynolds, alpha_deg,
+    cl, cd, cm, confidence, with provenance comment lines.
+
+    Parameters
+    ----------
+    airfoil : str
+        A key of :data:`AIRFOILS`.
+    path : str or os.PathLike, optional
+        Output file (default :func:`cache_path`).
+    transitions : tuple of str, optional
+        Transition settings to compute (default both, ``"tripped"`` and ``"free"``).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     import neuralfoil
 
     asb_name, thicknesses, reynolds, desc = AIRFOILS[airfoil]
@@ -147,6 +213,18 @@ def build_cache(airfoil: str, path=None, transitions=("tripped", "free")) -> Pat
 
 
 def main(argv=None) -> int:  # pragma: no cover - regeneration script
+    """The regeneration script ``python -m coaxrotor.propeller.polars [AIRFOIL ...]``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Airfoil names (default all of :data:`AIRFOILS`).
+
+    Returns
+    -------
+    int
+        Exit status 0.
+    """
     import argparse
 
     p = argparse.ArgumentParser(description="regenerate the propeller section polar caches with NeuralFoil")
