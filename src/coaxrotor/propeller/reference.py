@@ -53,7 +53,13 @@ PACKAGED = frozenset({
 
 
 def packaged_file(name: str) -> Path | None:
-    """The packaged copy of a measured-data file, or None if ``name`` is not packaged."""
+    """Return the packaged copy of a measured-data file, or None if ``name`` is not packaged.
+
+    Parameters
+    ----------
+    name : str
+        The file name (one of :data:`PACKAGED`).
+    """
     if name not in PACKAGED:
         return None
     p = Path(__file__).resolve().parents[1] / "data" / "propellers" / name
@@ -66,7 +72,16 @@ def _repo_root() -> Path:
 
 
 def reference_dir(required: bool = False) -> Path | None:
-    """The shared reference-data folder, or None if absent (``required``: raise FileNotFoundError)."""
+    """Return the shared reference-data folder, or None if absent.
+
+    Looked for in ``$COAXROTOR_REFERENCE_DIR`` (:data:`ENV_VAR`), then beside the source checkout,
+    then beside the working directory.
+
+    Parameters
+    ----------
+    required : bool, optional
+        Raise FileNotFoundError instead of returning None (default False).
+    """
     candidates = []
     env = os.environ.get(ENV_VAR)
     if env:
@@ -86,8 +101,19 @@ def reference_dir(required: bool = False) -> Path | None:
 
 
 def reference_file(name: str, required: bool = True) -> Path | None:
-    """Path of one reference file: the packaged copy of measured data, else the shared folder's
-    file (None, or FileNotFoundError if ``required``, when absent)."""
+    """Return the path of one reference file: the packaged copy of measured data, else the shared folder's file.
+
+    Parameters
+    ----------
+    name : str
+        The file name.
+    required : bool, optional
+        Raise FileNotFoundError when absent (default True); False returns None.
+
+    Returns
+    -------
+    pathlib.Path or None
+    """
     packaged = packaged_file(name)
     if packaged is not None:
         return packaged
@@ -103,7 +129,18 @@ def reference_file(name: str, required: bool = True) -> Path | None:
 
 
 def read_rows(path) -> tuple[list[str], list[tuple[int, dict]]]:
-    """(header, [(line number, row dict)]) of a CSV with '#' comment lines."""
+    """Read a CSV with '#' comment lines (:class:`DataFileError` naming the line for a malformed row).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file ('#' comment lines allowed).
+
+    Returns
+    -------
+    tuple
+        ``(header, [(line number, row dict)])``, the values as stripped text.
+    """
     path = Path(path)
     lines = read_text_lines(path)
     if not lines:
@@ -130,11 +167,26 @@ def _num(path, lineno, row, col) -> float:
 
 @dataclass(frozen=True)
 class MeasuredPropellerPoint:
-    """One measured point in the propeller convention.
+    """One measured point in the propeller convention (:mod:`coaxrotor.propeller.conventions`).
 
-    group : the data set it belongs to (a run name, or "beta=25deg", or "rpm=5000").
-    beta075 : blade angle at 0.75R [rad] when the file gives it (NaN otherwise).
-    efficiency : as given in the file (NaN if absent); :attr:`efficiency_from_coefficients` is J CT/CP.
+    Parameters
+    ----------
+    J : float
+        Advance ratio V / (n D) [-].
+    CT_prop : float
+        T / (rho n^2 D^4) [-].
+    CP_prop : float
+        P / (rho n^3 D^5) [-].
+    rpm : float
+        Rotational speed [rev/min].
+    group : str
+        The data set it belongs to (a run name, or "beta=25deg", or "rpm=5000").
+    beta075 : float, optional
+        Blade angle at 0.75R [rad] when the file gives it (NaN otherwise).
+    efficiency : float, optional
+        As given in the file (NaN if absent).
+    line : int, optional
+        Line number in the file.
     """
 
     J: float
@@ -148,6 +200,7 @@ class MeasuredPropellerPoint:
 
     @property
     def efficiency_from_coefficients(self) -> float:
+        """Efficiency J CT_prop / CP_prop [-] (NaN where CP_prop = 0)."""
         return self.J * self.CT_prop / self.CP_prop if self.CP_prop != 0 else math.nan
 
     @property
@@ -157,15 +210,32 @@ class MeasuredPropellerPoint:
 
 
 def is_propeller_header(columns) -> bool:
+    """Return whether ``columns`` is a propeller-format header (J, CT, CP and an rpm column).
+
+    Parameters
+    ----------
+    columns : iterable of str
+        The header's column names.
+    """
     cols = {c.strip() for c in columns}
     return {"J", "CT", "CP"} <= cols and any(c in cols for c in RPM_COLUMNS)
 
 
 def read_propeller_measurements(path) -> list[MeasuredPropellerPoint]:
-    """Points of a propeller-format CSV (columns J, CT, CP, rpm; see the module docstring).
+    """Read the points of a propeller-format CSV (columns J, CT, CP, rpm; see the module docstring).
 
-    Groups: the ``uiuc_file`` column if present (one UIUC run each), else ``beta075_deg`` (one
-    blade angle each, e.g. NACA Report 658), else the rpm value."""
+    Groups: the ``uiuc_file`` column if present (one UIUC run each), else ``beta075_deg`` (one blade
+    angle each, e.g. NACA Report 658), else the rpm value. CT and CP are in the propeller convention.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file ('#' comment lines allowed).
+
+    Returns
+    -------
+    list of MeasuredPropellerPoint
+    """
     header, rows = read_rows(path)
     if not is_propeller_header(header):
         raise DataFileError(f"{path}: expected the columns J, CT, CP and rpm (found {', '.join(header)})")
@@ -196,8 +266,25 @@ def read_propeller_measurements(path) -> list[MeasuredPropellerPoint]:
 
 @dataclass(frozen=True)
 class BladeTable:
-    """A blade description read from a reference file: r/R, chord/R, blade angle [rad] and (if
-    given) thickness ratio t/c at each station; ``radius`` [m], ``n_blades``."""
+    """A blade description read from a reference file.
+
+    Parameters
+    ----------
+    r : tuple of float
+        Stations r/R [-].
+    chord_over_radius : tuple of float
+        chord / R [-] at each station.
+    beta : tuple of float
+        Blade angle [rad] at each station.
+    thickness_ratio : tuple of float or None
+        t/c [-] at each station, if given.
+    radius : float
+        Tip radius R [m].
+    n_blades : int
+        Number of blades.
+    source : str
+        The file read.
+    """
 
     r: tuple
     chord_over_radius: tuple
@@ -209,7 +296,21 @@ class BladeTable:
 
 
 def read_uiuc_geometry(path, diameter: float, n_blades: int = 2) -> BladeTable:
-    """UIUC geometry file (columns r_R, c_R, beta_deg)."""
+    """Read a UIUC geometry file (columns r_R, c_R, beta_deg).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file ('#' comment lines allowed).
+    diameter : float
+        Propeller diameter D [m] (the file gives none).
+    n_blades : int, optional
+        Number of blades (default 2).
+
+    Returns
+    -------
+    BladeTable
+    """
     header, rows = read_rows(path)
     for c in ("r_R", "c_R", "beta_deg"):
         if c not in header:
@@ -221,8 +322,19 @@ def read_uiuc_geometry(path, diameter: float, n_blades: int = 2) -> BladeTable:
 
 
 def read_naca658_geometry(path) -> BladeTable:
-    """NACA Report 658 propeller 5868-9 (columns r_ft, chord_ft, thickness_ft, beta_r_deg; R = 5 ft,
-    3 blades). ``beta`` is the local blade angle minus the angle at 0.75R."""
+    """Read NACA Report 658 propeller 5868-9's geometry (columns r_ft, chord_ft, thickness_ft, beta_r_deg; R = 5 ft, 3 blades).
+
+    ``beta`` is the local blade angle minus the angle at 0.75R.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file ('#' comment lines allowed).
+
+    Returns
+    -------
+    BladeTable
+    """
     header, rows = read_rows(path)
     for col in ("r_ft", "chord_ft", "thickness_ft", "beta_r_deg"):
         if col not in header:
@@ -236,6 +348,22 @@ def read_naca658_geometry(path) -> BladeTable:
 
 
 def read_two_column(path, xcol: str, ycol: str) -> tuple[tuple, tuple]:
+    """Return two columns of a CSV as tuples of numbers.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file ('#' comment lines allowed).
+    xcol : str
+        First column's name.
+    ycol : str
+        Second column's name.
+
+    Returns
+    -------
+    tuple of (tuple, tuple)
+        The x and y values.
+    """
     header, rows = read_rows(path)
     for col in (xcol, ycol):
         if col not in header:
@@ -255,7 +383,17 @@ class CurvePoint:
 
 
 def read_naca747_curves(path) -> list[CurvePoint]:
-    """The second-hand NACA Report 747 curves (x = V/(Omega R), y = CT/sigma or CP/sigma)."""
+    """Read the second-hand NACA Report 747 curves (x = V/(Omega R), y = CT/sigma or CP/sigma).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file ('#' comment lines allowed).
+
+    Returns
+    -------
+    list of CurvePoint
+    """
     header, rows = read_rows(path)
     for col in ("configuration", "quantity", "curve_guess", "V_over_OmegaR", "value"):
         if col not in header:
@@ -269,7 +407,18 @@ def read_naca747_curves(path) -> list[CurvePoint]:
 
 
 def read_quantity_curves(path) -> dict[str, tuple[tuple, tuple]]:
-    """Files with columns quantity, J, value (McCrink & Gregory APC 10x7E): {quantity: (J, value)}."""
+    """Read files with columns quantity, J, value (McCrink & Gregory APC 10x7E).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file ('#' comment lines allowed).
+
+    Returns
+    -------
+    dict
+        quantity -> (J values, values).
+    """
     header, rows = read_rows(path)
     for col in ("quantity", "J", "value"):
         if col not in header:

@@ -64,8 +64,15 @@ CLARK_Y_REFERENCE_THICKNESS = 0.11707
 
 
 def clark_y_flat_face_angle(thickness_ratio):
-    """Angle [rad] by which the chord line of a Clark Y section of t/c ``thickness_ratio``
-    (proportional ordinates) is nose-up from its flat face."""
+    """Return the angle [rad] by which the chord line of a Clark Y section is nose-up from its flat face.
+
+    delta(t/c) = atan(0.03671 (t/c) / 0.11707) (proportional ordinates; module docstring).
+
+    Parameters
+    ----------
+    thickness_ratio : array_like
+        t/c [-].
+    """
     t = np.asarray(thickness_ratio, dtype=float)
     out = np.arctan(CLARK_Y_FACE_SLOPE * t / CLARK_Y_REFERENCE_THICKNESS)
     return float(out) if out.ndim == 0 else out
@@ -78,11 +85,38 @@ CD_MAX = 1.3
 
 def compressible_polar(alpha_deg, cl0, cd0, cm0, confidence, thickness: float, mach: float,
                        min_confidence: float, compressible: bool = True):
-    """(cl, cd, cm) at Mach number ``mach`` on the alpha grid [deg] from an incompressible polar,
-    NaN outside the kept range: :func:`coaxrotor.airfoils.generated.compressible_polar` (the
-    similarity map about the zero-lift angle) with the propeller settings (:data:`KORN_KAPPA`,
-    :data:`MACH_CAP`); ``compressible=False``: the M = 0 polar whatever ``mach`` is (no
-    Prandtl-Glauert factor, no Cl_max ratio, no drag rise)."""
+    """Return (cl, cd, cm) at Mach number ``mach`` from an incompressible polar, NaN outside the kept range.
+
+    :func:`coaxrotor.airfoils.generated.compressible_polar` (the similarity map about the zero-lift
+    angle) with the propeller settings (:data:`KORN_KAPPA`, :data:`MACH_CAP`).
+
+    Parameters
+    ----------
+    alpha_deg : numpy.ndarray
+        Angle-of-attack grid [deg].
+    cl0 : numpy.ndarray
+        Incompressible lift coefficient on the grid [-].
+    cd0 : numpy.ndarray
+        Incompressible drag coefficient [-].
+    cm0 : numpy.ndarray
+        Incompressible quarter-chord moment coefficient [-].
+    confidence : numpy.ndarray
+        NeuralFoil's analysis confidence [-] on the grid.
+    thickness : float
+        t/c [-] (drag rise).
+    mach : float
+        Mach number [-].
+    min_confidence : float
+        Confidence below which the polar is not kept (the Viterna extension takes over later).
+    compressible : bool, optional
+        False: the M = 0 polar whatever ``mach`` is (no Prandtl-Glauert factor, no Cl_max ratio, no
+        drag rise). Default True.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        cl, cd, cm [-] on the grid.
+    """
     return generated.compressible_polar(
         alpha_deg, cl0, cd0, cm0, confidence, thickness, float(mach) if compressible else 0.0,
         compressibility="prandtl-glauert" if compressible else "none",
@@ -93,7 +127,30 @@ def compressible_polar(alpha_deg, cl0, cd0, cm0, confidence, thickness: float, m
 
 def table_from_polars(pol: dict, thickness: float, mach, name: str, source: str, min_confidence: float,
                       compressible: bool) -> TabulatedSection:
-    """TabulatedSection (Re x Mach x alpha) from incompressible polars (module docstring)."""
+    """Return a TabulatedSection (Re x Mach x alpha) built from incompressible polars (module docstring).
+
+    Parameters
+    ----------
+    pol : dict
+        Polars of one thickness (:func:`polars`): ``cl``, ``cd``, ``cm``, ``confidence`` (n_re, n_alpha),
+        ``reynolds``, ``alpha_deg`` [deg].
+    thickness : float
+        t/c [-].
+    mach : sequence of float
+        Mach numbers [-] of the table.
+    name : str
+        The section's name.
+    source : str
+        Provenance text.
+    min_confidence : float
+        NeuralFoil confidence below which the polar is replaced by the Viterna extension.
+    compressible : bool
+        Apply the compressibility map (False: the M = 0 polar at every Mach number).
+
+    Returns
+    -------
+    TabulatedSection
+    """
     m = np.asarray(mach, dtype=float)
     a = pol["alpha_deg"]
     nr = pol["reynolds"].size
@@ -120,7 +177,20 @@ def _reynolds_key(reynolds) -> str | float:
 
 
 def polars(airfoil: str, transition: str = "tripped") -> dict:
-    """{thickness: incompressible polars dict} of one airfoil from its shipped cache."""
+    """Return the incompressible polars of one airfoil from its shipped cache, by thickness.
+
+    Parameters
+    ----------
+    airfoil : str
+        A key of :data:`AIRFOILS`.
+    transition : str, optional
+        ``"tripped"`` (default) or ``"free"``.
+
+    Returns
+    -------
+    dict
+        t/c -> polars dict (see :func:`table_from_polars`), by increasing thickness.
+    """
     choice("airfoil", airfoil, tuple(AIRFOILS))
     choice("transition", transition, tuple(TRANSITIONS))
     cache = read_polar_cache(str(cache_path(airfoil)))
@@ -166,9 +236,26 @@ def _section_cached(airfoil: str, transition: str, reynolds, mach: str, lift_sca
 
 def section_model(airfoil: str, transition: str = "tripped", reynolds="local", mach: str = "local",
                   lift_scale: float = 1.0):
-    """The tabulated section (a single thickness) or :class:`ThicknessFamily` (Clark Y) of one
-    airfoil, with the Reynolds and Mach switches of the module docstring (``lift_scale``: the
-    diagnostic knob described there; 1 = the model). Memoised."""
+    """Return the tabulated section of one airfoil, with the Reynolds and Mach switches of the module docstring (memoised).
+
+    Parameters
+    ----------
+    airfoil : str
+        A key of :data:`AIRFOILS`.
+    transition : str, optional
+        ``"tripped"`` (default) or ``"free"``.
+    reynolds : str or float, optional
+        ``"local"`` (default) or a reference Reynolds number [-] used everywhere.
+    mach : str, optional
+        ``"local"`` (default) or ``"incompressible"``.
+    lift_scale : float, optional
+        The diagnostic lift-curve factor about alpha_0, in [0.5, 1.5] (1 = the model).
+
+    Returns
+    -------
+    TabulatedSection or ThicknessFamily
+        One table for a single-thickness airfoil, a thickness family for the Clark Y.
+    """
     choice("mach", mach, MACH_MODELS)
     k = float(lift_scale)
     if not (math.isfinite(k) and 0.5 <= k <= 1.5):
@@ -177,5 +264,12 @@ def section_model(airfoil: str, transition: str = "tripped", reynolds="local", m
 
 
 def family_thickness_range(airfoil: str) -> tuple[float, float]:
+    """Return the smallest and largest cached thickness ratio t/c [-] of ``airfoil``.
+
+    Parameters
+    ----------
+    airfoil : str
+        A key of :data:`AIRFOILS`.
+    """
     ts = sorted(polars(airfoil).keys())
     return ts[0], ts[-1]
