@@ -33,6 +33,40 @@ FLOOR_ETA = 0.05
 
 @dataclass(frozen=True)
 class PointComparison:
+    """One measured propeller point against the model (:func:`compare_propeller`).
+
+    Parameters
+    ----------
+    group : str
+        The data set.
+    J : float
+        Advance ratio [-].
+    rpm : float
+        Rotational speed [rev/min].
+    beta075 : float
+        Blade angle at 0.75R [rad] (NaN where the file gives none).
+    CT_measured : float
+        Measured CT_prop [-].
+    CP_measured : float
+        Measured CP_prop [-].
+    efficiency_measured : float
+        Measured efficiency [-] (the file's, else J CT/CP).
+    CT_model : float
+        Model CT_prop [-].
+    CP_model : float
+        Model CP_prop [-].
+    efficiency_model : float
+        Model efficiency [-].
+    used : bool
+        Counted in the RMS: measured efficiency above the threshold, positive measured thrust and power.
+    state : str
+        The model's flow state.
+    converged : bool
+        The model's solve converged.
+    message : str
+        The model's message.
+    """
+
     group: str
     J: float
     rpm: float
@@ -50,23 +84,54 @@ class PointComparison:
 
     @property
     def CT_error(self) -> float:
+        """Relative CT error (model - measured) / measured [-] (NaN where the measurement is 0)."""
         return (self.CT_model - self.CT_measured) / self.CT_measured if self.CT_measured != 0 else math.nan
 
     @property
     def CP_error(self) -> float:
+        """Relative CP error (model - measured) / measured [-] (NaN where the measurement is 0)."""
         return (self.CP_model - self.CP_measured) / self.CP_measured if self.CP_measured != 0 else math.nan
 
     @property
     def efficiency_error(self) -> float:
+        """Absolute efficiency error, model - measured [-]."""
         return self.efficiency_model - self.efficiency_measured
 
 
 @dataclass(frozen=True)
 class GroupSummary:
-    """RMS errors of one data set over its ``n_used`` points with measured efficiency above the
-    threshold (NaN when none): CT, CP relative; efficiency absolute. ``*_bias`` are the means.
-    ``rms_*_fullscale`` divide by the set's largest measured value instead of each point's own (a
-    diagnostic: the relative error of a point with CT near zero is large for any model)."""
+    """RMS errors of one data set over its ``n_used`` points (NaN when none): CT, CP relative; efficiency absolute.
+
+    Parameters
+    ----------
+    group : str
+        The data set.
+    rpm : float
+        Median rotational speed of its points [rev/min].
+    beta075 : float
+        Blade angle at 0.75R [rad] (NaN where none).
+    n_points : int
+        Points compared.
+    n_used : int
+        Points counted in the RMS (measured efficiency above the threshold).
+    rms_CT : float
+        RMS relative CT error [-].
+    rms_CP : float
+        RMS relative CP error [-].
+    rms_efficiency : float
+        RMS absolute efficiency error [-].
+    bias_CT : float
+        Mean relative CT error [-].
+    bias_CP : float
+        Mean relative CP error [-].
+    bias_efficiency : float
+        Mean efficiency error [-].
+    rms_CT_fullscale : float, optional
+        RMS of (model - measured) / the set's largest measured CT [-] (a diagnostic: the relative
+        error of a point with CT near zero is large for any model).
+    rms_CP_fullscale : float, optional
+        The same for CP [-].
+    """
 
     group: str
     rpm: float
@@ -83,11 +148,38 @@ class GroupSummary:
     rms_CP_fullscale: float = math.nan
 
     def meets_floors(self, ct=FLOOR_CT, cp=FLOOR_CP, eta=FLOOR_ETA) -> bool:
+        """Return whether the set meets the floors (issue 6: RMS CT and CP within 10%, efficiency within 0.05).
+
+        Parameters
+        ----------
+        ct : float, optional
+            Floor on ``rms_CT`` [-] (default 0.10).
+        cp : float, optional
+            Floor on ``rms_CP`` [-] (default 0.10).
+        eta : float, optional
+            Floor on ``rms_efficiency`` [-] (default 0.05).
+        """
         return self.n_used > 0 and self.rms_CT <= ct and self.rms_CP <= cp and self.rms_efficiency <= eta
 
 
 @dataclass(frozen=True)
 class PropellerComparison:
+    """A propeller model compared with measured points (:func:`compare_propeller`).
+
+    Parameters
+    ----------
+    model : str
+        The model's name.
+    physics : str
+        Its physics, in words.
+    points : tuple of PointComparison
+        Every point compared.
+    summary : tuple of GroupSummary
+        One per data set.
+    efficiency_threshold : float
+        Measured efficiency above which points are counted [-].
+    """
+
     model: str
     physics: str
     points: tuple
@@ -95,13 +187,24 @@ class PropellerComparison:
     efficiency_threshold: float
 
     def group(self, name: str) -> GroupSummary:
+        """Return the summary of one data set (KeyError if there is none).
+
+        Parameters
+        ----------
+        name : str
+            The data set's name.
+
+        Returns
+        -------
+        GroupSummary
+        """
         for s in self.summary:
             if s.group == name:
                 return s
         raise KeyError(name)
 
     def table(self) -> str:
-        """Plain-text table of the RMS errors (one line per data set)."""
+        """Return a plain-text table of the RMS errors (one line per data set)."""
         lines = [f"{self.model}: {self.physics}",
                  f"{'data set':>34s} {'rpm':>7s} {'beta':>6s} {'n':>3s} {'CT rms%':>8s} {'CP rms%':>8s} "
                  f"{'eta rms':>8s} {'CT bias%':>9s} {'CP bias%':>9s} {'CT fs%':>7s} {'CP fs%':>7s} {'floors':>6s}"]
@@ -130,7 +233,25 @@ def compare_propeller(model: PropellerModel, measurements, atmosphere: Atmospher
     """Run the model at every measured point and summarise per data set (module docstring).
 
     Points with a blade angle (``beta075`` finite) use it as the collective when the model has no
-    fixed blade angle; a model with a fixed blade angle keeps only the matching points."""
+    fixed blade angle; a model with a fixed blade angle keeps only the matching points.
+
+    Parameters
+    ----------
+    model : PropellerModel
+        The propeller.
+    measurements : iterable of MeasuredPropellerPoint
+        The measured points.
+    atmosphere : Atmosphere, optional
+        Air (default ISA sea level).
+    efficiency_threshold : float, optional
+        Measured efficiency above which a point counts in the RMS [-] (default 0.3).
+    physics : PropellerPhysics, optional
+        Defaults to the model's.
+
+    Returns
+    -------
+    PropellerComparison
+    """
     physics = physics or model.physics
     settings = physics.bemt_settings()
     prep = prepare_rotor(model.rotor, settings)
