@@ -1,7 +1,7 @@
 """Ideal (inverse) design of coaxial rotors: the paper's optimum hover and axial-flight blades.
 
 Leishman & Ananthan (2006), section "Optimum Hovering Coaxial Rotor" (and "Optimal Proprotor in
-Axial Flight"); THEORY.md, "Optimum design":
+Axial Flight"); docs/theory.md and docs/design.md:
 
 * Upper rotor: uniform disk loading, i.e. the linear thrust gradient dCTu/dr = k_u r (k_u = 2 CTu
   without root cut-out), which without tip loss is uniform inflow and the hyperbolic twist
@@ -55,8 +55,28 @@ TORQUE_TOLERANCE = 1e-10  # relative CQu - CQl (the paper: 0.05 %)
 class RotorDesign:
     """The inverse design of one rotor (an isolated rotor, or one rotor of a coaxial).
 
-    ``performance`` is the BEMT solution of the designed blade at the design point (its station
-    rows are those of the design); ``pitch`` = collective + twist [rad] at the stations ``r``."""
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Design stations r = y/R [-] (the BEMT annuli).
+    pitch : numpy.ndarray
+        Pitch = collective + twist [rad] at the stations.
+    target_dCT_dr : numpy.ndarray
+        The target thrust gradient dCT/dr [-] at the stations (:func:`design_targets`).
+    performance : RotorResult
+        The BEMT solution of the designed blade at the design point (its station rows are those of
+        the design).
+    station_flags : numpy.ndarray
+        Per station ``kernels.DESIGN_OK``, ``DESIGN_STALL`` or ``DESIGN_NOT_CONVERGED``.
+    converged : bool
+        Every station reached its target.
+    message : str
+        ``"converged"``, or which stations failed and why.
+    n_iterations : int
+        Newton steps summed over the stations.
+    residual : float
+        Largest relative error of a station's thrust against its target [-].
+    """
 
     r: np.ndarray
     pitch: np.ndarray
@@ -75,16 +95,46 @@ class RotorDesign:
 
     @property
     def twist(self) -> np.ndarray:
+        """Built-in twist [rad]: pitch minus the pitch at r = 0.75."""
         return self.pitch - self.collective
 
 
 @dataclass(frozen=True)
 class IdealCoaxialDesign:
-    """The paper's ideal coaxial rotor for one design point.
+    """The paper's ideal coaxial rotor for one design point (:func:`ideal_coaxial`).
 
-    ``coaxial`` is the designed rotor (twist = pitch - pitch at 0.75 R on each rotor, stored at the
-    design stations); it flies the design point at ``collective_upper`` / ``collective_lower``.
-    ``performance`` is its BEMT solution there (see :func:`ideal_coaxial` for ``design_lift``)."""
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The designed rotor (twist = pitch - pitch at 0.75 R on each rotor, stored at the design
+        stations); it flies the design point at ``collective_upper`` / ``collective_lower``.
+    upper : RotorDesign
+        The upper rotor's design.
+    lower : RotorDesign
+        The lower rotor's design.
+    performance : CoaxialResult
+        Its BEMT solution at the design point (see :func:`ideal_coaxial` for ``design_lift``).
+    target_CT : float
+        System thrust coefficient CW = CTu + CTl [-] of the design point.
+    mode : str
+        ``"torque-balance"`` or ``"equal-thrust"``.
+    wake_contraction : float
+        r_c [-] used.
+    climb_ratio : float
+        lambda_inf [-] of the design point.
+    loading : str
+        ``"uniform-inflow"`` or ``"linear-thrust"``.
+    design_lift : str
+        ``"section"`` or ``"linear"``.
+    converged : bool
+        The thrust split and both rotors' stations converged.
+    message : str
+        ``"converged"``, or why not.
+    n_iterations : int
+        Outer (thrust-split) iterations.
+    residual : float
+        Relative torque imbalance (torque balance) or thrust error [-].
+    """
 
     coaxial: CoaxialRotor
     upper: RotorDesign
@@ -103,38 +153,52 @@ class IdealCoaxialDesign:
 
     @property
     def r(self) -> np.ndarray:
+        """Design stations r = y/R [-] (both rotors')."""
         return self.upper.r
 
     @property
     def pitch_upper(self) -> np.ndarray:
+        """Upper-rotor pitch [rad] at the stations."""
         return self.upper.pitch
 
     @property
     def pitch_lower(self) -> np.ndarray:
+        """Lower-rotor pitch [rad] at the stations."""
         return self.lower.pitch
 
     @property
     def collective_upper(self) -> float:
+        """Upper-rotor pitch at r = 0.75 [rad]."""
         return self.upper.collective
 
     @property
     def collective_lower(self) -> float:
+        """Lower-rotor pitch at r = 0.75 [rad]."""
         return self.lower.collective
 
     @property
     def CT_upper(self) -> float:
+        """Upper-rotor thrust coefficient at the design point [-]."""
         return self.upper.performance.CT
 
     @property
     def CT_lower(self) -> float:
+        """Lower-rotor thrust coefficient at the design point [-]."""
         return self.lower.performance.CT
 
 
 # ---------------------------------------------------------------------------------------------
 def linear_section(section):
-    """The attached-flow (linear-lift) version of a section, as the paper designs with: the lift
-    curve continued without stall (Cl_max/Cl_min moved out of reach), drag and compressibility
-    kept. Only analytic sections can be converted."""
+    """Return the attached-flow (linear-lift) version of a section, as the paper designs with.
+
+    The lift curve is continued without stall (Cl_max/Cl_min moved out of reach), drag and
+    compressibility kept. Only analytic sections can be converted (InputError otherwise).
+
+    Parameters
+    ----------
+    section : AnalyticSection
+        The section.
+    """
     if isinstance(section, AnalyticSection):
         return replace(section, cl_max=10.0, cl_min=-10.0, stall="clip")
     raise InputError("section", section, "an AnalyticSection for design_lift='linear' (use design_lift='section')")
@@ -220,7 +284,17 @@ def _rotor_design(prep, air, targets, lam_in, theta, out, flags, iters, settings
 
 
 def linear_thrust_target(r: np.ndarray, dr: np.ndarray, CT: float) -> np.ndarray:
-    """dCT/dr = k r with k = CT / sum(r dr) (k = 2 CT on a full disk; uniform disk loading)."""
+    """Return dCT/dr = k r with k = CT / sum(r dr) (k = 2 CT on a full disk; uniform disk loading, Eq. 15).
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Annulus mid-points r = y/R [-].
+    dr : numpy.ndarray
+        Annulus widths [-].
+    CT : float
+        The rotor's thrust coefficient [-].
+    """
     return CT * r / float(np.dot(r, dr))
 
 
@@ -228,13 +302,33 @@ def design_targets(prep: PreparedRotor, air: RotorAir, CT: float, lam_in: np.nda
                    settings: BEMTSettings) -> np.ndarray:
     """Target thrust gradient dCT/dr at the annuli for a rotor thrust CT.
 
-    "linear-thrust": dCT/dr = k r (the paper's goal, dCT/dr = 2 CT r on a full disk, kept to the tip
-        also with tip loss);
-    "uniform-inflow": dCT/dr = F k r, the uniform disk loading reduced by the tip-loss factor, for
-        which the momentum balance 4 F lam (lam - lam_in) r = F k r gives a uniform inflow wherever
-        the incoming inflow is uniform (the whole upper rotor; inside and outside r_c on the lower)
-        with or without tip loss. Without tip loss (F = 1) the two are the same.
-    k is found so that the annuli integrate to CT (midpoint rule)."""
+    ``"linear-thrust"``: dCT/dr = k r (the paper's goal, dCT/dr = 2 CT r on a full disk, kept to the
+    tip also with tip loss); ``"uniform-inflow"``: dCT/dr = F k r, the uniform disk loading reduced by
+    the tip-loss factor, for which the momentum balance 4 F lam (lam - lam_in) r = F k r (Eq. 13) gives
+    a uniform inflow wherever the incoming inflow is uniform (the whole upper rotor; inside and outside
+    r_c on the lower) with or without tip loss. Without tip loss (F = 1) the two are the same. k is
+    found so that the annuli integrate to CT (midpoint rule).
+
+    Parameters
+    ----------
+    prep : PreparedRotor
+        The discretised rotor.
+    air : RotorAir
+        Tip speed, density, viscosity and speed of sound of the operating point.
+    CT : float
+        The rotor's thrust coefficient [-].
+    lam_in : numpy.ndarray
+        Incoming inflow ratio at the annuli [-] (lambda_inf, plus the upper wake's on the lower rotor).
+    loading : str
+        ``"uniform-inflow"`` or ``"linear-thrust"``.
+    settings : BEMTSettings
+        Its tip and root loss set F.
+
+    Returns
+    -------
+    numpy.ndarray
+        dCT/dr [-] at the annuli.
+    """
     base = linear_thrust_target(prep.r, prep.dr, CT)
     if loading == "linear-thrust" or settings.tip_loss == "none" and settings.root_loss == "none":
         return base
@@ -262,10 +356,32 @@ def design_targets(prep: PreparedRotor, air: RotorAir, CT: float, lam_in: np.nda
 # ---------------------------------------------------------------------------------------------
 def ideal_rotor(rotor: Rotor, operating: OperatingPoint, CT: float, settings: BEMTSettings = BEMTSettings(),
                 *, loading: str = "uniform-inflow", design_lift: str = "section") -> RotorDesign:
-    """Ideal isolated rotor: pitch giving dCT/dr = k r (uniform disk loading; hyperbolic twist
-    theta = theta_tip / r without tip loss, Eq. 15) at thrust CT and the operating point's climb
-    ratio. The rotor's planform and sections are kept; its twist is replaced. ``loading``: see
-    :func:`design_targets`."""
+    """Ideal isolated rotor: the pitch giving dCT/dr = k r at thrust CT and the operating point's climb ratio.
+
+    Uniform disk loading; without tip loss the hyperbolic twist theta = theta_tip / r of Eq. 15. The
+    rotor's planform and sections are kept; its twist is replaced.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        Supplies the planform (chord, blades, root cut-out, sections).
+    operating : OperatingPoint
+        Rotor speed, air and climb speed.
+    CT : float
+        Thrust coefficient [-] (> 0).
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``, the paper's); ``upper_inflow`` must be "isolated".
+    loading : str, optional
+        ``"uniform-inflow"`` (default) or ``"linear-thrust"`` (:func:`design_targets`).
+    design_lift : str, optional
+        ``"section"`` (default) designs with the blade's own section model (stall included: a target
+        beyond Cl_max is flagged); ``"linear"`` designs with its attached-flow lift curve
+        (:func:`linear_section`; the paper: "a lift-curve slope of 2 pi ... the Glauert correction").
+
+    Returns
+    -------
+    RotorDesign
+    """
     _check_settings(settings)
     choice("design_lift", design_lift, DESIGN_LIFT)
     choice("loading", loading, LOADINGS)
@@ -290,20 +406,41 @@ def ideal_coaxial(coaxial: CoaxialRotor, operating: OperatingPoint, CT: float, m
                   loading: str = "uniform-inflow", design_lift: str = "section") -> IdealCoaxialDesign:
     """The paper's ideal coaxial rotor for a system thrust CT = CTu + CTl (one rotor's disk area).
 
-    coaxial : supplies the planforms (chord, blades, root cut-out, sections) of both rotors; the
-        twist is replaced by the design.
-    operating : rotor speed, air and climb speed (climb ratio lambda_inf; 0 in hover).
-    mode : "torque-balance" (CQu = CQl, the paper's designs) or "equal-thrust" (CTu = CTl).
-    wake_contraction : r_c of the upper wake at the lower rotor (default: the coaxial's); the
-        paper uses 0.707 (ideal) for Harrington rotor 2, 0.82 in hover and 0.95 in axial flight.
-    loading : "uniform-inflow" (default) or "linear-thrust"; identical without tip loss (see
+    Upper rotor Eq. 15 (uniform inflow, hyperbolic twist), lower rotor Eqs. 18-19 (the "double
+    hyperbolic" twist with its break at r_c), the thrust split trimmed by Newton-Raphson on the torque
+    imbalance (module docstring).
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        Supplies the planforms (chord, blades, root cut-out, sections) of both rotors; the twist is
+        replaced by the design.
+    operating : OperatingPoint
+        Rotor speed (both rotors at one speed), air and climb speed (lambda_inf; 0 in hover).
+    CT : float
+        System thrust coefficient [-] (> 0).
+    mode : str, optional
+        ``"torque-balance"`` (CQu = CQl, the paper's designs; default) or ``"equal-thrust"`` (CTu = CTl).
+    wake_contraction : float, optional
+        r_c of the upper wake at the lower rotor [-] (default: the coaxial's); the paper uses 0.707
+        (ideal) for Harrington rotor 2, 0.82 in hover and 0.95 in axial flight.
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``, the paper's); ``upper_inflow`` must be "isolated".
+    loading : str, optional
+        ``"uniform-inflow"`` (default) or ``"linear-thrust"``; identical without tip loss (see
         :func:`design_targets`). With tip loss, "linear-thrust" keeps dCT/dr = k r up to the tip,
-        which needs a high inflow at the upper rotor's tip that the streamtube carries onto the
-        lower rotor just inside r_c; "uniform-inflow" keeps the inflow uniform instead.
-    design_lift : "section" designs with the blade's own section model (stall included: a target
-        beyond Cl_max is flagged); "linear" designs with its attached-flow lift curve (the paper:
-        "a lift-curve slope of 2 pi ... the Glauert correction") and reports the performance of
-        the designed blade with its real sections, retrimmed to the design point.
+        which needs a high inflow at the upper rotor's tip that the streamtube carries onto the lower
+        rotor just inside r_c; "uniform-inflow" keeps the inflow uniform instead.
+    design_lift : str, optional
+        ``"section"`` (default) designs with the blade's own section model (stall included: a target
+        beyond Cl_max is flagged); ``"linear"`` designs with its attached-flow lift curve
+        (:func:`linear_section`; the paper: "a lift-curve slope of 2 pi ... the Glauert correction").
+        With "linear" the performance reported is that of the designed blade with its real sections,
+        retrimmed to the design point.
+
+    Returns
+    -------
+    IdealCoaxialDesign
     """
     _check_settings(settings)
     choice("mode", mode, DESIGN_MODES)
@@ -430,9 +567,32 @@ def _resampled_blade(blade: Blade, r: np.ndarray, twist: np.ndarray, chord: np.n
 def designed_coaxial(template: CoaxialRotor, r: np.ndarray, pitch_upper: np.ndarray, pitch_lower: np.ndarray,
                      wake_contraction: float | None = None, chord_upper: np.ndarray | None = None,
                      chord_lower: np.ndarray | None = None) -> CoaxialRotor:
-    """A coaxial with the given pitch distributions [rad] at stations r as built-in twist
-    (pitch - pitch at r = 0.75, so the collective of each rotor is its 0.75 R pitch); planform and
-    sections from ``template`` unless chords [m] at r are given."""
+    """Return a coaxial with the given pitch distributions at stations r as built-in twist.
+
+    The twist is pitch - pitch at r = 0.75, so the collective of each rotor is its 0.75 R pitch;
+    planform and sections come from ``template`` unless chords are given.
+
+    Parameters
+    ----------
+    template : CoaxialRotor
+        Supplies radius, blades, root cut-out, sections, spacing and index angle.
+    r : numpy.ndarray
+        Stations r = y/R [-].
+    pitch_upper : numpy.ndarray
+        Upper-rotor pitch [rad] at r.
+    pitch_lower : numpy.ndarray
+        Lower-rotor pitch [rad] at r.
+    wake_contraction : float, optional
+        r_c [-] (default the template's).
+    chord_upper : numpy.ndarray, optional
+        Upper-rotor chord [m] at r (default the template's).
+    chord_lower : numpy.ndarray, optional
+        Lower-rotor chord [m] at r (default the template's).
+
+    Returns
+    -------
+    CoaxialRotor
+    """
     pu = np.asarray(pitch_upper, dtype=float)
     pl = np.asarray(pitch_lower, dtype=float)
     tu = pu - float(np.interp(REFERENCE_RADIUS, r, pu))
@@ -446,8 +606,23 @@ def designed_coaxial(template: CoaxialRotor, r: np.ndarray, pitch_upper: np.ndar
 
 @dataclass(frozen=True)
 class HybridDesign:
-    """A weighted average of two ideal designs' pitch distributions (paper, "Hybrid Optimum Blade
-    Design"): pitch = w pitch_a + (1 - w) pitch_b on each rotor."""
+    """A weighted average of two ideal designs' pitch distributions (paper, "Hybrid Optimum Blade Design").
+
+    pitch = w pitch_a + (1 - w) pitch_b on each rotor.
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The hybrid rotor (the blended pitch as twist, :func:`designed_coaxial`).
+    r : numpy.ndarray
+        Stations r = y/R [-].
+    pitch_upper : numpy.ndarray
+        Blended upper-rotor pitch [rad].
+    pitch_lower : numpy.ndarray
+        Blended lower-rotor pitch [rad].
+    weight : float
+        w [-], the weight of design a.
+    """
 
     coaxial: CoaxialRotor
     r: np.ndarray
@@ -457,17 +632,36 @@ class HybridDesign:
 
     @property
     def collective_upper(self) -> float:
+        """Upper-rotor pitch at r = 0.75 [rad]."""
         return float(np.interp(REFERENCE_RADIUS, self.r, self.pitch_upper))
 
     @property
     def collective_lower(self) -> float:
+        """Lower-rotor pitch at r = 0.75 [rad]."""
         return float(np.interp(REFERENCE_RADIUS, self.r, self.pitch_lower))
 
 
 def hybrid_design(a: IdealCoaxialDesign, b: IdealCoaxialDesign, weight: float = 0.5,
                   wake_contraction: float | None = None) -> HybridDesign:
-    """Hybrid blade: w * (pitch of design a) + (1 - w) * (pitch of design b); the paper's example is
-    equally weighted between the hover and axial-flight ideals (w = 0.5)."""
+    """Hybrid blade: w (pitch of design a) + (1 - w) (pitch of design b).
+
+    The paper's example is equally weighted between the hover and axial-flight ideals (w = 0.5).
+
+    Parameters
+    ----------
+    a : IdealCoaxialDesign
+        First design (its planform is kept).
+    b : IdealCoaxialDesign
+        Second design (the same stations).
+    weight : float, optional
+        w in [0, 1] (default 0.5).
+    wake_contraction : float, optional
+        r_c [-] of the hybrid rotor (default design a's).
+
+    Returns
+    -------
+    HybridDesign
+    """
     w = in_range("weight", weight, 0.0, 1.0)
     if a.r.shape != b.r.shape or not np.allclose(a.r, b.r, rtol=0, atol=1e-12):
         raise InputError("b", "design stations", "the same stations as design a (same root cut-out and n_stations)")
@@ -482,9 +676,28 @@ def hybrid_design(a: IdealCoaxialDesign, b: IdealCoaxialDesign, weight: float = 
 
 # ---------------------------------------------------------------------------------------------
 def tapered_chord(radius: float, n_blades: int, solidity: float, taper_ratio: float, root_cutout: float):
-    """Linear chord c(r) with c(root cut-out) / c(tip) = ``taper_ratio``, scaled so that the blade's
-    thrust-weighted solidity 3 int_0^1 sigma r^2 dr (``Blade.solidity``) equals ``solidity``.
-    Returns a callable of r [m]."""
+    """Linear chord c(r) with c(root cut-out) / c(tip) = ``taper_ratio``, scaled to a thrust-weighted solidity.
+
+    The blade's thrust-weighted solidity 3 int_0^1 sigma r^2 dr (``Blade.solidity``) equals ``solidity``.
+
+    Parameters
+    ----------
+    radius : float
+        Tip radius R [m].
+    n_blades : int
+        Number of blades N_b.
+    solidity : float
+        Thrust-weighted solidity sigma_e [-], in (0, 1].
+    taper_ratio : float
+        c(root cut-out) / c(tip) [-], in [0.2, 10].
+    root_cutout : float
+        r_0 [-].
+
+    Returns
+    -------
+    callable
+        c(r) [m] of r = y/R.
+    """
     in_range("taper_ratio", taper_ratio, 0.2, 10.0)
     in_range("solidity", solidity, 0.0, 1.0, low_open=True)
     r0 = float(root_cutout)
@@ -501,14 +714,43 @@ def tapered_chord(radius: float, n_blades: int, solidity: float, taper_ratio: fl
 
 
 def constant_chord(radius: float, n_blades: int, solidity: float) -> float:
-    """Chord [m] of an untapered blade of solidity sigma = N_b c / (pi R)."""
+    """Return the chord [m] of an untapered blade of solidity sigma = N_b c / (pi R).
+
+    Parameters
+    ----------
+    radius : float
+        Tip radius R [m].
+    n_blades : int
+        Number of blades N_b.
+    solidity : float
+        sigma [-].
+    """
     return solidity * math.pi * radius / n_blades
 
 
 def with_planform(coaxial: CoaxialRotor, chord, root_cutout: float | None = None, section=None,
                   n_blades: int | None = None) -> CoaxialRotor:
-    """Same rotors with a new chord (number or callable) and optionally root cut-out / section /
-    blade count; the twist is reset to zero (the designs supply the pitch)."""
+    """Return the same rotors with a new chord and optionally root cut-out, section or blade count.
+
+    The twist is reset to zero (the designs supply the pitch).
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The rotors to change.
+    chord : float or callable
+        Chord [m], a number or a callable of r.
+    root_cutout : float, optional
+        r_0 [-] (default unchanged).
+    section : SectionModel, optional
+        Section model (default unchanged).
+    n_blades : int, optional
+        Number of blades (default unchanged).
+
+    Returns
+    -------
+    CoaxialRotor
+    """
     def blade(b: Blade) -> Blade:
         return Blade(radius=b.radius, n_blades=b.n_blades if n_blades is None else n_blades, chord=chord, twist=0.0,
                      root_cutout=b.root_cutout if root_cutout is None else root_cutout,
