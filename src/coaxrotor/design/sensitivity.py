@@ -3,7 +3,7 @@
 At fixed pitch theta_j and chord c_j of every annulus, the BEMT solves R_j(lam_j; theta_j, c_j,
 lam_in_j) = 0 on each annulus (Eqs. 11-12, 15-19, tip loss iterated). The lower rotor's incoming
 inflow inside r_c is the upper slipstream, lam_in,l = lam_inf + W lam_iu / r_c^2 (Eq. 18, W the
-interpolation of the streamtube mapping, THEORY.md). By the implicit function theorem
+interpolation of the streamtube mapping, docs/theory.md). By the implicit function theorem
 
     d lam_u = -(R_theta d theta_u + R_c d c_u) / R_lam                          (upper)
     d lam_l = -(R_theta d theta_l + R_c d c_l + R_lamin (W d lam_u) / r_c^2) / R_lam  (lower)
@@ -34,7 +34,35 @@ from . import kernels as DK
 
 @dataclass(frozen=True)
 class RotorSensitivity:
-    """One rotor's totals, station values and their derivatives w.r.t. the P design variables."""
+    """One rotor's totals, station values and their derivatives with respect to the P design variables.
+
+    n is the number of annuli, P of design variables (in their own units; pitch in rad, chord in m).
+
+    Parameters
+    ----------
+    CT : float
+        Thrust coefficient [-].
+    CQ : float
+        Torque (= power) coefficient [-].
+    dCT : numpy.ndarray, shape (P,)
+        dCT/dx.
+    dCQ : numpy.ndarray, shape (P,)
+        dCQ/dx.
+    cl : numpy.ndarray, shape (n,)
+        Section lift coefficient [-].
+    dcl : numpy.ndarray, shape (n, P)
+        dcl/dx.
+    alpha : numpy.ndarray, shape (n,)
+        Angle of attack [rad].
+    dalpha : numpy.ndarray, shape (n, P)
+        dalpha/dx [rad per unit x].
+    mach : numpy.ndarray, shape (n,)
+        Section Mach number [-].
+    dmach : numpy.ndarray, shape (n, P)
+        dM/dx.
+    dlam : numpy.ndarray, shape (n, P)
+        d lambda/dx of the annulus inflow.
+    """
 
     CT: float
     CQ: float
@@ -51,6 +79,24 @@ class RotorSensitivity:
 
 @dataclass(frozen=True)
 class CoaxialSensitivity:
+    """Both rotors' sensitivities at one design (:func:`coaxial_sensitivities`).
+
+    Parameters
+    ----------
+    upper : RotorSensitivity
+        The upper rotor's.
+    lower : RotorSensitivity
+        The lower rotor's.
+    out_upper : numpy.ndarray
+        Station rows (``bemt.kernels.O_*``) of the upper rotor's solution.
+    out_lower : numpy.ndarray
+        Station rows of the lower rotor's solution.
+    lam_in_lower : numpy.ndarray
+        The lower rotor's incoming inflow [-] (Eq. 18).
+    converged : bool
+        Every annulus of both rotors converged.
+    """
+
     upper: RotorSensitivity
     lower: RotorSensitivity
     out_upper: np.ndarray  # station rows (kernels.O_*) of the solution
@@ -60,15 +106,37 @@ class CoaxialSensitivity:
 
     @property
     def CT(self) -> float:
+        """System thrust coefficient CTu + CTl [-]."""
         return self.upper.CT + self.lower.CT
 
     @property
     def CP(self) -> float:
+        """System power coefficient CQu + CQl [-] (CP = CQ)."""
         return self.upper.CQ + self.lower.CQ
 
 
 def interpolation_matrix(prep: PreparedCoaxial, idx, w, inside, wake_contraction: float, settings: BEMTSettings):
-    """W / r_c^2: d lam_in,lower / d lam_upper (n_lower x n_upper), for the lower-inflow model in use."""
+    """Return W / r_c^2 = d lam_in,lower / d lam_upper for the lower-inflow model in use (Eq. 18).
+
+    Parameters
+    ----------
+    prep : PreparedCoaxial
+        The discretised coaxial.
+    idx : numpy.ndarray
+        Per lower station, the upper station below the streamtube point (``lower_incoming_inflow``).
+    w : numpy.ndarray
+        The interpolation weight towards ``idx + 1``.
+    inside : numpy.ndarray of bool
+        Lower stations inside the upper wake (r < r_c).
+    wake_contraction : float
+        r_c [-].
+    settings : BEMTSettings
+        Its ``lower_inflow`` model ("disk-average" maps the upper rotor's mean inflow).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_lower, n_upper)
+    """
     nl, nu = prep.lower.r.size, prep.upper.r.size
     M = np.zeros((nl, nu))
     rc2 = wake_contraction**2
@@ -131,9 +199,46 @@ def _rotor_sens(prep_rotor, air, out, P, Jt, Jc, dlam_in, settings) -> RotorSens
 
 def coaxial_sensitivities(prep: PreparedCoaxial, air: RotorAir, theta_u, chord_u, theta_l, chord_l, Jtu, Jcu, Jtl, Jcl,
                           settings: BEMTSettings, wake_contraction: float, guesses=None) -> CoaxialSensitivity:
-    """Solve the coaxial at per-station pitch [rad] and chord [m] of both rotors and return totals,
-    station cl / alpha / Mach and their derivatives w.r.t. the design variables whose Jacobians are
-    Jt* = d theta/dx and Jc* = d chord/dx (n x P each)."""
+    """Solve the coaxial at given per-station pitch and chord and return totals, station values and their derivatives.
+
+    Derivatives of CT, CQ and the station cl, alpha, Mach of both rotors with respect to the design
+    variables x whose Jacobians are Jt* = d theta/dx and Jc* = d chord/dx (module docstring: implicit
+    function theorem on Eqs. 11-12, 15-19). Swirl, the lower-induced upper inflow and the "developed"
+    lower inflow are refused (InputError).
+
+    Parameters
+    ----------
+    prep : PreparedCoaxial
+        The discretised coaxial.
+    air : RotorAir
+        Tip speed, density, viscosity, speed of sound and climb ratio of the operating point.
+    theta_u : numpy.ndarray
+        Upper-rotor pitch [rad] per station.
+    chord_u : numpy.ndarray
+        Upper-rotor chord [m] per station.
+    theta_l : numpy.ndarray
+        Lower-rotor pitch [rad] per station.
+    chord_l : numpy.ndarray
+        Lower-rotor chord [m] per station.
+    Jtu : numpy.ndarray, shape (n_upper, P)
+        d theta_u / dx.
+    Jcu : numpy.ndarray, shape (n_upper, P)
+        d chord_u / dx.
+    Jtl : numpy.ndarray, shape (n_lower, P)
+        d theta_l / dx.
+    Jcl : numpy.ndarray, shape (n_lower, P)
+        d chord_l / dx.
+    settings : BEMTSettings
+        BEMT settings (no swirl, isolated upper rotor, a prescribed-contraction lower inflow).
+    wake_contraction : float
+        r_c [-].
+    guesses : tuple, optional
+        Starting inflows (upper, lower) for the station solves (None: the solver's own).
+
+    Returns
+    -------
+    CoaxialSensitivity
+    """
     if settings.swirl:
         raise InputError("settings.swirl", settings.swirl, "false (the design gradients do not include swirl)")
     if getattr(settings, "upper_inflow", "isolated") != "isolated":
