@@ -41,7 +41,25 @@ MAX_DIFFERENTIAL = math.radians(15.0)
 
 @dataclass(frozen=True)
 class BalancedPoint:
-    """One torque-balanced operating point at a mean collective (or the reason it failed)."""
+    """One torque-balanced operating point at a mean collective (or the reason it failed).
+
+    Parameters
+    ----------
+    mean_collective : float
+        theta_0 = (theta_u + theta_l) / 2 [rad].
+    climb_ratio : float
+        lambda_inf [-].
+    result : CoaxialResult or None
+        The coaxial solution at the returned differential collective.
+    torque_balanced : bool
+        A differential collective within +-15 deg balanced the torques.
+    message : str
+        ``"converged"``, or why not.
+    n_iterations : int, optional
+        Coaxial solves used.
+    residual : float, optional
+        |CQu - CQl| / CQu at the returned point [-].
+    """
 
     mean_collective: float  # [rad]
     climb_ratio: float
@@ -53,20 +71,42 @@ class BalancedPoint:
 
     @property
     def converged(self) -> bool:
+        """Alias of :attr:`ok`."""
         return self.ok
 
     @property
     def ok(self) -> bool:
+        """The torque balance was met and the BEMT solution converged."""
         return self.torque_balanced and self.result is not None and self.result.converged
 
 
 def torque_balanced(coaxial, operating: OperatingPoint, mean_collective: float,
                     settings: BEMTSettings = BEMTSettings(),
                     delta_guess: float = 0.0) -> BalancedPoint:
-    """Solve the differential collective delta for CQu = CQl at the mean collective theta_0, with the
-    trim driver (:func:`coaxrotor.controls.solve_scalar`): Newton on the relative imbalance with the
-    BEMT's exact derivative d(CQu - CQl)/d delta = dCQu/dtheta_u - dCQl/dtheta_u + dCQl/dtheta_l, then
-    a scan of |delta| <= 15 deg and Brent's method, taking the balance nearest ``delta_guess``."""
+    """Solve the differential collective delta for CQu = CQl at the mean collective theta_0.
+
+    With the trim driver (:func:`coaxrotor.controls.solve_scalar`): Newton on the relative imbalance
+    with the BEMT's exact derivative d(CQu - CQl)/d delta = dCQu/dtheta_u - dCQl/dtheta_u + dCQl/dtheta_l,
+    then a scan of |delta| <= 15 deg and Brent's method, taking the balance nearest ``delta_guess``.
+    theta_u = theta_0 + delta, theta_l = theta_0 - delta.
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor or PreparedCoaxial
+        The coaxial (prepared once by :func:`balanced_sweep`).
+    operating : OperatingPoint
+        Flight condition.
+    mean_collective : float
+        theta_0 [rad].
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``).
+    delta_guess : float, optional
+        Starting (and preferred) differential collective [rad] (default 0).
+
+    Returns
+    -------
+    BalancedPoint
+    """
     prep = prepare_coaxial(coaxial, settings)
     li = operating.climb_ratio(prep.upper.radius)
     air = RotorAir(operating, prep.upper.radius)
@@ -99,7 +139,23 @@ def _imbalance(res) -> float:
 
 def balanced_sweep(coaxial, operating: OperatingPoint, mean_collectives: Sequence[float],
                    settings: BEMTSettings = BEMTSettings()) -> list[BalancedPoint]:
-    """Torque-balanced points over mean collectives at one operating point (continuation in delta)."""
+    """Torque-balanced points over mean collectives at one operating point (continuation in delta).
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The coaxial.
+    operating : OperatingPoint
+        Flight condition.
+    mean_collectives : sequence of float
+        theta_0 values [rad].
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``).
+
+    Returns
+    -------
+    list of BalancedPoint
+    """
     prep = prepare_coaxial(coaxial, settings)
     pts = []
     guess = 0.0
@@ -113,8 +169,52 @@ def balanced_sweep(coaxial, operating: OperatingPoint, mean_collectives: Sequenc
 
 @dataclass(frozen=True)
 class AxialMap:
-    """A (mean collective x tip speed ratio) map of torque-balanced points (arrays [i_collective, j_ratio];
-    NaN where no valid torque-balanced point with positive thrust exists)."""
+    """A (mean collective x tip speed ratio) map of torque-balanced points.
+
+    The arrays are indexed [i_collective, j_ratio]; NaN where no valid torque-balanced point with
+    positive thrust exists.
+
+    Parameters
+    ----------
+    mean_collective : numpy.ndarray
+        theta_0 values [rad].
+    climb_ratio : numpy.ndarray
+        lambda_inf values [-].
+    CT : numpy.ndarray
+        System thrust coefficient [-].
+    CT_upper : numpy.ndarray
+        Upper-rotor thrust coefficient [-].
+    CT_lower : numpy.ndarray
+        Lower-rotor thrust coefficient [-].
+    CP : numpy.ndarray
+        System power coefficient [-].
+    CP_upper : numpy.ndarray
+        Upper-rotor power coefficient [-].
+    CP_lower : numpy.ndarray
+        Lower-rotor power coefficient [-].
+    eta : numpy.ndarray
+        System propulsive efficiency, Eq. 31 [-].
+    eta_upper : numpy.ndarray
+        Upper-rotor efficiency, Eq. 32 [-].
+    eta_lower : numpy.ndarray
+        Lower-rotor efficiency, Eq. 33 [-].
+    eta_composite : numpy.ndarray
+        Composite efficiency, Eq. 35 [-].
+    FM_thrust_sharing : numpy.ndarray
+        Figure of merit, Eq. 30 [-] (meaningful at lambda_inf = 0).
+    FM_coleman : numpy.ndarray
+        Figure of merit, Eq. 23 [-].
+    FM_upper : numpy.ndarray
+        Upper rotor's own FM [-].
+    FM_lower : numpy.ndarray
+        Lower rotor's own FM [-].
+    torque_balanced : numpy.ndarray
+        Whether each point is valid (bool).
+    stalled_fraction : numpy.ndarray
+        Span fraction of both rotors with |alpha| past the section's stall angle [-].
+    message : numpy.ndarray
+        Per point, 'converged' or why not (str).
+    """
 
     mean_collective: np.ndarray  # [rad]
     climb_ratio: np.ndarray
@@ -137,7 +237,7 @@ class AxialMap:
     message: np.ndarray  # str per point
 
     def rows(self):
-        """(header, rows) for a CSV."""
+        """Return the map as a CSV table: ``(header, rows)``, one row per point, collectives in degrees."""
         header = ["mean_collective_deg", "climb_ratio", "torque_balanced", "CT", "CT_upper", "CT_lower", "CP",
                   "CP_upper", "CP_lower", "eta", "eta_upper", "eta_lower", "eta_composite", "FM_thrust_sharing",
                   "FM_coleman", "FM_upper", "FM_lower", "stalled_fraction", "message"]
@@ -175,9 +275,27 @@ def _stall_angles_for(coaxial: CoaxialRotor):
 def axial_map(coaxial: CoaxialRotor, operating_for: Callable[[float], OperatingPoint],
               mean_collectives: Sequence[float], climb_ratios: Sequence[float],
               settings: BEMTSettings = BEMTSettings()) -> AxialMap:
-    """Torque-balanced performance over mean collectives and tip speed ratios lambda_inf
-    (``operating_for(lambda_inf)`` gives the operating point). Points with negative system thrust
-    are marked (brake/windmill states are not propulsive)."""
+    """Torque-balanced performance over mean collectives and tip speed ratios lambda_inf (Eqs. 23, 30-35).
+
+    Points with negative thrust of either rotor are marked (brake/windmill states are not propulsive).
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The coaxial.
+    operating_for : callable
+        ``operating_for(lambda_inf) -> OperatingPoint``.
+    mean_collectives : sequence of float
+        theta_0 values [rad].
+    climb_ratios : sequence of float
+        lambda_inf values [-].
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``).
+
+    Returns
+    -------
+    AxialMap
+    """
     prep = prepare_coaxial(coaxial, settings)
     th = np.asarray(mean_collectives, dtype=float)
     li = np.asarray(climb_ratios, dtype=float)
@@ -225,7 +343,23 @@ def axial_map(coaxial: CoaxialRotor, operating_for: Callable[[float], OperatingP
 
 @dataclass(frozen=True)
 class IsolatedMap:
-    """Isolated-rotor performance over collectives and tip speed ratios (NaN for negative thrust)."""
+    """Isolated-rotor performance over collectives and tip speed ratios (NaN for negative thrust).
+
+    Arrays indexed [i_collective, j_ratio].
+
+    Parameters
+    ----------
+    collective : numpy.ndarray
+        Collectives [rad].
+    climb_ratio : numpy.ndarray
+        lambda_inf values [-].
+    CT : numpy.ndarray
+        Thrust coefficient [-].
+    CP : numpy.ndarray
+        Power coefficient [-].
+    eta : numpy.ndarray
+        Propulsive efficiency [-].
+    """
 
     collective: np.ndarray
     climb_ratio: np.ndarray
@@ -234,6 +368,7 @@ class IsolatedMap:
     eta: np.ndarray
 
     def rows(self):
+        """Return the map as a CSV table: ``(header, rows)``, collectives in degrees."""
         header = ["collective_deg", "climb_ratio", "CT", "CP", "eta"]
         rows = [[math.degrees(self.collective[i]), float(self.climb_ratio[j]), float(self.CT[i, j]),
                  float(self.CP[i, j]), float(self.eta[i, j])]
@@ -243,7 +378,25 @@ class IsolatedMap:
 
 def isolated_map(rotor: Rotor, operating_for: Callable[[float], OperatingPoint], collectives: Sequence[float],
                  climb_ratios: Sequence[float], settings: BEMTSettings = BEMTSettings()) -> IsolatedMap:
-    """The rotor alone (e.g. the upper rotor of a coaxial, Figs. 38-39) at fixed collectives."""
+    """The rotor alone (e.g. the upper rotor of a coaxial, Figs. 38-39) at fixed collectives.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The rotor.
+    operating_for : callable
+        ``operating_for(lambda_inf) -> OperatingPoint``.
+    collectives : sequence of float
+        Collectives [rad].
+    climb_ratios : sequence of float
+        lambda_inf values [-].
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``).
+
+    Returns
+    -------
+    IsolatedMap
+    """
     if not isinstance(rotor, Rotor):
         raise InputError("rotor", rotor, "a coaxrotor.Rotor")
     prep = prepare_rotor(rotor, settings)
