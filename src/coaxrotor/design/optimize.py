@@ -65,10 +65,21 @@ KS_RHO = 400.0  # [1/rad] KS aggregation parameter
 class DesignCondition:
     """One flight condition of a multi-point design.
 
-    name : label; CT : required system thrust coefficient CTu + CTl (one rotor's disk area);
-    operating : rotor speed, air and axial speed; metric : "FM" (Eq. 30), "eta" (Eq. 31) or
-    "composite" (Eq. 35); weight : weight in the objective (> 0); wake_contraction : r_c at this
-    condition (the paper: 0.82 in hover, 0.95 in axial flight)."""
+    Parameters
+    ----------
+    name : str
+        Label.
+    CT : float
+        Required system thrust coefficient CTu + CTl [-] (one rotor's disk area; > 0).
+    operating : OperatingPoint
+        Rotor speed (both rotors at one speed), air and axial speed.
+    metric : str, optional
+        ``"FM"`` (Eq. 30; default), ``"eta"`` (Eq. 31; needs an axial speed) or ``"composite"`` (Eq. 35).
+    weight : float, optional
+        Weight in the objective (> 0; default 1).
+    wake_contraction : float, optional
+        r_c [-] at this condition (default 0.82; the paper: 0.82 in hover, 0.95 in axial flight).
+    """
 
     name: str
     CT: float
@@ -96,9 +107,28 @@ class DesignCondition:
 
 @dataclass(frozen=True)
 class Parameterisation:
-    """Smooth low-dimensional blade description (see the module docstring). ``monotone_chord``
-    constrains the chord spline coefficients to be non-increasing from root to tip (which makes the
-    chord itself non-increasing: a tapered, manufacturable planform)."""
+    """Smooth low-dimensional blade description (see the module docstring).
+
+    Parameters
+    ----------
+    n_twist : int, optional
+        B-spline coefficients of each rotor's twist (>= 4; default 8).
+    n_chord : int, optional
+        B-spline coefficients of each rotor's chord (>= 4; default 6).
+    twist_limit : float, optional
+        Bound on the twist coefficients, +-[rad] (default 60 deg).
+    chord_min : float, optional
+        Lower bound on the chord coefficients, times the reference chord [-] (default 0.4).
+    chord_max : float, optional
+        Upper bound on the chord coefficients, times the reference chord [-] (default 2.5).
+    collective_range : tuple of float, optional
+        Bounds of the collectives [rad] (default -20 .. 85 deg).
+    solidity_split : bool, optional
+        Hold only the net solidity, letting it split between the rotors (default False: each rotor's).
+    monotone_chord : bool, optional
+        Constrain the chord coefficients to be non-increasing from root to tip, which makes the chord
+        itself non-increasing: a tapered, manufacturable planform (default True).
+    """
 
     n_twist: int = 8
     n_chord: int = 6
@@ -144,7 +174,21 @@ def _basis(x: np.ndarray, a: float, b: float, n: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class BladeGeometry:
-    """Pitch relative to 0.75 R [rad] and chord [m] of both rotors at stations r."""
+    """Pitch relative to 0.75 R and chord of both rotors at stations r.
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Stations r = y/R [-].
+    twist_upper : numpy.ndarray
+        Upper-rotor twist (pitch relative to 0.75 R) [rad].
+    twist_lower : numpy.ndarray
+        Lower-rotor twist [rad].
+    chord_upper : numpy.ndarray
+        Upper-rotor chord [m].
+    chord_lower : numpy.ndarray
+        Lower-rotor chord [m].
+    """
 
     r: np.ndarray
     twist_upper: np.ndarray
@@ -155,6 +199,44 @@ class BladeGeometry:
 
 @dataclass(frozen=True)
 class ConditionPerformance:
+    """A design at one condition, trimmed by the package's standard trim (:func:`condition_performance`).
+
+    Parameters
+    ----------
+    name : str
+        The condition.
+    metric : str
+        Its metric name.
+    value : float
+        The metric [-] (NaN where no valid torque-balanced, positive-thrust point exists).
+    CT : float
+        System thrust coefficient [-].
+    CT_upper : float
+        Upper-rotor thrust coefficient [-].
+    CT_lower : float
+        Lower-rotor thrust coefficient [-].
+    CP : float
+        System power coefficient [-].
+    torque_imbalance : float
+        (CQu - CQl) / CQu [-].
+    FM : float
+        Eq. 30 [-] (NaN in axial flight).
+    eta : float
+        Eq. 31 [-].
+    eta_composite : float
+        Eq. 35 [-].
+    collective_upper : float
+        Upper collective [rad].
+    collective_lower : float
+        Lower collective [rad].
+    min_stall_margin : float
+        Smallest alpha_lim - alpha over the stations [rad] (< 0: beyond Cl_max - margin).
+    converged : bool
+        The trim converged.
+    message : str
+        The trim's message.
+    """
+
     name: str
     metric: str
     value: float  # the metric
@@ -175,9 +257,41 @@ class ConditionPerformance:
 
 @dataclass(frozen=True)
 class OptimisationResult:
-    """Outcome of :func:`optimise`. ``coaxial`` is the best feasible design (or, when none was
-    feasible, the least infeasible one); ``performance`` holds it at each condition, trimmed by the
-    package's standard trim; ``start`` the same for the starting design."""
+    """Outcome of :func:`optimise`.
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The best feasible design (or, when none was feasible, the least infeasible one).
+    geometry : BladeGeometry
+        Its twist and chord at the annuli.
+    objective : float
+        Weighted mean metric of the design [-] (standard trim).
+    performance : tuple of ConditionPerformance
+        The design at each condition, trimmed by the package's standard trim.
+    start_objective : float
+        The same for the starting design.
+    start_performance : tuple of ConditionPerformance
+        The starting design at each condition.
+    feasible : bool
+        The design meets every constraint.
+    converged : bool
+        SLSQP converged to a feasible point.
+    message : str
+        ``"converged"``, or what happened.
+    n_iterations : int
+        SLSQP iterations.
+    n_evaluations : int
+        Problem evaluations.
+    residual : float
+        Largest scaled constraint violation of the returned design.
+    history : tuple
+        (objective, violation) per SLSQP iteration.
+    wall_time : float
+        Wall time [s].
+    x : numpy.ndarray
+        The design vector.
+    """
 
     coaxial: CoaxialRotor
     geometry: BladeGeometry
@@ -225,8 +339,25 @@ def _section_of(blade: Blade):
 
 
 class Problem:
-    """A multi-point design problem (see :func:`optimise`); evaluates objective, constraints and
-    their exact gradients at a design vector."""
+    """A multi-point design problem (see :func:`optimise`): objective, constraints and their exact gradients at a design vector.
+
+    Parameters
+    ----------
+    template : CoaxialRotor
+        Planform family (radius, blades, root cut-out, one section per blade) of both rotors.
+    conditions : sequence of DesignCondition
+        The flight conditions.
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``; no swirl).
+    parameterisation : Parameterisation, optional
+        The blade description.
+    solidity : float, optional
+        Thrust-weighted solidity per rotor to hold [-] (default: the template's mean).
+    cl_max : float, optional
+        Maximum lift coefficient [-] (default: the section's).
+    cl_margin : float, optional
+        Lift limit cl <= cl_max - cl_margin [-] (default 0.1).
+    """
 
     def __init__(self, template: CoaxialRotor, conditions: Sequence[DesignCondition],
                  settings: BEMTSettings = BEMTSettings(), parameterisation: Parameterisation = Parameterisation(),
@@ -304,6 +435,7 @@ class Problem:
 
     # ---- variables ------------------------------------------------------------------------------
     def bounds(self):
+        """Return the (low, high) bounds of every design variable."""
         P = self.par
         b = []
         b += [(-P.twist_limit, P.twist_limit)] * P.n_twist + [(P.chord_min, P.chord_max)] * P.n_chord
@@ -312,17 +444,55 @@ class Problem:
         return b
 
     def geometry(self, x) -> BladeGeometry:
+        """Return the twist [rad] and chord [m] of both rotors at the annuli for a design vector.
+
+        Parameters
+        ----------
+        x : array_like
+            Design vector.
+
+        Returns
+        -------
+        BladeGeometry
+        """
         x = np.asarray(x, dtype=float)
         return BladeGeometry(self.r, self.Bt @ x[self.sl["tu"]], self.Bt @ x[self.sl["tl"]],
                              self.c_ref * (self.Bc @ x[self.sl["cu"]]), self.c_ref * (self.Bc @ x[self.sl["cl"]]))
 
     def collectives(self, x, i):
+        """Return the (upper, lower) collectives [rad] of condition ``i`` in the design vector.
+
+        Parameters
+        ----------
+        x : array_like
+            Design vector.
+        i : int
+            Condition index.
+        """
         k = self.n_shape + 2 * i
         return float(x[k]), float(x[k + 1])
 
     def fit(self, twist_upper, twist_lower, chord_upper, chord_lower, collectives) -> np.ndarray:
-        """Least-squares design vector for given station twist (relative to 0.75R) [rad], chord [m]
-        and per-condition (upper, lower) collectives [rad]; clipped to the bounds."""
+        """Least-squares design vector for given station twist, chord and per-condition collectives; clipped to the bounds.
+
+        Parameters
+        ----------
+        twist_upper : numpy.ndarray
+            Upper-rotor twist relative to 0.75 R [rad] at the annuli.
+        twist_lower : numpy.ndarray
+            Lower-rotor twist [rad].
+        chord_upper : numpy.ndarray
+            Upper-rotor chord [m].
+        chord_lower : numpy.ndarray
+            Lower-rotor chord [m].
+        collectives : sequence of (float, float)
+            (upper, lower) collective [rad] per condition.
+
+        Returns
+        -------
+        numpy.ndarray
+            The design vector.
+        """
         x = np.zeros(self.n_x)
         x[self.sl["tu"]] = np.linalg.lstsq(self.Bt, twist_upper, rcond=None)[0]
         x[self.sl["tl"]] = np.linalg.lstsq(self.Bt, twist_lower, rcond=None)[0]
@@ -337,7 +507,19 @@ class Problem:
 
     # ---- evaluation ------------------------------------------------------------------------------
     def evaluate(self, x):
-        """(objective, grad, eq, eq_jac, ineq, ineq_jac, per-condition data) at x (cached)."""
+        """Evaluate objective, constraints and their gradients at ``x`` (cached for the last x).
+
+        Parameters
+        ----------
+        x : array_like
+            Design vector.
+
+        Returns
+        -------
+        tuple
+            ``(objective, grad, eq, eq_jac, ineq, ineq_jac, per-condition data, violation)``: the objective
+            is minus the weighted mean metric; constraints as SLSQP takes them (eq = 0, ineq >= 0).
+        """
         x = np.asarray(x, dtype=float)
         key = x.tobytes()
         if key == self._cache_key:
@@ -434,8 +616,20 @@ class Problem:
 
     # ---- export ----------------------------------------------------------------------------------
     def coaxial(self, x) -> CoaxialRotor:
-        """The design as a CoaxialRotor (twist and chord tabulated at the root cut-out, the annulus
-        midpoints and the tip; exact at the annuli of the same discretisation)."""
+        """Return the design as a CoaxialRotor.
+
+        Twist and chord are tabulated at the root cut-out, the annulus midpoints and the tip (exact at
+        the annuli of the same discretisation).
+
+        Parameters
+        ----------
+        x : array_like
+            Design vector.
+
+        Returns
+        -------
+        CoaxialRotor
+        """
         st = np.concatenate([[self.r0], self.r, [1.0]])
         x = np.asarray(x, dtype=float)
         Bt = _basis(st, self.r0, 1.0, self.par.n_twist) - _basis(np.array([REFERENCE_RADIUS]), self.r0, 1.0,
@@ -498,8 +692,23 @@ def _metric(metric, ctu, ctl, dctu, dctl, CP, dCP, li):
 # ---------------------------------------------------------------------------------------------
 def condition_performance(coaxial: CoaxialRotor, condition: DesignCondition, settings: BEMTSettings,
                           alpha_limit=None) -> ConditionPerformance:
-    """A design at one condition, trimmed (torque balance at the required thrust) by the package's
-    standard trim, with the condition's metric."""
+    """A design at one condition, trimmed (torque balance at the required thrust) by the package's standard trim, with the condition's metric.
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The design.
+    condition : DesignCondition
+        The condition (its r_c is applied).
+    settings : BEMTSettings
+        BEMT settings.
+    alpha_limit : tuple, optional
+        ``(mach grid, alpha_lim [rad])`` for the stall margin (None: NaN margin).
+
+    Returns
+    -------
+    ConditionPerformance
+    """
     from ..trim import trim_coaxial
 
     res = trim_coaxial(coaxial.with_wake_contraction(condition.wake_contraction), condition.operating, condition.CT,
@@ -521,6 +730,15 @@ def condition_performance(coaxial: CoaxialRotor, condition: DesignCondition, set
 
 
 def objective_of(performances, conditions) -> float:
+    """Return the weighted mean of the conditions' metrics, sum w_i m_i / sum w_i [-].
+
+    Parameters
+    ----------
+    performances : sequence of ConditionPerformance
+        One per condition.
+    conditions : sequence of DesignCondition
+        Their weights.
+    """
     wsum = sum(c.weight for c in conditions)
     return sum(c.weight * p.value for p, c in zip(performances, conditions)) / wsum
 
@@ -532,16 +750,39 @@ def optimise(template: CoaxialRotor, conditions: Sequence[DesignCondition], star
              progress: Callable[[int, float, float], None] | None = None) -> OptimisationResult:
     """Multi-point optimisation of twist and chord of both rotors (see the module docstring).
 
-    template : planform family (radius, blades, root cut-out, sections) of both rotors.
-    conditions : the flight conditions with their required thrust, metric and weight.
-    start : a starting design (e.g. the paper's hybrid blade); its twist and chord are fitted to
-        the parameterisation and each condition trimmed for the starting collectives.
-    solidity : thrust-weighted solidity per rotor to hold (default: the template's mean).
-    cl_max, cl_margin : the lift limit cl <= cl_max - cl_margin (default cl_max: the section's).
-    require_improvement : also constrain every condition's metric to be at least the start
-        design's (a Pareto improvement on every condition rather than only on the weighted sum).
-    progress : called as progress(iteration, objective, constraint violation) after every SLSQP
-        iteration (the CLI shows it with tqdm); physics code does not print.
+    Parameters
+    ----------
+    template : CoaxialRotor
+        Planform family (radius, blades, root cut-out, sections) of both rotors.
+    conditions : sequence of DesignCondition
+        The flight conditions with their required thrust, metric and weight.
+    start : CoaxialRotor
+        A starting design (e.g. the paper's hybrid blade); its twist and chord are fitted to the
+        parameterisation and each condition trimmed for the starting collectives.
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``; no swirl).
+    parameterisation : Parameterisation, optional
+        The blade description (default ``Parameterisation()``).
+    solidity : float, optional
+        Thrust-weighted solidity per rotor to hold [-] (default: the template's mean).
+    cl_max : float, optional
+        Maximum lift coefficient [-] (default: the section's).
+    cl_margin : float, optional
+        The lift limit is cl <= cl_max - cl_margin (default 0.1).
+    max_iterations : int, optional
+        SLSQP iterations (default 150).
+    tolerance : float, optional
+        SLSQP's ``ftol`` (default 1e-9).
+    require_improvement : bool, optional
+        Also constrain every condition's metric to be at least the start design's (a Pareto
+        improvement on every condition rather than only on the weighted sum). Default False.
+    progress : callable, optional
+        Called as ``progress(iteration, objective, constraint violation)`` after every SLSQP iteration
+        (the CLI shows it with tqdm); physics code does not print.
+
+    Returns
+    -------
+    OptimisationResult
     """
     t0 = time.perf_counter()
     prob = Problem(template, conditions, settings, parameterisation, solidity, cl_max, cl_margin)
@@ -625,10 +866,37 @@ def optimise_multistart(template: CoaxialRotor, conditions: Sequence[DesignCondi
                         settings: BEMTSettings = BEMTSettings(), parameterisation: Parameterisation = Parameterisation(),
                         *, scheduler: str | None = "synchronous", workers: int | None = None, client=None,
                         **kwargs) -> tuple[OptimisationResult, ...]:
-    """:func:`optimise` from several starting designs, scheduled on the sweep engine
-    (:func:`coaxrotor.sweep.runner.map_tasks`: in this process by default, ``scheduler=None`` a local
-    Dask cluster, an address a cluster, or ``client``). Returns the results best first: feasible
-    before infeasible, then by objective. ``kwargs`` go to :func:`optimise` (not ``progress``)."""
+    """:func:`optimise` from several starting designs, scheduled on the sweep engine.
+
+    :func:`coaxrotor.sweep.runner.map_tasks`: in this process by default, ``scheduler=None`` a local
+    Dask cluster, an address a cluster, or ``client``.
+
+    Parameters
+    ----------
+    template : CoaxialRotor
+        Planform family of both rotors.
+    conditions : sequence of DesignCondition
+        The flight conditions.
+    starts : sequence of CoaxialRotor
+        Starting designs (at least one).
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``; no swirl).
+    parameterisation : Parameterisation, optional
+        The blade description (default ``Parameterisation()``).
+    scheduler : str or None, optional
+        ``"synchronous"`` (default), None (a local Dask cluster) or a scheduler address.
+    workers : int, optional
+        Worker processes of a local cluster.
+    client : distributed.Client, optional
+        A client to use.
+    **kwargs
+        Passed to :func:`optimise` (not ``progress``).
+
+    Returns
+    -------
+    tuple of OptimisationResult
+        Best first: feasible before infeasible, then by objective.
+    """
     from ..sweep.runner import map_tasks
 
     if not starts:
@@ -675,14 +943,30 @@ START_KINDS = ("hybrid", "ideal", "template")
 
 def starting_design(template: CoaxialRotor, conditions: Sequence[DesignCondition],
                     settings: BEMTSettings = BEMTSettings(), kind: str = "hybrid", weight: float = 0.5) -> CoaxialRotor:
-    """A starting design for :func:`optimise`.
+    """Return a starting design for :func:`optimise`.
 
-    "hybrid": the paper's hybrid blade, ``weight`` x the ideal design for the first hover condition
-        + (1 - weight) x the ideal design for the first axial-flight condition (the ideal for the only
-        one when all conditions are of one kind);
-    "ideal": the ideal design for the first condition;
-    "template": the template's own twist and chord.
-    The ideals use the attached-flow lift curve of analytic sections (as the paper designs)."""
+    The ideals use the attached-flow lift curve of analytic sections (as the paper designs).
+
+    Parameters
+    ----------
+    template : CoaxialRotor
+        Planform family of both rotors.
+    conditions : sequence of DesignCondition
+        The flight conditions.
+    settings : BEMTSettings, optional
+        BEMT settings (default ``BEMTSettings()``; no swirl).
+    kind : str, optional
+        ``"hybrid"`` (default): the paper's hybrid blade, ``weight`` x the ideal design for the first
+        hover condition + (1 - weight) x the ideal design for the first axial-flight condition (the
+        ideal for the only one when all conditions are of one kind); ``"ideal"``: the ideal design for
+        the first condition; ``"template"``: the template's own twist and chord.
+    weight : float, optional
+        The hybrid's weight of the hover ideal (default 0.5).
+
+    Returns
+    -------
+    CoaxialRotor
+    """
     from .ideal import hybrid_design, ideal_coaxial
 
     choice("start", kind, START_KINDS)
