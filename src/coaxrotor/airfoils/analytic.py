@@ -90,24 +90,47 @@ class AnalyticSection:
     layer, flat-plate skin friction; 0.5 laminar); ``reynolds_ref = 0`` (default) disables it, as
     does a Reynolds number <= 0 or None.
 
-    Parameters (SI, radians)
+    Parameters
     ----------
-    lift_slope : Cl_alpha at low Mach [1/rad]; default 2 pi (thin-airfoil theory, the paper's value).
-    zero_lift_angle : alpha_0 [rad].
-    d0, d1, d2 : drag polar coefficients (d1 [1/rad], d2 [1/rad^2]); default Cd0 = 0.011 (paper).
-    cl_max, cl_min : stall limits.
-    stall : "clip", "viterna" or "flat-plate".
-    cd_max : flat-plate drag at 90 deg for the post-stall models (1.1 + 0.018 AR after Viterna for a
+    lift_slope : float, optional
+        Cl_alpha at low Mach [1/rad]; default 2 pi (thin-airfoil theory, the paper's value).
+    zero_lift_angle : float, optional
+        alpha_0 [rad] (default 0).
+    d0 : float, optional
+        Drag polar constant Cd0 [-] (default 0.011, the paper's).
+    d1 : float, optional
+        Drag polar linear coefficient [1/rad] (default 0).
+    d2 : float, optional
+        Drag polar quadratic coefficient [1/rad^2] (>= 0; default 0).
+    cl_max : float, optional
+        Positive stall limit of the lift coefficient [-] (default 10: no stall).
+    cl_min : float, optional
+        Negative stall limit [-] (default -10).
+    stall : str, optional
+        ``"clip"`` (default), ``"viterna"`` or ``"flat-plate"``.
+    cd_max : float, optional
+        Flat-plate drag at 90 deg for the post-stall models [-] (1.1 + 0.018 AR after Viterna for a
         blade of aspect ratio AR; about 2 for an infinite plate; default 1.3).
-    reverse_lift_factor : lift scaling in reverse flow (beyond 90 deg; AirfoilPrep uses 0.7).
-    stall_blend : blend width [rad] of the flat-plate post-stall model (default 10 deg).
-    compressibility : "none", "prandtl-glauert" or "karman-tsien".
-    mach_cap : Mach number cap (< 1) of the compressibility and drag-rise models.
-    drag_rise : "none" or "korn".
-    korn_kappa : Korn's technology factor kappa_a (0.87 conventional sections, 0.95 supercritical).
-    thickness : t/c, used by the drag-rise model.
-    reynolds_ref, reynolds_exponent : Reynolds scaling of the drag polar (see above).
-    cm0 : quarter-chord pitching moment in attached flow.
+    reverse_lift_factor : float, optional
+        Lift scaling in reverse flow, beyond 90 deg [-] (AirfoilPrep uses 0.7, the default).
+    stall_blend : float, optional
+        Blend width of the flat-plate post-stall model [rad] (default 10 deg).
+    compressibility : str, optional
+        ``"none"`` (default), ``"prandtl-glauert"`` or ``"karman-tsien"``.
+    mach_cap : float, optional
+        Mach number cap (< 1) of the compressibility and drag-rise models (default 0.95).
+    drag_rise : str, optional
+        ``"none"`` (default) or ``"korn"``.
+    korn_kappa : float, optional
+        Korn's technology factor kappa_a [-] (0.87 conventional sections, the default; 0.95 supercritical).
+    thickness : float, optional
+        t/c [-], used by the drag-rise model (default 0.12).
+    reynolds_ref : float, optional
+        Reference Reynolds number of the drag polar's scaling (default 0: no scaling).
+    reynolds_exponent : float, optional
+        Exponent n of (Re_ref / Re)^n (default 0.2, turbulent).
+    cm0 : float, optional
+        Quarter-chord pitching moment coefficient in attached flow [-] (default 0).
     """
 
     lift_slope: float = 2.0 * math.pi
@@ -179,6 +202,7 @@ class AnalyticSection:
                 )
 
     def compile(self) -> CompiledSection:
+        """Return the section packed for the compiled kernels (``KIND_ANALYTIC``, its parameters)."""
         p = np.zeros(N_PARAMS)
         p[P_CLA] = self.lift_slope
         p[P_ALPHA0] = self.zero_lift_angle
@@ -202,24 +226,57 @@ class AnalyticSection:
         return CompiledSection(KIND_ANALYTIC, p, np.zeros(0))
 
     def evaluate(self, alpha, reynolds=None, mach=None) -> SectionCoefficients:
-        """Coefficients at alpha [rad] (any angle), Reynolds number and Mach number (broadcast)."""
+        """Return the coefficients at ``alpha``, Reynolds and Mach number (broadcast).
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angle of attack [rad] (any angle).
+        reynolds : array_like, optional
+            Chord Reynolds number [-] (None: no Reynolds scaling).
+        mach : array_like, optional
+            Mach number [-] (None: 0).
+
+        Returns
+        -------
+        SectionCoefficients
+            cl, cd, cm [-].
+        """
         from .kernels import evaluate_compiled_full
 
         cl, cd, cm, _, _ = evaluate_compiled_full(self.compile(), alpha, reynolds, mach)
         return SectionCoefficients(cl=cl, cd=cd, cm=cm)
 
     def derivatives(self, alpha, reynolds=None, mach=None) -> tuple[np.ndarray, np.ndarray]:
-        """(dcl/dalpha, dcd/dalpha) [1/rad] as the compiled kernels see them."""
+        """Return (dcl/dalpha, dcd/dalpha) [1/rad] as the compiled kernels see them.
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angle of attack [rad] (any angle).
+        reynolds : array_like, optional
+            Chord Reynolds number [-] (None: no Reynolds scaling).
+        mach : array_like, optional
+            Mach number [-] (None: 0).
+        """
         from .kernels import evaluate_compiled_full
 
         _, _, _, dcl, dcd = evaluate_compiled_full(self.compile(), alpha, reynolds, mach)
         return dcl, dcd
 
     def linear_lift(self) -> tuple[float, float]:
+        """Return (lift slope [1/rad], zero-lift angle [rad]) of the attached-flow range at low Mach (Eq. 15's closed form).
+        """
         return self.lift_slope, self.zero_lift_angle
 
     def stall_angles(self, mach: float = 0.0) -> tuple[float, float]:
-        """(alpha_s+, alpha_s-) [rad] where the lift reaches cl_max and cl_min at Mach number M."""
+        """Return (alpha_s+, alpha_s-) [rad] where the lift reaches cl_max and cl_min at Mach number ``mach``.
+
+        Parameters
+        ----------
+        mach : float, optional
+            Mach number [-] (default 0).
+        """
         from .kernels import _analytic_stall_angles
 
         return tuple(float(x) for x in _analytic_stall_angles(self.compile().params, float(mach)))
