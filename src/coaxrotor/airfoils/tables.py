@@ -75,7 +75,17 @@ class CoefficientTable:
 
     ``values[ir, im, ia]`` at ``alpha[ia]``, ``mach[im]``; NaN where a sub-table has no point.
     Each sub-table (ir, im) needs at least two points; its range is from its first to its last
-    point (NaN between them are gaps in the sampling, not missing data)."""
+    point (NaN between them are gaps in the sampling, not missing data).
+
+    Parameters
+    ----------
+    alpha : array_like
+        Angles of attack [rad], strictly increasing, within [-pi, pi].
+    mach : array_like
+        Mach numbers [-], strictly increasing, in [0, 1.5).
+    values : array_like
+        The coefficient [-], shape (n_reynolds, n_mach, n_alpha) (or (n_mach, n_alpha), or (n_alpha,)).
+    """
 
     alpha: np.ndarray
     mach: np.ndarray
@@ -112,10 +122,19 @@ class CoefficientTable:
 
     @property
     def n_reynolds(self) -> int:
+        """Number of Reynolds-number sub-tables."""
         return self.values.shape[0]
 
     def subtable(self, ir: int, im: int) -> tuple[np.ndarray, np.ndarray]:
-        """(alpha, values) of the points of sub-table (ir, im)."""
+        """Return (alpha [rad], values) of the points of sub-table (ir, im).
+
+        Parameters
+        ----------
+        ir : int
+            Reynolds index.
+        im : int
+            Mach index.
+        """
         v = self.values[ir, im]
         ok = np.isfinite(v)
         return self.alpha[ok], v[ok]
@@ -135,18 +154,33 @@ class TabulatedSection:
 
     Parameters
     ----------
-    cl, cd, cm : :class:`CoefficientTable` (cm may be None: zero moment).
-    reynolds : Reynolds numbers of the tables (one per first index of the values); a single table
-        of unknown Reynolds number (e.g. a C81 file) has ``reynolds = (0,)`` and ignores Re.
-    name, source : label and provenance (kept by the writers).
-    thickness : thickness ratio t/c, if known (used by :class:`ThicknessFamily`).
-    cd_max : flat-plate drag at 90 deg of the Viterna extension (1.11 + 0.018 AR for a blade of
+    cl : CoefficientTable
+        Lift coefficient [-] against alpha [rad] and Mach number.
+    cd : CoefficientTable
+        Drag coefficient [-].
+    cm : CoefficientTable, optional
+        Quarter-chord moment coefficient [-] (None: zero moment).
+    reynolds : array_like, optional
+        Reynolds numbers [-] of the tables (one per first index of the values); a single table of
+        unknown Reynolds number (e.g. a C81 file) has ``reynolds = (0,)`` (the default) and ignores Re.
+    name : str, optional
+        Label (kept by the writers).
+    source : str, optional
+        Provenance (kept by the writers).
+    thickness : float, optional
+        Thickness ratio t/c [-], if known (used by :class:`ThicknessFamily`).
+    cd_max : float, optional
+        Flat-plate drag at 90 deg of the Viterna extension [-] (1.11 + 0.018 AR for a blade of
         aspect ratio AR; default 1.3).
-    reverse_lift_factor : reverse-flow lift scaling of the extension (AirfoilPrep: 0.7).
-    reynolds_drag_exponent : n in cd ~ (Re_edge/Re)^n outside the Reynolds range (0.2).
-    extension_step : node spacing [rad] of the sampled extension (default 2 deg).
-    drag_scale : factor on the whole drag coefficient (default 1: as tabulated), e.g. a roughness
-        or profile-drag level fitted once per rotor; applied in the kernels, not to the stored data.
+    reverse_lift_factor : float, optional
+        Reverse-flow lift scaling of the extension [-] (AirfoilPrep: 0.7, the default).
+    reynolds_drag_exponent : float, optional
+        n in cd ~ (Re_edge/Re)^n outside the Reynolds range (default 0.2).
+    extension_step : float, optional
+        Node spacing of the sampled extension [rad] (default 2 deg).
+    drag_scale : float, optional
+        Factor on the whole drag coefficient (default 1: as tabulated), e.g. a roughness or
+        profile-drag level fitted once per rotor; applied in the kernels, not to the stored data.
 
     Build one with :meth:`from_arrays` or a reader (``read_c81``, ``read_aerodyn``, ``read_xfoil``,
     ``read_table_csv`` in ``coaxrotor.airfoils.formats``)."""
@@ -210,8 +244,29 @@ class TabulatedSection:
     # construction ----------------------------------------------------------------------------
     @classmethod
     def from_arrays(cls, alpha, cl, cd, cm=None, *, mach=0.0, reynolds=0.0, **kwargs) -> "TabulatedSection":
-        """Section from arrays on one alpha grid [rad]: cl/cd/cm of shape (na,), (nm, na) or
-        (nr, nm, na) for ``mach`` (nm,) and ``reynolds`` (nr,). NaN marks missing points."""
+        """Return a section from arrays on one alpha grid.
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angles of attack [rad], shape (na,).
+        cl : array_like
+            Lift coefficient [-], shape (na,), (nm, na) or (nr, nm, na); NaN marks missing points.
+        cd : array_like
+            Drag coefficient [-], the same shape.
+        cm : array_like, optional
+            Moment coefficient [-], the same shape (None: zero moment).
+        mach : array_like, optional
+            Mach numbers [-], shape (nm,) (default 0).
+        reynolds : array_like, optional
+            Reynolds numbers [-], shape (nr,) (default 0: unknown, ignored).
+        **kwargs
+            Further fields of :class:`TabulatedSection` (name, source, thickness, ...).
+
+        Returns
+        -------
+        TabulatedSection
+        """
         mach = np.atleast_1d(np.asarray(mach, dtype=float))
         return cls(
             cl=_as_coefficient_table("cl", cl, alpha, mach),
@@ -222,6 +277,17 @@ class TabulatedSection:
         )
 
     def replace(self, **changes) -> "TabulatedSection":
+        """Return a copy with ``changes`` applied (validated as at construction).
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value.
+
+        Returns
+        -------
+        TabulatedSection
+        """
         from dataclasses import replace
 
         return replace(self, **changes)
@@ -229,22 +295,33 @@ class TabulatedSection:
     # ranges ----------------------------------------------------------------------------------
     @property
     def mach_range(self) -> tuple[float, float]:
+        """(lowest, highest) Mach number [-] covered by every coefficient's table."""
         grids = [t.mach for t in (self.cl, self.cd, self.cm) if t is not None]
         return max(g[0] for g in grids), min(g[-1] for g in grids)
 
     @property
     def reynolds_range(self) -> tuple[float, float]:
+        """(lowest, highest) tabulated Reynolds number [-]."""
         return float(self.reynolds[0]), float(self.reynolds[-1])
 
     @property
     def label(self) -> str:
+        """The name, or 'tabulated section'."""
         return self.name or "tabulated section"
 
     def check_range(self, reynolds=None, mach=None) -> None:
         """Warn (once per table and kind) if a Mach or Reynolds number is outside the table.
 
         The compiled kernels extrapolate silently; a solver that evaluates through
-        ``section_eval`` should call this once with its station Reynolds and Mach numbers."""
+        ``section_eval`` should call this once with its station Reynolds and Mach numbers.
+
+        Parameters
+        ----------
+        reynolds : array_like, optional
+            Station Reynolds numbers [-].
+        mach : array_like, optional
+            Station Mach numbers [-].
+        """
         _check_range(self, self.label, self.mach_range, self.reynolds, reynolds, mach, self.reynolds_drag_exponent)
 
     def _check(self, reynolds, mach):
@@ -256,19 +333,45 @@ class TabulatedSection:
         return _pack([_node_data(self)], None)
 
     def compile(self) -> CompiledSection:
+        """Return the section packed for the compiled kernels (``KIND_TABLE``; the drag scale in its parameters)."""
         blob, params = self._packed
         p = params.copy()
         p[P_TAB_CD_SCALE] = self.drag_scale
         return CompiledSection(KIND_TABLE, p, blob)
 
     def evaluate(self, alpha, reynolds=None, mach=None) -> SectionCoefficients:
-        """Coefficients at alpha [rad] (any angle), Reynolds number and Mach number (broadcast)."""
+        """Return the coefficients at ``alpha``, Reynolds and Mach number (broadcast; warns once outside the table).
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angle of attack [rad] (any angle).
+        reynolds : array_like, optional
+            Chord Reynolds number [-] (None: the table's own).
+        mach : array_like, optional
+            Mach number [-] (None: 0).
+
+        Returns
+        -------
+        SectionCoefficients
+            cl, cd, cm [-].
+        """
         self._check(reynolds, mach)
         cl, cd, cm, _, _ = evaluate_compiled_full(self.compile(), alpha, reynolds, mach)
         return SectionCoefficients(cl=cl, cd=cd, cm=cm)
 
     def derivatives(self, alpha, reynolds=None, mach=None) -> tuple[np.ndarray, np.ndarray]:
-        """(dcl/dalpha, dcd/dalpha) [1/rad] as the compiled kernels see them."""
+        """Return (dcl/dalpha, dcd/dalpha) [1/rad] as the compiled kernels see them.
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angle of attack [rad] (any angle).
+        reynolds : array_like, optional
+            Chord Reynolds number [-] (None: the table's own).
+        mach : array_like, optional
+            Mach number [-] (None: 0).
+        """
         _, _, _, dcl, dcd = evaluate_compiled_full(self.compile(), alpha, reynolds, mach)
         return dcl, dcd
 
@@ -276,7 +379,18 @@ class TabulatedSection:
         """(lift slope [1/rad], zero-lift angle [rad]) at the lowest tabulated Mach number.
 
         The zero-lift angle is the zero of cl nearest 0 in [-15, 15] deg; the slope the mean of
-        dcl/dalpha over alpha_0 +- 2 deg. ``reynolds`` defaults to the middle tabulated value."""
+        dcl/dalpha over alpha_0 +- 2 deg. ``reynolds`` defaults to the middle tabulated value.
+
+        Parameters
+        ----------
+        reynolds : float, optional
+            Reynolds number [-] (default the middle tabulated value).
+
+        Returns
+        -------
+        tuple of (float, float)
+            Lift slope [1/rad] and zero-lift angle [rad].
+        """
         return _linear_lift(self.compile(), self.mach_range[0], _default_re(self.reynolds, reynolds))
 
 
