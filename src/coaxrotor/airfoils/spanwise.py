@@ -35,11 +35,13 @@ class ThicknessFamily:
 
     Parameters
     ----------
-    sections : the members (``TabulatedSection``), each with its ``thickness`` set unless
-        ``thicknesses`` is given.
-    thicknesses : t/c of each member (default: the members' ``thickness``), strictly increasing
-        after sorting.
-    name : label used in warnings.
+    sections : tuple of TabulatedSection
+        The members, each with its ``thickness`` set unless ``thicknesses`` is given.
+    thicknesses : tuple of float, optional
+        t/c [-] of each member (default: the members' ``thickness``), distinct; the members are
+        sorted by it.
+    name : str, optional
+        Label used in warnings.
     """
 
     sections: tuple
@@ -74,19 +76,23 @@ class ThicknessFamily:
 
     @property
     def label(self) -> str:
+        """The name, or 'thickness family'."""
         return self.name or "thickness family"
 
     @property
     def thickness_range(self) -> tuple[float, float]:
+        """(thinnest, thickest) member's t/c [-]."""
         return self.thicknesses[0], self.thicknesses[-1]
 
     @property
     def mach_range(self) -> tuple[float, float]:
+        """(lowest, highest) Mach number [-] covered by every member."""
         r = [s.mach_range for s in self.sections]
         return max(x[0] for x in r), min(x[1] for x in r)
 
     @cached_property
     def reynolds(self) -> np.ndarray:
+        """Every Reynolds number [-] tabulated by a member, sorted."""
         return np.unique(np.concatenate([s.reynolds for s in self.sections]))
 
     @cached_property
@@ -94,12 +100,31 @@ class ThicknessFamily:
         return _pack([_node_data(s) for s in self.sections], self.thicknesses)
 
     def at(self, thickness: float, drag_scale: float = 1.0) -> "ThicknessInterpolatedSection":
-        """The family at thickness ratio t/c (clamped to the family's range, warning once);
-        ``drag_scale`` multiplies the drag (1: as tabulated)."""
+        """Return the family at one thickness ratio (clamped to the family's range, warning once).
+
+        Parameters
+        ----------
+        thickness : float
+            t/c [-].
+        drag_scale : float, optional
+            Factor on the drag coefficient (default 1: as tabulated).
+
+        Returns
+        -------
+        ThicknessInterpolatedSection
+        """
         return ThicknessInterpolatedSection(self, float(thickness), float(drag_scale))
 
     def check_range(self, reynolds=None, mach=None) -> None:
-        """Warn once per kind if a Mach or Reynolds number is outside the family's tables."""
+        """Warn once per kind if a Mach or Reynolds number is outside the family's tables.
+
+        Parameters
+        ----------
+        reynolds : array_like, optional
+            Station Reynolds numbers [-].
+        mach : array_like, optional
+            Station Mach numbers [-].
+        """
         _check_range(self, self.label, self.mach_range, self.reynolds, reynolds, mach,
                      max(s.reynolds_drag_exponent for s in self.sections))
 
@@ -117,8 +142,17 @@ class ThicknessFamily:
 
 @dataclass(frozen=True, eq=False)
 class ThicknessInterpolatedSection:
-    """A :class:`ThicknessFamily` at one thickness ratio (a section model); ``drag_scale``
-    multiplies the drag coefficient (e.g. a profile-drag level fitted once per rotor)."""
+    """A :class:`ThicknessFamily` at one thickness ratio (a section model).
+
+    Parameters
+    ----------
+    family : ThicknessFamily
+        The family.
+    thickness : float
+        t/c [-] (clamped to the family's range in the kernels, with a warning).
+    drag_scale : float, optional
+        Factor on the drag coefficient (> 0; default 1), e.g. a profile-drag level fitted once per rotor.
+    """
 
     family: ThicknessFamily
     thickness: float
@@ -134,9 +168,11 @@ class ThicknessInterpolatedSection:
 
     @property
     def name(self) -> str:
+        """Label: the family's and the thickness ratio."""
         return f"{self.family.label} at t/c = {self.thickness:.4g}"
 
     def compile(self) -> CompiledSection:
+        """Return the section packed for the compiled kernels (the family's shared blob, this t/c and drag scale)."""
         blob, params = self.family._packed
         p = params.copy()
         lo, hi = self.family.thickness_range
@@ -145,32 +181,84 @@ class ThicknessInterpolatedSection:
         return CompiledSection(KIND_TABLE, p, blob)
 
     def check_range(self, reynolds=None, mach=None) -> None:
+        """Warn once per kind if a Mach or Reynolds number is outside the family's tables.
+
+        Parameters
+        ----------
+        reynolds : array_like, optional
+            Station Reynolds numbers [-].
+        mach : array_like, optional
+            Station Mach numbers [-].
+        """
         self.family.check_range(reynolds, mach)
 
     def evaluate(self, alpha, reynolds=None, mach=None) -> SectionCoefficients:
-        """Coefficients at alpha [rad], Reynolds number and Mach number (broadcast)."""
+        """Return the coefficients at ``alpha``, Reynolds and Mach number (broadcast).
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angle of attack [rad] (any angle).
+        reynolds : array_like, optional
+            Chord Reynolds number [-].
+        mach : array_like, optional
+            Mach number [-] (None: 0).
+
+        Returns
+        -------
+        SectionCoefficients
+            cl, cd, cm [-].
+        """
         _check_range(self.family, self.family.label, self.family.mach_range, self.family.reynolds, reynolds, mach,
                      max(s.reynolds_drag_exponent for s in self.family.sections), 4)
         cl, cd, cm, _, _ = evaluate_compiled_full(self.compile(), alpha, reynolds, mach)
         return SectionCoefficients(cl=cl, cd=cd, cm=cm)
 
     def derivatives(self, alpha, reynolds=None, mach=None):
-        """(dcl/dalpha, dcd/dalpha) [1/rad] as the compiled kernels see them."""
+        """Return (dcl/dalpha, dcd/dalpha) [1/rad] as the compiled kernels see them.
+
+        Parameters
+        ----------
+        alpha : array_like
+            Angle of attack [rad] (any angle).
+        reynolds : array_like, optional
+            Chord Reynolds number [-].
+        mach : array_like, optional
+            Mach number [-] (None: 0).
+        """
         _, _, _, dcl, dcd = evaluate_compiled_full(self.compile(), alpha, reynolds, mach)
         return dcl, dcd
 
     def linear_lift(self, reynolds=None) -> tuple[float, float]:
-        """(lift slope [1/rad], zero-lift angle [rad]) at the lowest Mach number (see
-        ``TabulatedSection.linear_lift``)."""
+        """Return (lift slope [1/rad], zero-lift angle [rad]) at the lowest Mach number (see ``TabulatedSection.linear_lift``).
+
+        Parameters
+        ----------
+        reynolds : float, optional
+            Reynolds number [-] (default the family's middle value).
+        """
         return _linear_lift(self.compile(), self.family.mach_range[0], _default_re(self.family.reynolds, reynolds))
 
 
 def sections_by_thickness(family: ThicknessFamily, thickness,
                           drag_scale: float = 1.0) -> Callable[[float], ThicknessInterpolatedSection]:
-    """The callable ``r -> family.at(t(r), drag_scale)`` for ``Blade.section``.
+    """Return the callable ``r -> family.at(t(r), drag_scale)`` for ``Blade.section``.
 
-    ``thickness``: a number, a callable of the non-dimensional radius r, or a pair
-    ``(stations, values)`` interpolated linearly."""
+    Parameters
+    ----------
+    family : ThicknessFamily
+        The family.
+    thickness : float, callable or tuple
+        t/c [-]: a number, a callable of the non-dimensional radius r, or a pair ``(stations, values)``
+        interpolated linearly.
+    drag_scale : float, optional
+        Factor on the drag coefficient (default 1: as tabulated).
+
+    Returns
+    -------
+    callable
+        r -> ThicknessInterpolatedSection (with a ``family`` attribute).
+    """
     if callable(thickness):
         fun = thickness
     elif isinstance(thickness, tuple) and len(thickness) == 2:
@@ -198,14 +286,40 @@ def sections_by_thickness(family: ThicknessFamily, thickness,
 
 
 def with_thickness_sections(blade, family: ThicknessFamily, drag_scale: float = 1.0):
-    """A copy of ``blade`` whose section at each radius is ``family`` at the blade's thickness.
+    """Return a copy of ``blade`` whose section at each radius is ``family`` at the blade's thickness.
 
-    The blade must have a ``thickness`` distribution (``coaxrotor.geometry.Blade.thickness``)."""
+    Parameters
+    ----------
+    blade : Blade
+        A blade with a ``thickness`` distribution (``coaxrotor.geometry.Blade.thickness``).
+    family : ThicknessFamily
+        The family.
+    drag_scale : float, optional
+        Factor on the drag coefficient (default 1: as tabulated).
+
+    Returns
+    -------
+    Blade
+    """
     if getattr(blade, "thickness", None) is None:
         raise InputError("blade.thickness", None, "a thickness distribution on the blade")
     return blade.replace(section=sections_by_thickness(family, blade.thickness_at, drag_scale))
 
 
 def sections_per_station(family: ThicknessFamily, thicknesses: Sequence[float], drag_scale: float = 1.0) -> list:
-    """One section per entry of a blade's ``stations``: ``family.at(t)`` for each thickness."""
+    """Return one section per entry of a blade's ``stations``: ``family.at(t)`` for each thickness.
+
+    Parameters
+    ----------
+    family : ThicknessFamily
+        The family.
+    thicknesses : sequence of float
+        t/c [-] at the stations.
+    drag_scale : float, optional
+        Factor on the drag coefficient (default 1: as tabulated).
+
+    Returns
+    -------
+    list of ThicknessInterpolatedSection
+    """
     return [family.at(float(t), drag_scale) for t in thicknesses]
