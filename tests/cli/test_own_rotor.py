@@ -437,3 +437,36 @@ def test_rotor_speeds_in_the_rotor_tables(tmp_path):
     case.write_text(text.replace("rotor_speed_rpm = 4050", "rpm = 4050"), encoding="utf-8")
     with pytest.raises(CaseError, match="lower.rpm = 4050: expected one of tip_speed"):
         load_case(case)
+
+
+def test_climb_sweep_inside_the_speed_sweep(tmp_path, capsys):
+    """`[run] climb_speed = [...]` (m/s) or `climb_ratio = [...]`: every collective at every climb,
+    inside the speed loop; each row is the fixed-collective solve at its speed and climb."""
+    from coaxrotor.bemt import solve_coaxial
+    from coaxrotor.io.case import load_case
+
+    write_polar(tmp_path / "inboard.dat", 5.7, -1.5, 0.013, 0.9)
+    write_polar(tmp_path / "outboard.dat", 6.1, -2.5, 0.009, 0.7)
+    case = tmp_path / "pair.toml"
+    case.write_text(COAX.format(rho=RHO, speeds="rotor_speed_rpm = [3000, 4000]\nclimb_speed = [0.0, 2.0, 4.0]"),
+                    encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["run", str(case), "--out", str(out), "--quiet"]) == 0
+    assert "climb_ratio" in capsys.readouterr().out
+    rows = read_points(out)
+    assert [(float(r["rotor_speed_rpm"]), float(r["climb_speed_m_s"])) for r in rows] == pytest.approx(
+        [(3000, 0), (3000, 2), (3000, 4), (4000, 0), (4000, 2), (4000, 4)])
+    c = load_case(case)
+    op = c.operating_points()[4]
+    ref = solve_coaxial(c.rotor, op, math.radians(3.0), math.radians(4.0), c.settings)
+    assert float(rows[4]["CT"]) == pytest.approx(ref.CT, rel=1e-12)
+    assert float(rows[4]["climb_ratio"]) == pytest.approx(2.0 / (4000 * math.pi / 30 * 0.2), rel=1e-12)
+    assert float(rows[2]["thrust_N"]) < float(rows[1]["thrust_N"]) < float(rows[0]["thrust_N"])  # climb unloads
+    # a climb ratio sweep scales with each speed; the limits name the key
+    case.write_text(COAX.format(rho=RHO, speeds="rotor_speed_rpm = [3000, 4000]\nclimb_ratio = [0.05]"),
+                    encoding="utf-8")
+    ops = load_case(case).operating_points()
+    assert [o.climb_ratio(0.2) for o in ops] == pytest.approx([0.05, 0.05])
+    case.write_text(COAX.format(rho=RHO, speeds="climb_ratio = [0.1, 5.0]"), encoding="utf-8")
+    assert main(["run", str(case), "--out", str(tmp_path / "o2"), "--quiet"]) == 2
+    assert "run.climb_ratio[1]" in capsys.readouterr().err

@@ -208,11 +208,11 @@ def test_rpm_sweep_outer_product(tmp_path):
     assert [round(o.tip_speed_for(0.3) / 0.3 * 60 / (2 * math.pi)) for o in ops] == [2000, 3000]
 
 
-def test_rpm_in_both_places_and_per_rotor_speeds_are_errors(tmp_path):
+def test_rpm_in_both_places_is_an_error(tmp_path):
     with pytest.raises(CaseError, match="not both"):
         load_case(case_file(tmp_path, run_extra="rotor_speed_rpm = [2000, 3000]"))
-    extra = "[upper]\nrotor_speed_rpm = 3000\n[lower]\n"
-    with pytest.raises(CaseError, match=r"upper\.rotor_speed_rpm = 3000.*not supported yet"):
+    extra = "[upper]\nrotor_speed_rpm = 3000\n[lower]\n"  # [operating] gives one too
+    with pytest.raises(CaseError, match=r"upper\.rotor_speed_rpm and operating\.rotor_speed_rpm.*not both"):
         load_case(case_file(tmp_path, kind="coaxial", extra=extra))
 
 

@@ -130,6 +130,8 @@ trim = "torque-balance"      # coaxial trim: "torque-balance" or "equal-thrust" 
                              # of [operating]'s speed: every CT or collective at every speed (speed the outer
                              # loop); the upper rotor's, and the lower's too unless [lower] gives its own or
 # lower_rotor_speed_rpm = [1010, 1215]    # the lower rotor's speed at each speed of the sweep (or lower_tip_speed...)
+# climb_speed = [0.0, 5.0, 10.0]          # a climb sweep [m/s] in place of [operating]'s (or climb_ratio = [...],
+                             # V over the tip speed): every CT or collective at every climb (inside the speed loop)
 
 # [fvm]                      # free-vortex wake options for `coaxrotor fvm` (coaxrotor.fvm.FVMSettings fields;
 # azimuth_step_deg = 10.0    # angles with _deg); e.g. the azimuth step [deg] (default 10),
@@ -170,11 +172,13 @@ class RunSpec:
     lower_tip_speeds: tuple = ()  # [m/s] the lower rotor's speed at each speed of the sweep ([run] lower_*)
     lower_speed_key: str = ""
     lower_speeds_given: tuple = ()
+    climbs: tuple = ()  # a climb sweep ([run] climb_speed [m/s] or climb_ratio V/(Omega R)), inside the speed loop
+    climb_key: str = ""
 
     @property
     def n_points(self) -> int:
         n = len(self.CT) if self.mode == "thrust" else len(self.collective)
-        return n * max(1, len(self.tip_speeds))
+        return n * max(1, len(self.tip_speeds)) * max(1, len(self.climbs))
 
 
 @dataclass(frozen=True)
@@ -195,9 +199,17 @@ class Case:
         ``[run]`` speed sweep: each speed in turn, the climb speed and atmosphere kept). A coaxial
         whose lower rotor has its own speed (``[lower]``, or ``[run] lower_rotor_speed_rpm`` beside
         the sweep) gets ``lower_speed_ratio`` = Omega_l / Omega_u at each point."""
-        if not self.run.tip_speeds:
-            return [self.operating]
-        return [self.sweep_point(i) for i in range(len(self.run.tip_speeds))]
+        speeds = ([self.sweep_point(i) for i in range(len(self.run.tip_speeds))] if self.run.tip_speeds
+                  else [self.operating])
+        if not self.run.climbs:
+            return speeds
+        return [self.climb_point(op, c) for op in speeds for c in self.run.climbs]
+
+    def climb_point(self, operating: OperatingPoint, climb: float) -> OperatingPoint:
+        """``operating`` at one climb of the ``[run]`` climb sweep: ``climb_speed`` [m/s], or
+        ``climb_ratio`` times the (upper) rotor's tip speed."""
+        v = climb if self.run.climb_key == "climb_speed" else climb * operating.tip_speed_for(self.rotor.radius)
+        return replace(operating, climb_speed=v)
 
     def sweep_point(self, i: int) -> OperatingPoint:
         """The operating point at speed ``i`` of the ``[run]`` speed sweep."""
@@ -813,8 +825,8 @@ def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
     """The ``[run]`` table: thrust targets (each in (0, 0.2]) or collectives (in [-90, 90] deg),
     optionally at each rotor speed of a sweep (``rotor_speed_rpm``, ``tip_speed`` or
     ``tip_speed_ft_s`` = a list: every target at every speed, the speed the outer loop)."""
-    check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg"} | set(RUN_SPEED_KEYS)
-               | {"lower_" + k for k in RUN_SPEED_KEYS}, "run.")
+    check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg", "climb_speed",
+                             "climb_ratio"} | set(RUN_SPEED_KEYS) | {"lower_" + k for k in RUN_SPEED_KEYS}, "run.")
     speeds, speed_key, given = run_speeds(path, run_t, radius)
     low_speeds, low_key, low_given = run_speeds(path, run_t, radius, "lower_")
     if low_key:
@@ -827,6 +839,19 @@ def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
         if len(low_speeds) != len(speeds):
             raise _err(path, "run." + low_key, run_t[low_key], f"{len(speeds)} values, one per run.{speed_key}")
     lower = dict(lower_tip_speeds=low_speeds, lower_speed_key=low_key, lower_speeds_given=low_given)
+    climb_keys = [k for k in ("climb_speed", "climb_ratio") if k in run_t]
+    if len(climb_keys) > 1:
+        raise CaseError(f"{path}: run: give climb_speed or climb_ratio for a climb sweep, not both")
+    if climb_keys:
+        from ..operating import MAX_CLIMB_RATIO
+
+        ck = climb_keys[0]
+        if isinstance(run_t[ck], list) and len(run_t[ck]) > MAX_POINTS:
+            raise _err(path, "run." + ck, run_t[ck], f"at most {MAX_POINTS:,} climbs per run")
+        limits = dict(low=-MAX_CLIMB_RATIO, high=MAX_CLIMB_RATIO, unit="(V over the tip speed)") if ck == "climb_ratio" \
+            else dict(unit="m/s")
+        climbs = tuple(float(x) for x in np.atleast_1d(_num_or_list(path, "run." + ck, run_t[ck], **limits)))
+        lower.update(climbs=climbs, climb_key=ck)
     mode = run_t.get("mode", "thrust")
     if mode not in ("thrust", "collective"):
         raise _err(path, "run.mode", mode, '"thrust" or "collective"')
@@ -1014,6 +1039,18 @@ def _load_case(path, preset):
         table_of(path, raw, "fvm")
     case = Case(path, str(case_t.get("name", Path(path).stem)), kind, rotor, operating, settings, spec, raw,
                 lower_tip_speed=lower_tip)
+    if spec.climbs:
+        own = [k for k in ("climb_speed", "climb_ratio") if k in op_t]
+        if own:
+            raise CaseError(f"{path}: operating.{own[0]} and run.{spec.climb_key}: give the climb in [operating] or a "
+                            "climb sweep in [run], not both")
+        bases = [operating] + [replace(operating, tip_speed=v, rotor_speed=None) for v in spec.tip_speeds]
+        for i, c in enumerate(spec.climbs):
+            for base in bases:
+                try:
+                    case.climb_point(base, c)
+                except InputError as e:
+                    raise CaseError(f"{path}: run.{spec.climb_key}[{i}] = {_shown(c)}: expected {e.expected}") from None
     if spec.tip_speeds and (lower_tip is not None or spec.lower_tip_speeds):
         for i in range(len(spec.tip_speeds)):  # the speed ratio's limits and the lower tip's Mach, in the user's key
             try:

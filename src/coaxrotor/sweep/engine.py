@@ -216,7 +216,7 @@ def evaluate_chunk(spec: SweepSpec, k: int) -> ChunkResult:
         if spec.evaluate == "fixed-collective":
             cu = np.radians(run_col("collective_deg", _first(case.run.collective, 0.0, deg=True)))
             cl = np.radians(run_col("collective_lower_deg", math.nan)) if "collective_lower_deg" in vals else cu
-            if settings.upper_inflow == "isolated":
+            if settings.upper_inflow == "isolated" and op.lower_speed_ratio == 1.0:  # the batch: one rotor speed
                 try:
                     b = batch_coaxial(prep, op.tip_speed_for(prep.upper.radius),
                                       op.climb_speed / op.tip_speed_for(prep.upper.radius), cu, cl, settings,
