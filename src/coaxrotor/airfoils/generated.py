@@ -80,13 +80,28 @@ CSV_POLAR_COLUMNS = ("transition", "thickness", "reynolds", "alpha_deg", "cl", "
 
 
 def data_path(name: str) -> Path:
-    """Path of a file shipped in ``coaxrotor/data/airfoils``."""
+    """Return the path of a file shipped in ``coaxrotor/data/airfoils``.
+
+    Parameters
+    ----------
+    name : str
+        The file name.
+    """
     return Path(str(resources.files("coaxrotor").joinpath("data", "airfoils", name)))
 
 
 def naca4_code(thickness: float, camber: float = 0.0, camber_position: float = 0.4) -> str:
-    """NACA 4-digit designation, e.g. ``naca4_code(0.12) == "naca0012"``, (0.12, 0.02, 0.4) ->
-    "naca2412". Thickness and camber in fractions of the chord."""
+    """Return the NACA 4-digit designation, e.g. ``naca4_code(0.12) == "naca0012"``, (0.12, 0.02, 0.4) -> "naca2412".
+
+    Parameters
+    ----------
+    thickness : float
+        t/c [-], in [0.01, 0.99].
+    camber : float, optional
+        Maximum camber / chord [-] (default 0).
+    camber_position : float, optional
+        Chordwise position of the maximum camber / chord [-] (default 0.4).
+    """
     in_range("thickness", thickness, 0.01, 0.99)
     in_range("camber", camber, 0.0, 0.095)
     in_range("camber_position", camber_position, 0.0, 0.9)
@@ -117,10 +132,31 @@ def neuralfoil_polars(
     model_size: str = NEURALFOIL_MODEL,
     symmetric: bool | None = None,
 ) -> dict[str, np.ndarray]:
-    """Incompressible NeuralFoil polars: dict of arrays (n_reynolds, n_alpha) ``cl, cd, cm,
-    confidence``, with ``reynolds`` and ``alpha_deg``. ``airfoil`` is a NACA 4-digit name
-    ("naca0015") or anything ``aerosandbox.Airfoil`` accepts. Symmetric sections (default: NACA
-    "naca00xx") are symmetrised on an alpha grid symmetric about zero."""
+    """Incompressible NeuralFoil polars of one section.
+
+    Symmetric sections (default: NACA "naca00xx") are symmetrised on an alpha grid symmetric about zero.
+
+    Parameters
+    ----------
+    airfoil : str
+        A NACA 4-digit name ("naca0015") or anything ``aerosandbox.Airfoil`` accepts.
+    reynolds : sequence of float
+        Chord Reynolds numbers [-].
+    alpha_deg : sequence of float, optional
+        Angles of attack [deg] (default ``CACHE_ALPHA_DEG``, -24..24 by 0.5).
+    transition : str, optional
+        ``"tripped"`` (default) or ``"free"`` (:data:`TRANSITIONS`).
+    model_size : str, optional
+        NeuralFoil model (default ``"xlarge"``).
+    symmetric : bool, optional
+        Symmetrise (cl, cm odd, cd even in alpha); default: for "naca00" names.
+
+    Returns
+    -------
+    dict
+        ``cl``, ``cd``, ``cm``, ``confidence`` as (n_reynolds, n_alpha) arrays [-], with the
+        ``reynolds`` and ``alpha_deg`` [deg] grids.
+    """
     choice("transition", transition, tuple(TRANSITIONS))
     nf, asb = _require_neuralfoil()
     af = asb.Airfoil(airfoil)
@@ -147,7 +183,22 @@ def neuralfoil_polars(
 
 
 def write_polar_cache(path, entries, *, note: str = "") -> Path:
-    """Write NeuralFoil polars as CSV: ``entries`` = [(transition, thickness, polars dict)]."""
+    """Write NeuralFoil polars as a CSV cache with provenance comment lines.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    entries : list of tuple
+        ``[(transition, thickness t/c, polars dict)]`` (:func:`neuralfoil_polars`).
+    note : str, optional
+        A further comment line.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     import neuralfoil
 
     path = Path(path)
@@ -183,7 +234,26 @@ def build_polar_cache(
     alpha_deg: Sequence[float] = CACHE_ALPHA_DEG,
     transitions: Sequence[str] = ("tripped", "free"),
 ) -> Path:
-    """Regenerate the NACA 00xx polar cache (needs NeuralFoil). Default path: the shipped file."""
+    """Regenerate the NACA 00xx polar cache (needs NeuralFoil).
+
+    Parameters
+    ----------
+    path : str or os.PathLike, optional
+        The file (default: the shipped one).
+    thicknesses : sequence of float, optional
+        t/c [-] of the sections (default ``CACHE_THICKNESSES``).
+    reynolds : sequence of float, optional
+        Reynolds numbers [-] (default ``CACHE_REYNOLDS``).
+    alpha_deg : sequence of float, optional
+        Angles of attack [deg] (default ``CACHE_ALPHA_DEG``).
+    transitions : sequence of str, optional
+        Transition settings (default both).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     entries = []
     for tr in transitions:
         for t in thicknesses:
@@ -193,7 +263,19 @@ def build_polar_cache(
 
 @lru_cache(maxsize=8)
 def read_polar_cache(path=None) -> dict:
-    """{(transition, thickness): polars dict} from a polar cache CSV (default: the shipped one)."""
+    """Read a polar cache CSV (memoised); a malformed file raises ``AirfoilFileError`` naming the line.
+
+    Parameters
+    ----------
+    path : str or os.PathLike, optional
+        The file (default: the shipped NACA 00xx cache).
+
+    Returns
+    -------
+    dict
+        (transition, t/c) -> polars dict (``reynolds``, ``alpha_deg`` [deg], ``cl``, ``cd``, ``cm``,
+        ``confidence``).
+    """
     from .formats import AirfoilFileError
 
     path = Path(path) if path is not None else data_path(POLAR_CACHE)
@@ -238,16 +320,33 @@ def read_polar_cache(path=None) -> dict:
 
 
 def clmax_mach_ratio(mach) -> np.ndarray:
-    """r(M) = Cn1(M)/Cn1(0.3) of the NACA 0012 (Leishman & Beddoes 1989): 1 below M = 0.3,
-    linear between their Mach numbers, held at r(0.6) = 0.634 above M = 0.6 (beyond about 0.6
-    Cn1 marks the onset of shock-induced separation rather than the maximum static lift; the
-    transonic losses are left to the Korn/Lock drag rise)."""
+    """Return r(M) = Cn1(M)/Cn1(0.3) of the NACA 0012 (Leishman & Beddoes 1989).
+
+    1 below M = 0.3, linear between their Mach numbers, held at r(0.6) = 0.634 above M = 0.6 (beyond
+    about 0.6 Cn1 marks the onset of shock-induced separation rather than the maximum static lift; the
+    transonic losses are left to the Korn/Lock drag rise).
+
+    Parameters
+    ----------
+    mach : array_like
+        Mach number [-].
+    """
     m = np.minimum(np.asarray(mach, dtype=float), LB_HOLD_MACH)
     return np.interp(m, LB_MACH, LB_CN1) / LB_CN1[0]
 
 
 def trusted_range(conf: np.ndarray, min_confidence: float, i0: int) -> tuple[int, int]:
-    """Largest index range around i0 (alpha = 0) in which the confidence stays >= min_confidence."""
+    """Return the largest index range (lo, hi) around i0 (alpha = 0) in which the confidence stays >= min_confidence.
+
+    Parameters
+    ----------
+    conf : numpy.ndarray
+        NeuralFoil's confidence [-] on the alpha grid.
+    min_confidence : float
+        Threshold [-].
+    i0 : int
+        Index of alpha = 0.
+    """
     hi = i0
     while hi + 1 < conf.size and conf[hi + 1] >= min_confidence:
         hi += 1
@@ -265,7 +364,22 @@ def zero_lift_angle_deg(alpha_deg, cl, *, upward: bool = True) -> float:
     :func:`compressible_polar` needs (thick sections at low Reynolds numbers can have a negative
     lift slope at zero lift: NeuralFoil's tripped NACA 0033 at Re <= 1e6, whose zero-lift angle is
     0 but whose nearest upward crossings are at -+1.5 to 3 deg). A zero on a grid point is returned
-    exactly (so 0 for a symmetrised symmetric section)."""
+    exactly (so 0 for a symmetrised symmetric section).
+
+    Parameters
+    ----------
+    alpha_deg : array_like
+        Angle-of-attack grid [deg].
+    cl : array_like
+        Lift coefficient on the grid [-].
+    upward : bool, optional
+        Only crossings where cl increases (default True).
+
+    Returns
+    -------
+    float
+        The zero-lift angle [deg] (InputError where cl does not cross zero).
+    """
     a = np.asarray(alpha_deg, dtype=float)
     c = np.asarray(cl, dtype=float)
     best = None
@@ -302,7 +416,40 @@ def compressible_polar(
     (:func:`trusted_range`), widened to at least one grid point either side of alpha = 0; alpha_0
     is the zero of cl0 there nearest alpha = 0 (:func:`zero_lift_angle_deg`, crossings either way:
     0 for a symmetric section), and cl0 must cross zero in that range (else InputError). Outside
-    the range the result is NaN (the post-stall model of :class:`TabulatedSection` takes over)."""
+    the range the result is NaN (the post-stall model of :class:`TabulatedSection` takes over).
+
+    Parameters
+    ----------
+    alpha_deg : array_like
+        Angle-of-attack grid [deg].
+    cl0 : array_like
+        Incompressible lift coefficient [-] on the grid.
+    cd0 : array_like
+        Incompressible drag coefficient [-].
+    cm0 : array_like
+        Incompressible quarter-chord moment coefficient [-].
+    confidence : array_like
+        NeuralFoil's confidence [-].
+    thickness : float
+        t/c [-] (drag rise).
+    mach : float
+        Mach number M [-].
+    compressibility : str, optional
+        ``"prandtl-glauert"`` (default) or ``"none"``.
+    stall_mach : str, optional
+        ``"leishman-beddoes"`` (default) or ``"none"``.
+    korn_kappa : float, optional
+        Korn's technology factor kappa_a (default 0.87).
+    mach_cap : float, optional
+        Mach number cap of the similarity factor and the drag rise (default 0.95).
+    min_confidence : float, optional
+        Confidence threshold of the trusted range (default 0.5).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        cl, cd, cm [-] on the grid.
+    """
     from scipy.interpolate import PchipInterpolator
 
     a = np.asarray(alpha_deg, dtype=float)
@@ -340,7 +487,37 @@ def table_from_polars(
     compressibility: str = "prandtl-glauert", stall_mach: str = "leishman-beddoes", korn_kappa: float = 0.87,
     mach_cap: float = 0.95, min_confidence: float = 0.5, cd_max: float = 1.3,
 ) -> TabulatedSection:
-    """TabulatedSection (Re x Mach x alpha) from incompressible polars (see module docstring)."""
+    """Return a TabulatedSection (Re x Mach x alpha) built from incompressible polars (see module docstring).
+
+    Parameters
+    ----------
+    polars : dict
+        One thickness's polars (:func:`read_polar_cache`, :func:`neuralfoil_polars`).
+    thickness : float
+        t/c [-].
+    mach : sequence of float, optional
+        Mach numbers [-] of the table (default ``DEFAULT_MACH``, 0..0.9).
+    name : str, optional
+        The section's name.
+    source : str, optional
+        Provenance text.
+    compressibility : str, optional
+        ``"prandtl-glauert"`` (default) or ``"none"``.
+    stall_mach : str, optional
+        ``"leishman-beddoes"`` (default: Cl_max scaled by :func:`clmax_mach_ratio`) or ``"none"``.
+    korn_kappa : float, optional
+        Korn's technology factor kappa_a of the drag rise (default 0.87).
+    mach_cap : float, optional
+        Mach number cap (default 0.95).
+    min_confidence : float, optional
+        NeuralFoil confidence below which the polar is not trusted (default 0.5).
+    cd_max : float, optional
+        Flat-plate drag at 90 deg of the Viterna extension [-] (default 1.3).
+
+    Returns
+    -------
+    TabulatedSection
+    """
     choice("compressibility", compressibility, GENERATOR_COMPRESSIBILITY)
     choice("stall_mach", stall_mach, STALL_MACH_MODELS)
     in_range("min_confidence", min_confidence, 0.0, 1.0)
@@ -380,11 +557,35 @@ def naca4_family(
     stall_mach: str = "leishman-beddoes", korn_kappa: float = 0.87, min_confidence: float = 0.5,
     cd_max: float = 1.3, thicknesses: tuple | None = None, cache: str | None = None,
 ) -> ThicknessFamily:
-    """The NACA 00xx family from the cached NeuralFoil polars (t/c 0.09 to 0.33 by 0.03,
-    Re 2e5 to 1e7), compressibility applied (module docstring), interpolated linearly in t/c.
+    """Return the NACA 00xx family from the cached NeuralFoil polars, compressibility applied, interpolated linearly in t/c (memoised).
 
-    ``transition``: "tripped" (default) or "free"; ``thicknesses``: a subset of the cached ones;
-    ``cache``: another polar cache file (:func:`build_polar_cache`). Memoised."""
+    t/c 0.09 to 0.33 by 0.03, Re 2e5 to 1e7 (module docstring).
+
+    Parameters
+    ----------
+    transition : str, optional
+        ``"tripped"`` (default) or ``"free"``.
+    mach : tuple of float, optional
+        Mach numbers [-] of the tables (default ``DEFAULT_MACH``).
+    compressibility : str, optional
+        ``"prandtl-glauert"`` (default) or ``"none"``.
+    stall_mach : str, optional
+        ``"leishman-beddoes"`` (default: Cl_max scaled by :func:`clmax_mach_ratio`) or ``"none"``.
+    korn_kappa : float, optional
+        Korn's technology factor kappa_a of the drag rise (default 0.87).
+    min_confidence : float, optional
+        NeuralFoil confidence below which the polar is not trusted (default 0.5).
+    cd_max : float, optional
+        Flat-plate drag at 90 deg of the Viterna extension [-] (default 1.3).
+    thicknesses : tuple of float, optional
+        A subset of the cached t/c.
+    cache : str, optional
+        Another polar cache file (:func:`build_polar_cache`).
+
+    Returns
+    -------
+    ThicknessFamily
+    """
     choice("transition", transition, tuple(TRANSITIONS))
     polars = read_polar_cache(cache)
     avail = sorted(t for (tr, t) in polars if tr == transition)
@@ -408,9 +609,26 @@ def naca4_family(
 
 def naca4_section(thickness: float, transition: str = "tripped", *, drag_scale: float = 1.0,
                   **kwargs) -> ThicknessInterpolatedSection:
-    """A symmetric NACA 4-digit section of thickness ratio t/c (0.09..0.33) at any Reynolds number
-    (2e5..1e7 tabulated) and Mach number (0..0.9): the cached NeuralFoil family interpolated in
-    t/c (:func:`naca4_family`; other keyword arguments go there). ``drag_scale`` multiplies cd."""
+    """Return a symmetric NACA 4-digit section of thickness ratio t/c at any Reynolds and Mach number.
+
+    The cached NeuralFoil family interpolated in t/c (:func:`naca4_family`): t/c 0.09..0.33,
+    Re 2e5..1e7 tabulated, Mach 0..0.9.
+
+    Parameters
+    ----------
+    thickness : float
+        t/c [-].
+    transition : str, optional
+        ``"tripped"`` (default) or ``"free"``.
+    drag_scale : float, optional
+        Factor on cd (default 1).
+    **kwargs
+        Passed to :func:`naca4_family`.
+
+    Returns
+    -------
+    ThicknessInterpolatedSection
+    """
     return naca4_family(transition, **kwargs).at(thickness, drag_scale)
 
 
@@ -419,9 +637,34 @@ def generate_naca4_table(
     reynolds: Sequence[float] = CACHE_REYNOLDS, alpha_deg: Sequence[float] = CACHE_ALPHA_DEG,
     transition: str = "tripped", cache_path=None, **kwargs,
 ) -> TabulatedSection:
-    """A NACA 4-digit section of any thickness and camber: polars from the cache file
-    ``cache_path`` if it exists, else generated with NeuralFoil and written there (so the next
-    run is reproducible without it); then :func:`table_from_polars` (keyword arguments)."""
+    """Return a NACA 4-digit section of any thickness and camber.
+
+    Polars from the cache file ``cache_path`` if it holds them, else generated with NeuralFoil and
+    written there (so the next run is reproducible without it); then :func:`table_from_polars`.
+
+    Parameters
+    ----------
+    thickness : float
+        t/c [-].
+    camber : float, optional
+        Maximum camber / chord [-] (default 0).
+    camber_position : float, optional
+        Position of the maximum camber / chord [-] (default 0.4).
+    reynolds : sequence of float, optional
+        Reynolds numbers [-] (default ``CACHE_REYNOLDS``).
+    alpha_deg : sequence of float, optional
+        Angles of attack [deg] (default ``CACHE_ALPHA_DEG``).
+    transition : str, optional
+        ``"tripped"`` (default) or ``"free"``.
+    cache_path : str or os.PathLike, optional
+        Polar cache file to read and write.
+    **kwargs
+        Passed to :func:`table_from_polars`.
+
+    Returns
+    -------
+    TabulatedSection
+    """
     code = naca4_code(thickness, camber, camber_position)
     key = (f"{transition}-{code}", float(thickness))
     polars = None
@@ -442,8 +685,15 @@ def generate_naca4_table(
 
 @lru_cache(maxsize=2)
 def naca0012(path=None) -> TabulatedSection:
-    """The shipped NACA 0012 table (alpha -180..180 deg, Mach 0..0.9, Re 1e6..1e7); its source
-    is in the file's header (:func:`build_naca0012_table`)."""
+    """Return the shipped NACA 0012 table (alpha -180..180 deg, Mach 0..0.9, Re 1e6..1e7; memoised).
+
+    Its source is in the file's header (:func:`build_naca0012_table`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike, optional
+        Another table CSV to read (default the shipped one).
+    """
     from .formats import read_table_csv
 
     return read_table_csv(path or data_path(NACA0012_TABLE))
@@ -453,8 +703,24 @@ NACA0012_REYNOLDS = (1e6, 2e6, 3e6, 6e6, 1e7)
 
 
 def build_naca0012_table(path=None, c81_path=None, transition: str = "tripped") -> tuple[Path, Path]:
-    """Write the shipped NACA 0012 tables from the cached polars: a CSV over Re x Mach x alpha
-    (alpha on the C81 default grid, -180..180 deg) and a C81 file at Re = 3e6."""
+    """Write the shipped NACA 0012 tables from the cached polars.
+
+    A CSV over Re x Mach x alpha (alpha on the C81 default grid, -180..180 deg) and a C81 file at Re = 3e6.
+
+    Parameters
+    ----------
+    path : str or os.PathLike, optional
+        The CSV (default the shipped one).
+    c81_path : str or os.PathLike, optional
+        The C81 file (default the shipped one).
+    transition : str, optional
+        ``"tripped"`` (default) or ``"free"``.
+
+    Returns
+    -------
+    tuple of pathlib.Path
+        The CSV and the C81 file written.
+    """
     from .formats import DEFAULT_C81_ALPHA_DEG, write_c81, write_table_csv
 
     fam = naca4_family(transition, thicknesses=(0.12,))
