@@ -169,7 +169,21 @@ def _c81_block(lines, pos, nm, na, path, coef):
 def read_c81(path, *, reynolds: float = 0.0, **kwargs) -> TabulatedSection:
     """Read a C81 table (format: module docstring). ``reynolds``: the table's Reynolds number if
     known (0: unknown, the table then ignores Re). Extra keyword arguments go to
-    :class:`TabulatedSection` (``cd_max``, ``thickness``...)."""
+    :class:`TabulatedSection` (``cd_max``, ``thickness``...).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    reynolds : float, optional
+        The table's Reynolds number [-] (default 0: unknown).
+    **kwargs
+        Further fields of :class:`TabulatedSection` (``cd_max``, ``thickness``, ``name``, ...).
+
+    Returns
+    -------
+    TabulatedSection
+    """
     lines = _read_lines(path)
     if not lines:
         raise AirfoilFileError(path, 1, "empty file (expected a C81 header)")
@@ -245,7 +259,30 @@ def write_c81(path, section: SectionModel, *, alpha=None, mach=None, reynolds=No
     ``mach`` are not given. Otherwise the section (any model) is evaluated on ``alpha`` [rad]
     (default: 79 angles over +-180 deg, 1 deg steps within +-20 deg) and ``mach`` (default: the
     table's Mach numbers, or 0, 0.1, ..., 0.9) at ``reynolds``. At most 99 angles and Mach numbers
-    (the format's 2-digit counts). Provenance goes to ``#`` lines after the tables."""
+    (the format's 2-digit counts). Provenance goes to ``#`` lines after the tables.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write.
+    section : SectionModel
+        The section.
+    alpha : array_like, optional
+        Angles of attack [rad] to evaluate it at.
+    mach : array_like, optional
+        Mach numbers [-] to evaluate it at.
+    reynolds : float, optional
+        Reynolds number [-] of the evaluation (a tabulated section's own by default).
+    name : str, optional
+        Title line (default the section's name).
+    source : str, optional
+        Provenance (default the section's).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     path = Path(path)
     blocks = None
     if isinstance(section, TabulatedSection) and alpha is None and mach is None:
@@ -321,7 +358,19 @@ def read_aerodyn(path, **kwargs) -> TabulatedSection:
     v13 layout that QBlade and AirfoilPrep export (format: module docstring).
 
     Each table becomes one Reynolds number of the section (``Re`` is in millions in the file);
-    Mach number is not part of the format (tables are taken at M = 0)."""
+    Mach number is not part of the format (tables are taken at M = 0).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    **kwargs
+        Further fields of :class:`TabulatedSection` (``cd_max``, ``thickness``, ``name``, ...).
+
+    Returns
+    -------
+    TabulatedSection
+    """
     lines = _read_lines(path)
     i = 0
     n_tabs = None
@@ -509,7 +558,22 @@ def polar_findings(alpha_deg, cl, cd) -> list[str]:
       airfoil theory: 2 pi);
     * negative drag.
     The readers warn with these (:class:`AirfoilDataWarning`); ``coaxrotor.airfoils.formats`` users
-    can call it on any table."""
+    can call it on any table.
+
+    Parameters
+    ----------
+    alpha_deg : array_like
+        Angles of attack [deg].
+    cl : array_like
+        Lift coefficient [-].
+    cd : array_like
+        Drag coefficient [-].
+
+    Returns
+    -------
+    list of str
+        The findings (empty when nothing looks suspect).
+    """
     a = np.asarray(alpha_deg, dtype=float)
     cl = np.asarray(cl, dtype=float)
     cd = np.asarray(cd, dtype=float)
@@ -709,7 +773,19 @@ def _read_xfoil_one(path):
 
 def read_xfoil(paths, **kwargs) -> TabulatedSection:
     """Read one or more XFOIL polar files (one Re and Mach each; together a rectangular
-    Re x Mach grid) into one section."""
+    Re x Mach grid) into one section.
+
+    Parameters
+    ----------
+    paths : str, os.PathLike or sequence of them
+        The polar files.
+    **kwargs
+        Further fields of :class:`TabulatedSection` (``cd_max``, ``thickness``, ``name``, ...).
+
+    Returns
+    -------
+    TabulatedSection
+    """
     if isinstance(paths, (str, Path)):
         paths = [paths]
     polars = [_read_xfoil_one(p) for p in paths]
@@ -746,7 +822,27 @@ def read_plain_table(path, *, delimiter: str | None = None, reynolds: float = 0.
     with an optional header line naming the columns (alpha/aoa, cl, cd, cm in any order and case;
     without one the order is alpha, cl, cd[, cm]). Lines starting with ``#``, ``!`` or ``%`` are
     comments. ``alpha_unit``: "deg" (default) or "rad". ``reynolds``/``mach``: the polar's
-    conditions (0: unknown/incompressible)."""
+    conditions (0: unknown/incompressible).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    delimiter : str, optional
+        Column separator (default: detected).
+    reynolds : float, optional
+        The polar's Reynolds number [-] (default 0: unknown).
+    mach : float, optional
+        The polar's Mach number [-] (default 0).
+    alpha_unit : str, optional
+        ``"deg"`` (default) or ``"rad"``.
+    **kwargs
+        Further fields of :class:`TabulatedSection` (``cd_max``, ``thickness``, ``name``, ...).
+
+    Returns
+    -------
+    TabulatedSection
+    """
     if alpha_unit not in ("deg", "rad"):
         raise AirfoilFileError(path, None, f"alpha_unit must be 'deg' or 'rad', found {alpha_unit!r}")
     lines = _read_lines(path)
@@ -803,7 +899,22 @@ CSV_COLUMNS = ("reynolds", "mach", "alpha_deg", "cl", "cd", "cm")
 
 
 def write_table_csv(path, section: TabulatedSection, *, extra_header: Sequence[str] = ()) -> Path:
-    """Write a tabulated section's data (every sub-table's points) as CSV with ``#`` metadata."""
+    """Write a tabulated section's data (every sub-table's points) as CSV with ``#`` metadata.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write.
+    section : TabulatedSection
+        The section.
+    extra_header : sequence of str, optional
+        Further ``#`` lines.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     path = Path(path)
     buf = io.StringIO()
     buf.write("# coaxrotor airfoil table (columns: Reynolds number, Mach number, alpha [deg], cl, cd, cm)\n")
@@ -840,7 +951,19 @@ def write_table_csv(path, section: TabulatedSection, *, extra_header: Sequence[s
 
 
 def read_table_csv(path, **kwargs) -> TabulatedSection:
-    """Read this package's CSV table format (see :func:`write_table_csv`)."""
+    """Read this package's CSV table format (see :func:`write_table_csv`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    **kwargs
+        Further fields of :class:`TabulatedSection` (override the file's metadata).
+
+    Returns
+    -------
+    TabulatedSection
+    """
     lines = _read_lines(path)
     meta: dict[str, list[str]] = {}
     header = None
@@ -906,7 +1029,17 @@ def read_table_csv(path, **kwargs) -> TabulatedSection:
 def detect_format(path) -> str:
     """The format of an airfoil table file from its content (the extension only breaks ties):
     "c81", "aerodyn" (v15 or v13/QBlade), "xfoil" (XFOIL/XFLR5 polars and the online airfoil
-    database's exports), "csv" (this package's own) or "plain"."""
+    database's exports), "csv" (this package's own) or "plain".
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+
+    Returns
+    -------
+    str
+    """
     p = Path(path)
     lines = _read_lines(p)
     text = "\n".join(lines[:40])
@@ -929,7 +1062,19 @@ def detect_format(path) -> str:
 def read_table(path, **kwargs) -> TabulatedSection:
     """Read an airfoil table of any supported format (:func:`detect_format`): C81, AeroDyn v15 and
     v13 (QBlade exports), XFOIL and online-database polars, this package's CSV, or a plain
-    alpha / cl / cd (/ cm) table with any delimiter."""
+    alpha / cl / cd (/ cm) table with any delimiter.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    **kwargs
+        Passed to the reader of the detected format.
+
+    Returns
+    -------
+    TabulatedSection
+    """
     readers = {"c81": read_c81, "aerodyn": read_aerodyn, "xfoil": read_xfoil, "csv": read_table_csv,
                "plain": read_plain_table}
     return readers[detect_format(path)](Path(path), **kwargs)
