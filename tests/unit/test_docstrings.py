@@ -66,24 +66,6 @@ NOT_YET_COVERED = (
     "coaxrotor.cli.",
     "coaxrotor.plotting",
     "coaxrotor.plotting.",
-    # in progress (issue 15 item 4, this hour): removed one by one as they are documented
-    "coaxrotor.airfoils.analytic",
-    "coaxrotor.airfoils.formats",
-    "coaxrotor.airfoils.generated",
-    "coaxrotor.airfoils.spanwise",
-    "coaxrotor.airfoils.tables",
-    "coaxrotor.design.ideal",
-    "coaxrotor.design.optimize",
-    "coaxrotor.design.performance",
-    "coaxrotor.design.sensitivity",
-    "coaxrotor.propeller.conventions",
-    "coaxrotor.propeller.polars",
-    "coaxrotor.propeller.reference",
-    "coaxrotor.propeller.sections",
-    "coaxrotor.propeller.solver",
-    "coaxrotor.propeller.validation",
-    "coaxrotor.sweep.runner",
-    "coaxrotor.sweep.spec",
 )
 
 _RETURNS = re.compile(r"(?:^|\n)\s*Returns\s*\n\s*-{3,}|(?:^|[.!?:]\s+|\n\s*)Returns?\b")
