@@ -152,6 +152,9 @@ def _as_coefficient_table(name, value, alpha, mach) -> CoefficientTable | None:
 class TabulatedSection:
     """A section model from tables of cl, cd (and cm) against alpha, Mach and Reynolds number.
 
+    Build one with :meth:`from_arrays` or a reader (``read_c81``, ``read_aerodyn``, ``read_xfoil``,
+    ``read_table_csv`` in ``coaxrotor.airfoils.formats``).
+
     Parameters
     ----------
     cl : CoefficientTable
@@ -181,9 +184,7 @@ class TabulatedSection:
     drag_scale : float, optional
         Factor on the whole drag coefficient (default 1: as tabulated), e.g. a roughness or
         profile-drag level fitted once per rotor; applied in the kernels, not to the stored data.
-
-    Build one with :meth:`from_arrays` or a reader (``read_c81``, ``read_aerodyn``, ``read_xfoil``,
-    ``read_table_csv`` in ``coaxrotor.airfoils.formats``)."""
+    """
 
     cl: CoefficientTable
     cd: CoefficientTable
