@@ -265,7 +265,9 @@ class AnalyticSection:
         return dcl, dcd
 
     def linear_lift(self) -> tuple[float, float]:
-        """Return (lift slope [1/rad], zero-lift angle [rad]) of the attached-flow range at low Mach (Eq. 15's closed form).
+        """Return (lift slope [1/rad], zero-lift angle [rad]) of the attached-flow range at low Mach.
+
+        Used for initial guesses and for the paper's closed-form inflow (Eq. 15).
         """
         return self.lift_slope, self.zero_lift_angle
 

@@ -557,7 +557,9 @@ def naca4_family(
     stall_mach: str = "leishman-beddoes", korn_kappa: float = 0.87, min_confidence: float = 0.5,
     cd_max: float = 1.3, thicknesses: tuple | None = None, cache: str | None = None,
 ) -> ThicknessFamily:
-    """Return the NACA 00xx family from the cached NeuralFoil polars, compressibility applied, interpolated linearly in t/c (memoised).
+    """Return the NACA 00xx family from the cached NeuralFoil polars (memoised).
+
+    Compressibility applied, interpolated linearly in t/c.
 
     t/c 0.09 to 0.33 by 0.03, Re 2e5 to 1e7 (module docstring).
 

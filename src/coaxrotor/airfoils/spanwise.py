@@ -230,7 +230,9 @@ class ThicknessInterpolatedSection:
         return dcl, dcd
 
     def linear_lift(self, reynolds=None) -> tuple[float, float]:
-        """Return (lift slope [1/rad], zero-lift angle [rad]) at the lowest Mach number (see ``TabulatedSection.linear_lift``).
+        """Return (lift slope [1/rad], zero-lift angle [rad]) at the lowest Mach number.
+
+        See ``TabulatedSection.linear_lift``.
 
         Parameters
         ----------

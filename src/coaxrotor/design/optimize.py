@@ -339,7 +339,9 @@ def _section_of(blade: Blade):
 
 
 class Problem:
-    """A multi-point design problem (see :func:`optimise`): objective, constraints and their exact gradients at a design vector.
+    """A multi-point design problem (see :func:`optimise`).
+
+    Evaluates the objective, the constraints and their exact gradients at a design vector.
 
     Parameters
     ----------
@@ -473,7 +475,9 @@ class Problem:
         return float(x[k]), float(x[k + 1])
 
     def fit(self, twist_upper, twist_lower, chord_upper, chord_lower, collectives) -> np.ndarray:
-        """Least-squares design vector for given station twist, chord and per-condition collectives; clipped to the bounds.
+        """Least-squares design vector for given station twist, chord and collectives.
+
+        Clipped to the bounds.
 
         Parameters
         ----------
@@ -692,7 +696,9 @@ def _metric(metric, ctu, ctl, dctu, dctl, CP, dCP, li):
 # ---------------------------------------------------------------------------------------------
 def condition_performance(coaxial: CoaxialRotor, condition: DesignCondition, settings: BEMTSettings,
                           alpha_limit=None) -> ConditionPerformance:
-    """A design at one condition, trimmed (torque balance at the required thrust) by the package's standard trim, with the condition's metric.
+    """A design at one condition, trimmed by the package's standard trim, with the condition's metric.
+
+    Torque balance at the required thrust.
 
     Parameters
     ----------

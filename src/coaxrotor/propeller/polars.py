@@ -91,7 +91,7 @@ def airfoil_shape(airfoil: str, thickness: float | None = None):
 
 
 def flat_face_slope(airfoil: str = "clarky", x_range=(0.3, 0.95)) -> tuple[float, float]:
-    """Return the slope of the lower surface relative to the chord line, and the thickness ratio, of the unscaled section.
+    """Return the lower surface's slope relative to the chord line, and t/c, of the unscaled section.
 
     By least squares over ``x_range``: for the Clark Y the lower surface is flat aft of about 25%
     chord, and the chord line (leading to trailing edge) is inclined to that flat face by atan(slope);

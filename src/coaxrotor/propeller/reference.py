@@ -322,7 +322,9 @@ def read_uiuc_geometry(path, diameter: float, n_blades: int = 2) -> BladeTable:
 
 
 def read_naca658_geometry(path) -> BladeTable:
-    """Read NACA Report 658 propeller 5868-9's geometry (columns r_ft, chord_ft, thickness_ft, beta_r_deg; R = 5 ft, 3 blades).
+    """Read NACA Report 658 propeller 5868-9's geometry.
+
+    Columns r_ft, chord_ft, thickness_ft, beta_r_deg; R = 5 ft, 3 blades.
 
     ``beta`` is the local blade angle minus the angle at 0.75R.
 

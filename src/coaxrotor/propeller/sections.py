@@ -236,7 +236,9 @@ def _section_cached(airfoil: str, transition: str, reynolds, mach: str, lift_sca
 
 def section_model(airfoil: str, transition: str = "tripped", reynolds="local", mach: str = "local",
                   lift_scale: float = 1.0):
-    """Return the tabulated section of one airfoil, with the Reynolds and Mach switches of the module docstring (memoised).
+    """Return the tabulated section of one airfoil (memoised).
+
+    With the Reynolds and Mach switches of the module docstring.
 
     Parameters
     ----------

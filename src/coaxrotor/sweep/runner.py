@@ -330,7 +330,9 @@ def map_tasks(fn, items, on_result, *, scheduler=None, workers=None, client=None
 
 
 def coordinate_name(axis: str) -> str:
-    """Return the Dataset coordinate of an axis: the axis name, except ``target_CT`` for the thrust axis CT (beside the computed ``CT``).
+    """Return the Dataset coordinate of an axis.
+
+    The axis name, except ``target_CT`` for the thrust axis CT (beside the computed ``CT``).
 
     Parameters
     ----------
