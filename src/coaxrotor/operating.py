@@ -27,7 +27,17 @@ SPEED_OF_SOUND_LIMITS = (1.0, 1.0e4)  # [m/s]
 
 @dataclass(frozen=True)
 class Atmosphere:
-    """Air properties: density [kg/m^3], dynamic viscosity [Pa s], speed of sound [m/s]."""
+    """Air properties: density, dynamic viscosity and speed of sound (default: ISA sea level).
+
+    Parameters
+    ----------
+    density : float, optional
+        Air density rho [kg/m^3] (default 1.225).
+    viscosity : float, optional
+        Dynamic viscosity mu [Pa s] (default 1.7894e-5), for the sections' Reynolds number.
+    speed_of_sound : float, optional
+        Speed of sound a [m/s] (default 340.294), for the sections' Mach number and the tip-Mach limit.
+    """
 
     density: float = 1.225
     viscosity: float = 1.7894e-5
@@ -42,9 +52,25 @@ class Atmosphere:
 
     @classmethod
     def isa(cls, altitude: float = 0.0, temperature_offset: float = 0.0) -> "Atmosphere":
-        """International Standard Atmosphere at geometric altitude [m] (troposphere and the
-        isothermal layer to 20 km), with an optional ISA temperature offset [K].
-        Viscosity from Sutherland's law (mu_ref = 1.716e-5 Pa s at 273.15 K, S = 110.4 K)."""
+        """International Standard Atmosphere (ICAO Doc 7488): the troposphere and the isothermal layer to 20 km.
+
+        Pressure from the standard temperature profile; density from the perfect-gas law at the
+        offset temperature; viscosity from Sutherland's law (mu_ref = 1.716e-5 Pa s at 273.15 K,
+        S = 110.4 K).
+
+        Parameters
+        ----------
+        altitude : float, optional
+            Geometric altitude h [m], -500 to 20000 (default 0, sea level).
+        temperature_offset : float, optional
+            ISA temperature offset Delta T [K], -80 to 80 (default 0); the pressure stays the
+            standard one.
+
+        Returns
+        -------
+        Atmosphere
+            Density [kg/m^3], viscosity [Pa s] and speed of sound [m/s] at that altitude.
+        """
         h = in_range("altitude", altitude, -500.0, 20000.0)
         dt = in_range("temperature_offset", temperature_offset, -80.0, 80.0)
         if h <= 11000.0:
@@ -80,6 +106,22 @@ class OperatingPoint:
     ``max_tip_mach`` (default 1.5; raise it explicitly for a supersonic-tip study), and
     |climb_speed| at most 3 times the tip speed (when ``rotor_speed`` is given, the radius is not
     known here: at most 3 times the largest allowed tip speed).
+
+    Parameters
+    ----------
+    tip_speed : float or None, optional
+        Tip speed Omega R [m/s] (of the upper rotor of a coaxial); give this or ``rotor_speed``.
+    rotor_speed : float or None, optional
+        Rotor speed Omega [rad/s] (of the upper rotor of a coaxial); give this or ``tip_speed``.
+    climb_speed : float, optional
+        Axial speed V_inf [m/s], positive in climb (default 0, hover).
+    atmosphere : Atmosphere, optional
+        The air (default ISA sea level).
+    max_tip_mach : float, optional
+        Largest tip Mach number accepted [-] (default 1.5), checked for both rotors where
+        ``tip_speed`` is given.
+    lower_speed_ratio : float, optional
+        s = Omega_lower / Omega_upper [-] of a coaxial, in [0.2, 5] (default 1).
     """
 
     tip_speed: float | None = None
@@ -130,31 +172,90 @@ class OperatingPoint:
                                 f"largest allowed tip speed ({MAX_CLIMB_RATIO * v_tip:.4g} m/s)"))
 
     def rotor_speed_for(self, radius: float) -> float:
-        """Omega [rad/s] for a rotor of this radius."""
+        """Rotor speed Omega of a rotor of this radius (of the upper rotor of a coaxial).
+
+        Parameters
+        ----------
+        radius : float
+            Tip radius R [m] (unused where ``rotor_speed`` is given).
+
+        Returns
+        -------
+        float
+            Omega [rad/s].
+        """
         if self.rotor_speed is not None:
             return float(self.rotor_speed)
         return float(self.tip_speed) / radius
 
     def tip_speed_for(self, radius: float) -> float:
-        """Omega R [m/s]."""
+        """Tip speed of a rotor of this radius (of the upper rotor of a coaxial).
+
+        Parameters
+        ----------
+        radius : float
+            Tip radius R [m] (unused where ``tip_speed`` is given).
+
+        Returns
+        -------
+        float
+            Omega R [m/s].
+        """
         if self.tip_speed is not None:
             return float(self.tip_speed)
         return float(self.rotor_speed) * radius
 
     def lower_tip_speed_for(self, radius: float) -> float:
-        """The lower rotor's Omega_l R [m/s] of a coaxial (``lower_speed_ratio`` times the upper's)."""
+        """The lower rotor's tip speed of a coaxial (``lower_speed_ratio`` times the upper's).
+
+        Parameters
+        ----------
+        radius : float
+            Tip radius R [m] of the lower rotor (both rotors of a coaxial have one radius).
+
+        Returns
+        -------
+        float
+            Omega_l R [m/s].
+        """
         return self.tip_speed_for(radius) * self.lower_speed_ratio
 
     def climb_ratio(self, radius: float) -> float:
-        """lambda_inf = V_inf / (Omega R) (the paper's 'tip speed ratio' in axial flight)."""
+        """Climb ratio on the (upper) rotor's tip speed (the paper's 'tip speed ratio' in axial flight).
+
+        Parameters
+        ----------
+        radius : float
+            Tip radius R [m].
+
+        Returns
+        -------
+        float
+            lambda_inf = V_inf / (Omega R) [-] (the lower rotor of a coaxial at its own speed sees
+            lambda_inf / ``lower_speed_ratio``).
+        """
         return self.climb_speed / self.tip_speed_for(radius)
 
     @property
     def density(self) -> float:
+        """Air density rho [kg/m^3] (of ``atmosphere``)."""
         return self.atmosphere.density
 
     def with_climb_ratio(self, climb_ratio: float, radius: float) -> "OperatingPoint":
-        """Same rotor speed and air, climb speed set from lambda_inf."""
+        """The same rotor speed and air with the climb speed set from a climb ratio.
+
+        Parameters
+        ----------
+        climb_ratio : float
+            lambda_inf = V_inf / (Omega R) [-], on the (upper) rotor's tip speed.
+        radius : float
+            Tip radius R [m], converting it to V_inf = lambda_inf Omega R.
+
+        Returns
+        -------
+        OperatingPoint
+            A copy with ``climb_speed`` = lambda_inf Omega R [m/s].
+        """
         from dataclasses import replace
 
         return replace(self, climb_speed=float(climb_ratio) * self.tip_speed_for(radius))

@@ -16,7 +16,21 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Normalisation:
-    """What the coefficients are based on: CT = T / (rho A (Omega R)^2) with A = pi R^2 of ONE rotor."""
+    """What the coefficients are based on: CT = T / (rho A (Omega R)^2) with A = pi R^2 of ONE rotor.
+
+    CP = P / (rho A (Omega R)^3), CQ = Q / (rho A (Omega R)^2 R) (docs/theory.md, "Conventions").
+
+    Parameters
+    ----------
+    reference_area : float
+        Disk area A = pi R^2 of one rotor [m^2].
+    tip_speed : float
+        Tip speed Omega R [m/s] (a system's: the upper rotor's).
+    density : float
+        Air density rho [kg/m^3].
+    radius : float
+        Tip radius R [m].
+    """
 
     reference_area: float  # [m^2]
     tip_speed: float  # Omega R [m/s]
@@ -50,7 +64,22 @@ def _assemble(cls, values: dict):
 
 @dataclass(frozen=True)
 class TrimInfo:
-    """How a trimmed result was obtained."""
+    """How a trimmed result was obtained.
+
+    Parameters
+    ----------
+    mode : str
+        The trim: "fixed", "thrust" (a single rotor), "equal-thrust" or "torque-balance".
+    target_CT : float or None
+        The thrust coefficient aimed at [-] (a coaxial's system CW on the upper rotor's tip speed);
+        None for a fixed-collective solve.
+    n_iterations : int
+        Evaluations of the model used by the trim.
+    residual : float
+        Largest relative residual of the trim equations [-].
+    method : str
+        "newton" or "bracketing".
+    """
 
     mode: str  # "fixed", "thrust", "equal-thrust", "torque-balance"
     target_CT: float | None
@@ -67,14 +96,17 @@ class Dimensional:
 
     @property
     def thrust(self) -> float:
+        """Thrust T = CT rho A (Omega R)^2 [N]."""
         return self.CT * self.normalisation.thrust_unit
 
     @property
     def power(self) -> float:
+        """Power P = CP rho A (Omega R)^3 [W]."""
         return self.CP * self.normalisation.power_unit
 
     @property
     def torque(self) -> float:
+        """Torque Q = CQ rho A (Omega R)^2 R [N m] (a system's: the sum of the rotors' torques)."""
         return self.CQ * self.normalisation.torque_unit
 
 
@@ -82,10 +114,84 @@ class Dimensional:
 class RotorResult(Dimensional):
     """One rotor's BEMT solution: spanwise distributions (arrays over stations) and totals.
 
-    Coefficients are based on this rotor's disk area and tip speed (THEORY.md); CQ == CP.
+    Coefficients are based on this rotor's disk area and tip speed (docs/theory.md,
+    "Conventions"; the lower rotor of a coaxial at its own speed: its own tip speed); CQ == CP.
     ``CP_induced`` is the induced part of the power (lambda - lambda_inf) dCT integrated, swirl
     included; ``CP_useful`` = CT lambda_inf is the climb (propulsive) power; ``CP_profile`` is the
-    section-drag part. CP = CP_induced + CP_profile + CP_useful.
+    section-drag part. CP = CP_induced + CP_profile + CP_useful. Radii are r = y / R; velocities
+    are in Omega R units. Made by :func:`coaxrotor.bemt.solver.rotor_result`.
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Station (annulus midpoint) radii r [-].
+    dr : numpy.ndarray
+        Annulus widths dr [-].
+    inflow_ratio : numpy.ndarray
+        Total inflow ratio lambda at the disk [-] (positive down).
+    incoming_inflow : numpy.ndarray
+        Inflow ratio arriving at each annulus, lambda_in [-] (lambda_inf, or with the upper wake,
+        Eqs. 18-19).
+    inflow_angle : numpy.ndarray
+        Inflow angle phi [rad] (lambda / r in the small-angle form).
+    angle_of_attack : numpy.ndarray
+        Section angle of attack alpha = theta - phi [rad].
+    pitch : numpy.ndarray
+        Blade pitch theta = collective + twist [rad].
+    cl : numpy.ndarray
+        Section lift coefficient [-].
+    cd : numpy.ndarray
+        Section drag coefficient [-].
+    tip_loss_factor : numpy.ndarray
+        Prandtl loss factor F [-] (Eqs. 9-10; tip and root losses together).
+    swirl_factor : numpy.ndarray
+        Tangential induction a' = u_t / r [-] (0 without swirl).
+    reynolds : numpy.ndarray
+        Section Reynolds number [-].
+    mach : numpy.ndarray
+        Section Mach number [-].
+    dCT_dr : numpy.ndarray
+        Thrust gradient dCT/dr [-].
+    dCQ_dr : numpy.ndarray
+        Torque (= power) gradient dCQ/dr [-].
+    dCP_profile_dr : numpy.ndarray
+        Profile part of dCP/dr [-].
+    station_state : numpy.ndarray
+        Flow state per station: 0 normal, 1 windmill, 2 brake/turbulent wake, 3 not converged,
+        4 reverse (docs/theory.md, "Flow states").
+    CT : float
+        Thrust coefficient T / (rho A (Omega R)^2) [-] (Eq. 16 with tip loss).
+    CQ : float
+        Torque coefficient Q / (rho A (Omega R)^2 R) [-] (= CP).
+    CP_induced : float
+        Induced power coefficient [-] (swirl included).
+    CP_profile : float
+        Profile power coefficient [-].
+    CP_useful : float
+        Useful (climb) power coefficient CT lambda_inf [-].
+    collective : float
+        Collective theta_0 [rad].
+    climb_ratio : float
+        lambda_inf = V / (Omega R) [-] on this rotor's tip speed.
+    solidity : float
+        The rotor's (thrust-weighted) solidity sigma [-].
+    n_blades : int
+        Number of blades N_b.
+    normalisation : Normalisation
+        The coefficients' basis (this rotor's disk area and tip speed, the density).
+    converged : bool
+        Whether the solve (or trim) converged.
+    message : str
+        "converged", or what went wrong (station states, trim failure).
+    n_iterations : int
+        Iterations: the most any station took, or a trim's evaluations.
+    residual : float
+        Largest station residual, or a trim's relative residual [-].
+    trim : TrimInfo or None, optional
+        How a trim ended (None: a fixed-collective solve).
+    incoming_swirl : numpy.ndarray or None, optional
+        Tangential velocity arriving at each station [-] (Omega R units; the lower rotor of a
+        contra-rotating pair meets the upper rotor's swirl).
     """
 
     r: np.ndarray
@@ -125,21 +231,26 @@ class RotorResult(Dimensional):
     @classmethod
     def assemble(cls, **values) -> "RotorResult":
         """Build from already validated solver output: every field given by keyword, set at once
-        (a frozen dataclass' __init__ sets 36 fields one by one, a fifth of a solve's time)."""
+        (a frozen dataclass' __init__ sets 36 fields one by one, a fifth of a solve's time).
+
+        Returns a :class:`RotorResult` equal to ``RotorResult(**values)``; ``values`` must name
+        every field (the class parameters).
+        """
         return _assemble(cls, values)
 
     @property
     def CP(self) -> float:
+        """Power coefficient P / (rho A (Omega R)^3) [-] (= CQ for one rotor)."""
         return self.CQ
 
     @property
     def induced_inflow(self) -> np.ndarray:
-        """lambda_i = lambda - incoming inflow."""
+        """Induced inflow ratio lambda_i = lambda - lambda_in at each station [-]."""
         return self.inflow_ratio - self.incoming_inflow
 
     @property
     def blade_loading(self) -> float:
-        """CT / sigma."""
+        """Blade loading coefficient CT / sigma [-]."""
         return self.CT / self.solidity
 
     @property
@@ -149,7 +260,14 @@ class RotorResult(Dimensional):
         return float(np.sum(self.dr[bad]) / np.sum(self.dr))
 
     def spanwise(self) -> dict[str, np.ndarray]:
-        """The per-station arrays as a column dict (SI, radians)."""
+        """The per-station arrays as a column dict (SI, radians).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Each per-station field by name (``r``, ``inflow_ratio``, ``cl``, ...) and
+            ``induced_inflow``.
+        """
         out = {}
         for f in fields(self):
             v = getattr(self, f.name)
@@ -159,11 +277,14 @@ class RotorResult(Dimensional):
         return out
 
     def to_dataframe(self):
+        """Returns the per-station arrays of :meth:`spanwise` as a ``pandas.DataFrame`` (one row a station)."""
         import pandas as pd
 
         return pd.DataFrame(self.spanwise())
 
     def totals(self) -> dict[str, Any]:
+        """Returns the rotor's totals as a dict: CT, CP, CQ, CP_induced, CP_profile, CP_useful [-],
+        collective [rad], climb_ratio [-], CT_over_sigma [-] and converged."""
         return {
             "CT": self.CT,
             "CP": self.CP,
@@ -180,7 +301,20 @@ class RotorResult(Dimensional):
 
 def speed_ratio(rotor, reference) -> float:
     """Omega R of ``rotor`` over that of ``reference`` from their normalisations (1 where either has
-    none, or where both run at one tip speed)."""
+    none, or where both run at one tip speed).
+
+    Parameters
+    ----------
+    rotor : RotorResult or RotorSystem
+        A result with a ``normalisation`` (e.g. the lower rotor of a coaxial).
+    reference : RotorResult or RotorSystem
+        The result whose tip speed is the reference (e.g. the upper rotor, or the system).
+
+    Returns
+    -------
+    float
+        The tip-speed ratio [-] (s = Omega_l / Omega_u for the lower rotor against the upper).
+    """
     n, ref = getattr(rotor, "normalisation", None), getattr(reference, "normalisation", None)
     if n is None or ref is None or n is ref or n.tip_speed == ref.tip_speed:
         return 1.0
@@ -215,22 +349,45 @@ class RotorSystem(Dimensional):
 
     @property
     def is_coaxial(self) -> bool:
+        """True for an upper/lower pair, False for a single rotor."""
         return len(self.rotors) == 2
 
     def speed_ratio_of(self, rotor) -> float:
-        """A rotor's tip speed over the system's reference tip speed (1 at one rotor speed)."""
+        """A rotor's tip speed over the system's reference tip speed (1 at one rotor speed).
+
+        Parameters
+        ----------
+        rotor : RotorResult
+            One of :attr:`rotors`.
+
+        Returns
+        -------
+        float
+            Its Omega R over the system's (the upper rotor's) [-].
+        """
         return speed_ratio(rotor, self)
 
     def on_system_basis(self, rotor) -> tuple[float, float, float]:
         """(CT, CQ, CP) of one rotor of the system on the system's normalisation (its own where the
-        rotors run at one speed)."""
+        rotors run at one speed).
+
+        Parameters
+        ----------
+        rotor : RotorResult
+            One of :attr:`rotors`.
+
+        Returns
+        -------
+        tuple of float
+            (k^2 CT, k^2 CQ, k^3 CP) [-], k its tip speed over the system's.
+        """
         k = self.speed_ratio_of(rotor)
         return rotor.CT * k**2, rotor.CQ * k**2, rotor.CP * k**3
 
-    CT = _system_total("CT", 2, "System thrust coefficient CTu + CTl (one rotor's disk area).")
-    CQ = _system_total("CQ", 2, "System torque coefficient CQu + CQl.")
-    CP = _system_total("CP", 3, "System power coefficient CPu + CPl (= CQ at one rotor speed).")
-    solidity = _system_total("solidity", 0, "System solidity sigma_u + sigma_l.")
+    CT = _system_total("CT", 2, "System thrust coefficient CW = CTu + s^2 CTl [-] (one rotor's disk area).")
+    CQ = _system_total("CQ", 2, "System torque coefficient CQu + s^2 CQl [-].")
+    CP = _system_total("CP", 3, "System power coefficient CPu + s^3 CPl [-] (= CQ at one rotor speed, s = 1).")
+    solidity = _system_total("solidity", 0, "System solidity sigma_u + sigma_l [-].")
 
     @property
     def torque_imbalance(self) -> float:
@@ -271,7 +428,14 @@ class RotorSystem(Dimensional):
         """Every coaxial figure of merit (Eqs. 23, 27, 30 and each rotor's), see
         :func:`coaxrotor.metrics.coaxial_figures_of_merit`; the system's are NaN where CT or CP is
         not positive or a rotor extracts energy (:attr:`extracts_energy`), each rotor's where its
-        own CT or CP is not positive."""
+        own CT or CP is not positive.
+
+        Returns
+        -------
+        CoaxialFiguresOfMerit
+            ``coleman`` (Eq. 23), ``equal_sharing`` (Eq. 27), ``thrust_sharing`` (Eq. 30),
+            ``upper`` and ``lower`` [-] (:func:`coaxrotor.metrics.coaxial_figures_of_merit`).
+        """
         from dataclasses import replace
 
         from .metrics import coaxial_figures_of_merit
@@ -298,7 +462,33 @@ class CoaxialResult(RotorSystem):
     """Coaxial BEMT solution (also a contra-rotating pair): ``upper`` and ``lower`` rotor results
     and the system totals of :class:`RotorSystem`.
 
-    System coefficients are sums over the two rotors on ONE rotor's disk area: CT = CTu + CTl = CW.
+    System coefficients are sums over the two rotors on ONE rotor's disk area: CT = CTu + CTl = CW
+    (rotors at different speeds: on the upper rotor's tip speed, CT = CTu + s^2 CTl; docs/theory.md,
+    "Rotors at different speeds").
+
+    Parameters
+    ----------
+    upper : RotorResult
+        The upper (front) rotor, on its own tip speed.
+    lower : RotorResult
+        The lower (rear) rotor, on its own tip speed.
+    wake_contraction : float
+        Upper-wake contraction r_c at the lower rotor [-] (the geometry's, or the developed
+        slipstream's).
+    lower_inflow_model : str
+        ``BEMTSettings.lower_inflow`` used ("streamtube", "same-radius", "disk-average",
+        "developed").
+    converged : bool
+        Whether both rotors, the rotor-rotor coupling and any trim converged and no energy is
+        created (:func:`energy_check`).
+    message : str
+        "converged", or what went wrong (each rotor's, the coupling's, the trim's, the energy check's).
+    n_iterations : int
+        The most station iterations of either rotor, or a trim's evaluations.
+    residual : float
+        The largest station residual of either rotor, or a trim's relative residual [-].
+    trim : TrimInfo or None, optional
+        How a trim ended (None: a fixed-collective solve).
     """
 
     upper: RotorResult
@@ -313,26 +503,32 @@ class CoaxialResult(RotorSystem):
 
     @property
     def rotors(self) -> tuple:
+        """The rotors, ``(upper, lower)``."""
         return (self.upper, self.lower)
 
     @property
     def CP_induced(self) -> float:
+        """System induced power coefficient CP_i,u + s^3 CP_i,l [-] (upper rotor's tip speed)."""
         return self.upper.CP_induced + self.lower.CP_induced * self.speed_ratio_of(self.lower) ** 3
 
     @property
     def CP_profile(self) -> float:
+        """System profile power coefficient CP_0,u + s^3 CP_0,l [-] (upper rotor's tip speed)."""
         return self.upper.CP_profile + self.lower.CP_profile * self.speed_ratio_of(self.lower) ** 3
 
     @property
     def CP_useful(self) -> float:
+        """System useful (climb) power coefficient CW lambda_inf [-] (upper rotor's tip speed)."""
         return self.upper.CP_useful + self.lower.CP_useful * self.speed_ratio_of(self.lower) ** 3
 
     @property
     def climb_ratio(self) -> float:
+        """lambda_inf = V / (Omega R) [-] on the upper rotor's tip speed."""
         return self.upper.climb_ratio
 
     @property
     def normalisation(self) -> Normalisation:
+        """The system coefficients' basis: the upper rotor's (disk area, tip speed, density)."""
         return self.upper.normalisation
 
     # swirl in the slipstream (Omega R units, positive in the upper rotor's sense of rotation)
@@ -367,6 +563,9 @@ class CoaxialResult(RotorSystem):
         return self._swirl_loss(self.upper, self.upper_outgoing_swirl)
 
     def totals(self) -> dict[str, Any]:
+        """Returns the system's totals as a dict: CT, CP (system), CT_upper, CT_lower, CP_upper, CP_lower
+        (each rotor on its own tip speed), CP_induced, CP_profile, torque_imbalance [-],
+        collective_upper, collective_lower [rad], climb_ratio [-] and converged."""
         return {
             "CT": self.CT,
             "CP": self.CP,
@@ -388,7 +587,7 @@ FM_MARGIN = 1e-9  # a hover figure of merit above 1 + FM_MARGIN is energy create
 
 
 def energy_check(upper, lower) -> tuple[bool, str]:
-    """(energy_created, note) of a rotor pair (docs/theory.md, "Energy balance of a pair").
+    """Returns (energy_created, note) of a rotor pair (docs/theory.md, "Energy balance of a pair").
 
     A rotor with CP < 0 windmills: it takes power from the flow arriving at it (the lower rotor
     from the upper rotor's slipstream, either rotor from the free stream in climb). That is noted;
@@ -400,7 +599,21 @@ def energy_check(upper, lower) -> tuple[bool, str]:
     whose prescribed speed is not slowed by what the lower rotor extracts). In hover the same
     excess shows where no rotor windmills as a whole: the Coleman figure of merit above 1 (power
     below the ideal of one disk area, the lower rotor's inner annuli windmilling in a slipstream
-    faster than momentum theory allows); that is reported as energy created too."""
+    faster than momentum theory allows); that is reported as energy created too.
+
+    Parameters
+    ----------
+    upper : RotorResult
+        The upper rotor (its tip speed is the reference).
+    lower : RotorResult
+        The lower rotor (on its own tip speed; converted with :func:`speed_ratio`).
+
+    Returns
+    -------
+    tuple of (bool, str)
+        Whether the pair creates energy, and the note for the system message ("energy created:
+        ...", "... rotor windmilling ...", or "" where there is nothing to note).
+    """
     notes = []
     for name, rotor in (("upper", upper), ("lower", lower)):
         if rotor.CP < 0.0:
@@ -426,7 +639,20 @@ def energy_check(upper, lower) -> tuple[bool, str]:
 
 def station_summary_message(state: np.ndarray | None = None, counts=None) -> tuple[bool, str]:
     """(ok, message) describing the flow states of a rotor's stations (from the state array, or
-    from counts (n_windmill, n_brake, n_not_converged, n_reverse))."""
+    from counts (n_windmill, n_brake, n_not_converged, n_reverse)).
+
+    Parameters
+    ----------
+    state : numpy.ndarray or None, optional
+        Station states (``RotorResult.station_state`` codes).
+    counts : tuple of int or None, optional
+        ``(n_windmill, n_brake, n_not_converged, n_reverse)``, used in place of ``state``.
+
+    Returns
+    -------
+    tuple of (bool, str)
+        ``ok`` (False only where a station did not converge) and "converged" or the states counted.
+    """
     if counts is None:
         counts = tuple(int(np.sum(state == k)) for k in (1, 2, 3, 4))
     n_wind, n_brake, n_nc, n_rev = counts

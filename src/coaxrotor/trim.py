@@ -40,7 +40,15 @@ COLD_FINISH = 1e-4  # scaled residual below which the next Newton evaluation sta
 
 @dataclass(frozen=True)
 class CollectiveRange:
-    """Collective pitch limits [rad] searched by the trims (default -10 .. 40 deg)."""
+    """Collective pitch limits searched by the trims (default -10 .. 40 deg).
+
+    Parameters
+    ----------
+    low : float, optional
+        Lowest collective theta_0 [rad] (default -10 deg), in (-pi/2, pi/2).
+    high : float, optional
+        Highest collective theta_0 [rad] (default 40 deg), above ``low``.
+    """
 
     low: float = math.radians(-10.0)
     high: float = math.radians(40.0)
@@ -55,7 +63,22 @@ class CollectiveRange:
 # ---------------------------------------------------------------------------------------------
 # rotor evaluation with derivatives
 class RotorEvaluator:
-    """Runs one rotor's stations and integrates totals and their collective derivatives."""
+    """Runs one rotor's stations and integrates totals and their collective derivatives.
+
+    The stations are the BEMT annuli (Eq. 13 per annulus, Eq. 15 the cold start); the totals are
+    integrated station by station as Eqs. 16-17, CT = sum dCT/dr dr and CQ = sum dCQ/dr dr, the
+    derivatives total ones through implicit differentiation (docs/theory.md, "Trims"). Coefficients are on the rotor's own disk area and
+    tip speed.
+
+    Parameters
+    ----------
+    prep : PreparedRotor
+        The rotor's stations and sections (:func:`~coaxrotor.bemt.solver.prepare_rotor`).
+    air : RotorAir
+        Tip speed, air and climb ratio of this rotor (for a lower rotor, :meth:`RotorAir.for_lower`).
+    settings : BEMTSettings
+        Solver options.
+    """
 
     def __init__(self, prep: PreparedRotor, air: RotorAir, settings: BEMTSettings):
         self.prep = prep
@@ -70,23 +93,56 @@ class RotorEvaluator:
     def run(self, collective: float, lam_in: np.ndarray, cold: bool = False):
         """Totals at a collective; ``cold`` (or ``self.cold``) starts the stations from Eq. 15 as a
         fixed-collective solve does, otherwise from the previous evaluation's inflow (faster, but
-        where an annulus has several roots the answer can depend on the path)."""
+        where an annulus has several roots the answer can depend on the path).
+
+        Parameters
+        ----------
+        collective : float
+            Collective theta_0 [rad], added to the twist.
+        lam_in : numpy.ndarray
+            Axial inflow ratio arriving at each station, lambda_in [-] (Omega R units).
+        cold : bool, optional
+            Start the stations cold (default False: from the previous inflow).
+
+        Returns
+        -------
+        tuple of float
+            (CT, CQ, dCT/dtheta_0, dCQ/dtheta_0) [-, -, 1/rad, 1/rad], as :meth:`load`.
+        """
         theta = collective + self.prep.twist
         guess = None if (cold or self.cold) else self.guess
         out = solve_stations(self.prep, self.air, theta, lam_in, self.settings, guess)
         return self.load(collective, lam_in, out)
 
     def load(self, collective, lam_in, out):
-        """Adopt a station solution; return CT, CQ and their collective derivatives."""
+        """Adopt a station solution as the evaluator's current state (the next warm start).
+
+        Parameters
+        ----------
+        collective : float
+            Collective theta_0 [rad] of that solution.
+        lam_in : numpy.ndarray
+            Axial inflow ratio arriving at each station [-].
+        out : numpy.ndarray
+            The station rows (``kernels.O_*``) of :func:`~coaxrotor.bemt.solver.solve_stations`.
+
+        Returns
+        -------
+        tuple of float
+            CT, CQ [-] and their total derivatives with respect to the collective [1/rad].
+        """
         self.guess = out[K.O_LAM].copy()
         self.out, self.lam_in, self.theta, self.collective = out, lam_in, collective + self.prep.twist, collective
         CT, CQ, dCT, dCQ, self.n_not_converged = K.rotor_totals_with_derivatives(out, self.prep.dr)
         return CT, CQ, dCT, dCQ
 
     def stations_ok(self) -> bool:
+        """Returns True where every station of the last evaluation converged."""
         return self.n_not_converged == 0
 
     def result(self, **kw) -> RotorResult:
+        """Returns the :class:`~coaxrotor.results.RotorResult` of the last evaluation (``kw``: the
+        keywords of :func:`~coaxrotor.bemt.solver.rotor_result`, e.g. ``trim``, ``converged``)."""
         return rotor_result(self.prep, self.air, self.collective, self.theta, self.lam_in, self.out, **kw)
 
 
@@ -100,7 +156,18 @@ class CoaxialEvaluator:
     Totals and derivatives are on the upper rotor's basis: where the lower rotor turns at
     s = ``air.lower_speed_ratio`` times the upper's, its thrust and torque coefficients (its own
     tip speed) are multiplied by s^2, so that CTu + CTl is the system thrust and CQu - CQl the
-    torque imbalance in one unit."""
+    torque imbalance in one unit.
+
+    Parameters
+    ----------
+    prep : PreparedCoaxial
+        Both rotors' stations (:func:`~coaxrotor.bemt.solver.prepare_coaxial`).
+    air : RotorAir
+        The upper rotor's tip speed, air and climb ratio (the lower rotor's follows with
+        :meth:`RotorAir.for_lower`).
+    settings : BEMTSettings
+        Solver options.
+    """
 
     def __init__(self, prep: PreparedCoaxial, air: RotorAir, settings: BEMTSettings):
         self.prep = prep
@@ -118,7 +185,24 @@ class CoaxialEvaluator:
     def run(self, cu, cl, cold: bool = False):
         """Totals (CTu, CQu, CTl, CQl) and derivative blocks w.r.t. (cu, cl). ``cold`` (or
         ``self.cold``): both rotors' stations started as :func:`solve_coaxial` starts them, so the
-        evaluation is a function of (cu, cl) alone and equals the fixed-collective solve."""
+        evaluation is a function of (cu, cl) alone and equals the fixed-collective solve.
+
+        Parameters
+        ----------
+        cu : float
+            Upper-rotor collective [rad].
+        cl : float
+            Lower-rotor collective [rad].
+        cold : bool, optional
+            Start the stations cold (default False: from the previous evaluation's inflow).
+
+        Returns
+        -------
+        tuple
+            ``(CTu, CQu, CTl, CQl)`` [-] on the upper rotor's basis, and the derivatives
+            ``(dCTu/dcu, dCQu/dcu, dCTl/dcu, dCQl/dcu, dCTl/dcl, dCQl/dcl)`` [1/rad] (the lower
+            rotor's on the upper's basis too; dCTu/dcl = dCQu/dcl = 0 in the one-way coupling).
+        """
         guesses = None if (cold or self.cold) else (self.upper.guess, self.lower.guess)
         cs = coaxial_stations(self.prep, self.air, cu, cl, self.settings, guesses)
         self.coupling_residual = cs.coupling_residual
@@ -145,9 +229,27 @@ class CoaxialEvaluator:
                                             codes[6])
 
     def stations_ok(self):
+        """Returns True where every station of both rotors converged and so did the rotor-rotor coupling."""
         return self.upper.stations_ok() and self.lower.stations_ok() and self.coupling_residual <= 1e-10
 
     def result(self, trim: TrimInfo, converged: bool, message: str) -> CoaxialResult:
+        """The :class:`~coaxrotor.results.CoaxialResult` of the last evaluation.
+
+        Parameters
+        ----------
+        trim : TrimInfo
+            How the trim ended (stored on both rotors and the system).
+        converged : bool
+            Whether the trim met its tolerance (stations, coupling and the energy check can still
+            turn it False).
+        message : str
+            The trim's message (extended with the stations', the coupling's and the energy check's).
+
+        Returns
+        -------
+        CoaxialResult
+            Both rotors, each on its own tip speed; the system on the upper rotor's.
+        """
         up = self.upper.result(trim=trim)
         lo = self.lower.result(trim=trim)
         ok = converged and up.converged and lo.converged
@@ -206,7 +308,30 @@ def trim_rotor(rotor, operating, target_CT: float, settings: BEMTSettings = BEMT
     The result is the fixed-collective solve at the trimmed collective (:func:`solve_rotor`,
     stations started cold) and its residual is that solve's: Newton runs warm-started, and where
     the cold solve at its answer misses the tolerance (an annulus with several roots, the warm
-    path on another one) the trim is repeated with cold evaluations."""
+    path on another one) the trim is repeated with cold evaluations. Newton uses the exact
+    derivative dCT/dtheta_0 (docs/theory.md, "Trims"); a scan and Brent's method take over where it
+    fails. A converged trim's residual is at most ``TRIM_LIMIT`` (1e-8).
+
+    Parameters
+    ----------
+    rotor : Rotor or PreparedRotor
+        The rotor (:class:`~coaxrotor.geometry.Rotor`).
+    operating : OperatingPoint
+        Rotor speed, climb speed and air.
+    target_CT : float
+        Thrust coefficient to meet, CT = T / (rho A (Omega R)^2) [-].
+    settings : BEMTSettings, optional
+        Solver options (default: the paper's).
+    collective_range : CollectiveRange, optional
+        Collectives searched [rad] (default -10 .. 40 deg).
+
+    Returns
+    -------
+    RotorResult
+        The solve at the trimmed collective, with ``trim`` (a :class:`~coaxrotor.results.TrimInfo`,
+        mode "thrust") and ``converged`` False with the reason ("stall: ...") where the thrust
+        cannot be met.
+    """
     target = finite_float("target_CT", target_CT)
     prep = prepare_rotor(rotor, settings)
     air = RotorAir(operating, prep.radius)
@@ -246,7 +371,41 @@ def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balan
     """Coaxial trimmed to a system thrust CT = CTu + CTl (one rotor's disk area).
 
     mode "torque-balance": CQu = CQl (the paper's and Harrington's trim);
-    mode "equal-thrust": CTu = CTl = CT/2."""
+    mode "equal-thrust": CTu = CTl = CT/2.
+
+    Newton-Raphson on both collectives with the exact BEMT Jacobian (the lower rotor's dependence on
+    the upper collective through the slipstream, Eqs. 18-19, by the chain rule), a second start from
+    the upper rotor trimmed alone to half the thrust, then nested Brent searches (docs/theory.md,
+    "Trims"). Where the lower rotor runs at its own speed (``operating.lower_speed_ratio`` s), the
+    conditions hold in SI: CT = CTu + s^2 CTl, torque balance CQu = s^2 CQl, equal thrust
+    CTu = s^2 CTl (each rotor's coefficients on its own tip speed; docs/theory.md, "Rotors at
+    different speeds").
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The coaxial (:class:`~coaxrotor.geometry.CoaxialRotor`; its ``wake_contraction`` r_c sets
+        the upper slipstream).
+    operating : OperatingPoint
+        Upper rotor speed, climb speed, air and the lower rotor's speed ratio.
+    target_CT : float
+        System thrust coefficient CW = CTu + CTl [-] on one rotor's disk area and the upper rotor's
+        tip speed.
+    mode : {"torque-balance", "equal-thrust"}, optional
+        The second trim condition (default "torque-balance").
+    settings : BEMTSettings, optional
+        Solver options (default: the paper's).
+    collective_range : CollectiveRange, optional
+        Collectives searched for both rotors [rad] (default -10 .. 40 deg).
+
+    Returns
+    -------
+    CoaxialResult
+        The fixed-collective solve at the trimmed collectives, with ``trim`` (a
+        :class:`~coaxrotor.results.TrimInfo`); ``converged`` False with the reason ("stall: ...",
+        "no torque balance within the collective range ...", "negative thrust: ...", "energy
+        created ...") where the trim cannot be met.
+    """
     target = finite_float("target_CT", target_CT)
     choice("mode", mode, TRIM_MODES)
     prep = prepare_coaxial(coaxial, settings)

@@ -33,35 +33,56 @@ _LOSS_CODES = {"prandtl": K.LOSS_PRANDTL, "prandtl-sine": K.LOSS_PRANDTL_SINE, "
 
 @dataclass(frozen=True)
 class BEMTSettings:
-    """Numerical and physical options of the BEMT.
+    """Numerical and physical options of the BEMT (the defaults are the paper's model).
 
-    form : "small-angle" (the paper's Eqs. 12-19: phi = lambda/r, thrust from cl only, exact for
-        the paper's cases) or "general" (phi = atan(lambda / (r (1 - a'))), lift and drag resolved
-        through phi; needed for proprotors in axial flight).
-    tip_loss, root_loss : "prandtl" (Eqs. 9-10, f = (Nb/2)(1 - r)/(r phi)), "prandtl-sine" (the
-        propeller form with sin(phi) in place of phi), "prandtl-tan" (tan(phi): the wake advance
-        ratio form of XROTOR/QPROP) or "none"; the root factor has the same form with
-        (r - r_0)/r_0 in place of (1 - r)/r.
-    swirl : tangential induction (general form only): each annulus' angular momentum balance.
-    high_thrust : "buhl" (Buhl's 2005 empirical thrust where an annulus slows the arriving flow by
+    The named combinations are the presets of :mod:`coaxrotor.bemt.presets`
+    (:func:`~coaxrotor.bemt.bemt_preset`); docs/theory.md, "Coaxial BEMT", describes each option.
+
+    Parameters
+    ----------
+    form : {"small-angle", "general"}, optional
+        "small-angle" (default; the paper's Eqs. 12-19: phi = lambda/r, thrust from cl only, exact
+        for the paper's cases) or "general" (phi = atan(lambda / (r (1 - a'))), lift and drag
+        resolved through phi; needed for proprotors in axial flight).
+    tip_loss : {"prandtl", "prandtl-sine", "prandtl-tan", "none"}, optional
+        Tip-loss factor F: "prandtl" (default; Eqs. 9-10, f = (Nb/2)(1 - r)/(r phi)),
+        "prandtl-sine" (the propeller form with sin(phi) in place of phi), "prandtl-tan" (tan(phi):
+        the wake advance ratio form of XROTOR/QPROP) or "none".
+    root_loss : {"none", "prandtl", "prandtl-sine", "prandtl-tan"}, optional
+        Root-loss factor (default "none"), the tip forms with (r - r_0)/r_0 in place of (1 - r)/r.
+    swirl : bool, optional
+        Tangential induction (general form only): each annulus' angular momentum balance (default
+        False).
+    high_thrust : {"buhl", "none"}, optional
+        "buhl" (default; Buhl's 2005 empirical thrust where an annulus slows the arriving flow by
         more than 40%, the turbulent-wake state of a windmilling rotor; general form) or "none"
-        (momentum theory everywhere; such stations are flagged). The small-angle form always
-        flags them (the paper's momentum theory).
-    lower_inflow : how the upper slipstream reaches the lower rotor: "streamtube" (THEORY.md's
-        choice, inside the geometry's r_c), "same-radius", "disk-average" (comparison variants) or
-        "developed" (mass-conserving developed slipstream: the induced velocity grown with the
-        separation as behind an actuator disk, the contraction following from streamtube
-        continuity; see ``kernels.lower_incoming``).
-    lower_swirl : "slipstream" (the upper rotor's swirl reaches the lower rotor, angular momentum
+        (momentum theory everywhere; such stations are flagged). The small-angle form always flags
+        them (the paper's momentum theory).
+    lower_inflow : {"streamtube", "same-radius", "disk-average", "developed"}, optional
+        How the upper slipstream reaches the lower rotor (Eqs. 18-19): "streamtube" (default, the
+        choice of docs/theory.md, inside the geometry's r_c), "same-radius", "disk-average"
+        (comparison variants) or "developed" (mass-conserving developed slipstream: the induced
+        velocity grown with the separation as behind an actuator disk, the contraction following
+        from streamtube continuity; see ``kernels.lower_incoming``).
+    lower_swirl : {"slipstream", "none"}, optional
+        "slipstream" (default; the upper rotor's swirl reaches the lower rotor, angular momentum
         conserved per streamtube; active with ``swirl``) or "none" (the former core's assumption).
-    upper_inflow : "isolated" (the paper: the upper rotor is unaffected by the lower) or
+    upper_inflow : {"isolated", "lower-induced"}, optional
+        "isolated" (default; the paper: the upper rotor is unaffected by the lower) or
         "lower-induced" (beyond the paper: the lower rotor's wake, as nested semi-infinite vortex
         cylinders, induces inflow at the upper rotor a distance ``separation`` upstream; see
         ``coaxrotor.bemt.interference``). The two rotors are then solved by a fixed-point iteration.
-    n_stations : number of annuli (midpoint rule); the paper asks for at least 100.
-    spacing : "uniform" or "cosine" (annuli clustered towards the tip).
-    tolerance : per-station residual tolerance relative to 1% of the annulus' thrust gradient at cl = 1,
-        0.01 (sigma/2) r^2 (Newton converges quadratically, so the inflow error is usually far smaller).
+    n_stations : int, optional
+        Number of annuli (midpoint rule; default 100, at least 4); the paper asks for at least 100.
+    spacing : {"uniform", "cosine"}, optional
+        Annulus spacing (default "uniform"; "cosine" clusters the annuli towards the tip).
+    tolerance : float, optional
+        Per-station residual tolerance [-] (default 1e-12, in [1e-16, 1e-3]), relative to 1% of the
+        annulus' thrust gradient at cl = 1, 0.01 (sigma/2) r^2 (Newton converges quadratically, so
+        the inflow error is usually far smaller).
+    max_iterations : int, optional
+        Most iterations of one station's solve (default 60); a station that has not converged by
+        then is flagged "not converged".
     """
 
     form: str = "small-angle"
@@ -112,7 +133,38 @@ class BEMTSettings:
 
 @dataclass(frozen=True, eq=False)
 class PreparedRotor:
-    """A rotor discretised into annuli, with its sections packed for the kernels."""
+    """A rotor discretised into annuli, with its sections packed for the kernels.
+
+    Made by :func:`prepare_rotor` (the arrays are read-only); radii are r = y / R.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The rotor discretised.
+    r : numpy.ndarray
+        Annulus midpoints r [-], from the root cutout to the tip.
+    dr : numpy.ndarray
+        Annulus widths dr [-] (they sum to 1 - r_0).
+    chord : numpy.ndarray
+        Chord c at each station [m].
+    sigma : numpy.ndarray
+        Local solidity N_b c / (pi R) [-] at each station.
+    twist : numpy.ndarray
+        Blade twist at each station [rad] (pitch = collective + twist).
+    kinds : numpy.ndarray
+        Section model code of each station (``coaxrotor.airfoils.base.KIND_*``).
+    params : numpy.ndarray
+        Packed section parameters, one row per station (:func:`coaxrotor.airfoils.pack_sections`),
+        with each section's linear lift slope [1/rad] and zero-lift angle [rad] for Eq. 15's start.
+    blob : numpy.ndarray
+        The stations' section tables, packed into one array.
+    n_stations : int
+        Number of annuli (``BEMTSettings.n_stations``).
+    spacing : str
+        "uniform" or "cosine" (``BEMTSettings.spacing``).
+    sections : tuple, optional
+        The section model of each station.
+    """
 
     rotor: Rotor
     r: np.ndarray
@@ -129,18 +181,22 @@ class PreparedRotor:
 
     @property
     def radius(self) -> float:
+        """Tip radius R [m]."""
         return self.rotor.radius
 
     @property
     def n_blades(self) -> int:
+        """Number of blades N_b."""
         return self.rotor.n_blades
 
     @property
     def root_cutout(self) -> float:
+        """Root cutout r_0 = y_0 / R [-]."""
         return self.rotor.blade.root_cutout
 
     @property
     def solidity(self) -> float:
+        """The rotor's solidity sigma [-] (``Rotor.solidity``: thrust-weighted for a tapered blade)."""
         return self._solidity
 
     def __post_init__(self):
@@ -154,7 +210,18 @@ class PreparedRotor:
         object.__setattr__(self, "_norms", {})
 
     def normalisation(self, air: "RotorAir") -> Normalisation:
-        """The coefficients' basis of this rotor at ``air`` (cached per tip speed and density)."""
+        """The coefficients' basis of this rotor at ``air`` (cached per tip speed and density).
+
+        Parameters
+        ----------
+        air : RotorAir
+            Tip speed and density of this rotor.
+
+        Returns
+        -------
+        Normalisation
+            Disk area pi R^2 [m^2], tip speed [m/s], density [kg/m^3] and radius [m].
+        """
         key = (air.tip_speed, air.density)
         norm = self._norms.get(key)
         if norm is None:
@@ -165,7 +232,15 @@ class PreparedRotor:
 
     def check_section_range(self, reynolds, mach) -> None:
         """Warn (once per table, from coaxrotor.airfoils) where stations ask a tabulated section
-        for Mach or Reynolds numbers outside its table (the kernels extrapolate silently)."""
+        for Mach or Reynolds numbers outside its table (the kernels extrapolate silently).
+
+        Parameters
+        ----------
+        reynolds : numpy.ndarray
+            Reynolds number at each station [-].
+        mach : numpy.ndarray
+            Mach number at each station [-].
+        """
         if not self._has_tables:
             return
         # the check itself is Python (tens of microseconds); repeat it only for new ranges
@@ -183,7 +258,24 @@ class PreparedRotor:
 
 
 def annuli(root_cutout: float, n: int, spacing: str = "uniform") -> tuple[np.ndarray, np.ndarray]:
-    """Midpoints and widths of n annuli from the root cutout to the tip."""
+    """Midpoints and widths of n annuli from the root cutout to the tip (the midpoint rule of
+    Eqs. 16-17).
+
+    Parameters
+    ----------
+    root_cutout : float
+        Root cutout r_0 [-] (the first annulus' inner edge).
+    n : int
+        Number of annuli.
+    spacing : {"uniform", "cosine"}, optional
+        "uniform" (default) or "cosine" (edges r_0 + (1 - r_0) sin(pi t / 2), clustered towards
+        the tip).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Midpoints r [-] and widths dr [-], n of each.
+    """
     if spacing == "uniform":
         edges = np.linspace(root_cutout, 1.0, n + 1)
     else:
@@ -212,7 +304,20 @@ def _remember(obj, settings, make):
 
 
 def prepare_rotor(rotor: Rotor, settings: BEMTSettings = BEMTSettings()) -> PreparedRotor:
-    """Discretise a rotor for the BEMT kernels."""
+    """Discretise a rotor for the BEMT kernels (made once per rotor, station count and spacing).
+
+    Parameters
+    ----------
+    rotor : Rotor or PreparedRotor
+        The rotor; a prepared rotor is returned as it is where its stations match ``settings``.
+    settings : BEMTSettings, optional
+        Its ``n_stations`` and ``spacing`` are used (default 100 uniform annuli).
+
+    Returns
+    -------
+    PreparedRotor
+        Stations, chords, solidities, twist and packed sections.
+    """
     if isinstance(rotor, PreparedRotor):
         if rotor.n_stations == settings.n_stations and rotor.spacing == settings.spacing:
             return rotor
@@ -247,10 +352,19 @@ def _as_angle(name: str, value) -> float:
 
 
 class RotorAir:
-    """Operating quantities resolved for one rotor radius: tip speed [m/s], density, viscosity,
-    speed of sound and the climb ratio V_c / (Omega R). Part of the station-level API
+    """Operating quantities resolved for one rotor radius: tip speed [m/s], density [kg/m^3],
+    viscosity [Pa s], speed of sound ``sound`` [m/s], the climb ratio V_c / (Omega R) [-] and
+    ``lower_speed_ratio`` s = Omega_l / Omega_u [-]. Part of the station-level API
     (:func:`solve_stations`, :func:`rotor_result`) that the trims, the optimum design and the
-    contra-rotating propeller model build on."""
+    contra-rotating propeller model build on.
+
+    Parameters
+    ----------
+    operating : OperatingPoint
+        Rotor speed (of the upper rotor of a coaxial), climb speed and air.
+    radius : float
+        Tip radius R [m].
+    """
 
     __slots__ = ("tip_speed", "density", "viscosity", "sound", "climb_ratio", "lower_speed_ratio", "_lower")
 
@@ -270,7 +384,13 @@ class RotorAir:
         (``lower_speed_ratio`` s = Omega_l / Omega_u) the same air at the tip speed s Omega R and
         climb ratio V_c / (s Omega R). The lower rotor's stations and coefficients are then in its own
         tip-speed units; the coaxial solver converts the velocities between the rotors (a velocity
-        u in the upper rotor's units is u / s in the lower's)."""
+        u in the upper rotor's units is u / s in the lower's).
+
+        Returns
+        -------
+        RotorAir
+            The lower rotor's air (``self`` at s = 1), with its own ``lower_speed_ratio`` 1.
+        """
         if self._lower is None:
             low = object.__new__(RotorAir)
             low.tip_speed = self.tip_speed * self.lower_speed_ratio
@@ -289,7 +409,36 @@ def solve_stations(prep: PreparedRotor, air: RotorAir, theta: np.ndarray, lam_in
     against the blades' motion) velocities arriving at each station, in Omega R units;
     ``lam_guess`` warm-starts the per-station iterations (a previous solution). Returns the raw
     station rows ``(kernels.N_OUT, n_stations)`` (rows ``kernels.O_*``), to be packaged by
-    :func:`rotor_result`."""
+    :func:`rotor_result`.
+
+    Each station is ``kernels.solve_station``: in the small-angle form the root of Eq. 13 (Eq. 15
+    for a linear lift curve; Eq. 18 for a lower rotor, whose ``lam_in`` carries the upper
+    slipstream), in the general form Ning's residual in phi (docs/theory.md, "Coaxial BEMT").
+
+    Parameters
+    ----------
+    prep : PreparedRotor
+        The rotor's stations (:func:`prepare_rotor`).
+    air : RotorAir
+        This rotor's tip speed, air and climb ratio (the lower rotor's: :meth:`RotorAir.for_lower`).
+    theta : numpy.ndarray
+        Blade pitch at each station [rad] (collective + twist).
+    lam_in : numpy.ndarray
+        Axial inflow ratio arriving at each station, lambda_in [-] (lambda_inf for an isolated
+        rotor).
+    settings : BEMTSettings
+        Solver options (form, losses, swirl, tolerance).
+    lam_guess : numpy.ndarray or None, optional
+        Starting inflow ratio per station [-] (default None: Eq. 15 with the section's linear lift).
+    vt_in : numpy.ndarray or None, optional
+        Tangential velocity arriving at each station [-] (Omega R units; default None: 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        Station rows, shape ``(kernels.N_OUT, n_stations)``: inflow, angles, cl, cd, F, dCT/dr,
+        dCQ/dr, their derivatives, the station state.
+    """
     form, tip, root, swirl, _, high_thrust, _ = settings._codes
     n = prep.r.size
     out = np.empty((K.N_OUT, n))
@@ -308,7 +457,42 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: n
                  out: np.ndarray, *, n_iterations=None, residual=None, trim=None, converged=None,
                  message=None) -> RotorResult:
     """Package a station solution. ``out`` must be owned by this result: it is made read-only and
-    its rows become the result's arrays (no copies)."""
+    its rows become the result's arrays (no copies).
+
+    Totals by the midpoint rule (Eqs. 16-17): CT = sum dCT/dr dr, CQ = CP = sum dCQ/dr dr, split
+    into profile, useful (CT lambda_inf) and induced power (the rest); coefficients on the rotor's
+    own disk area and tip speed (``air``).
+
+    Parameters
+    ----------
+    prep : PreparedRotor
+        The rotor's stations.
+    air : RotorAir
+        This rotor's tip speed, air and climb ratio.
+    collective : float
+        Collective theta_0 [rad].
+    theta : numpy.ndarray
+        Blade pitch at each station [rad].
+    lam_in : numpy.ndarray
+        Axial inflow ratio that arrived at each station [-].
+    out : numpy.ndarray
+        The station rows of :func:`solve_stations` (taken over, made read-only).
+    n_iterations : int or None, optional
+        Iterations to report (default: the most any station took).
+    residual : float or None, optional
+        Residual to report (default: the largest station residual).
+    trim : TrimInfo or None, optional
+        How a trim ended (default None: a fixed-collective solve).
+    converged : bool or None, optional
+        Convergence flag (default: True unless a station did not converge).
+    message : str or None, optional
+        Message (default: the stations' summary; a summary other than "converged" is appended).
+
+    Returns
+    -------
+    RotorResult
+        The rotor's distributions and totals.
+    """
     CT, CQ, CP0, n_it, res, n_wind, n_brake, n_nc, n_rev = K.summarize_rotor(out, prep.dr)
     CPu = CT * air.climb_ratio
     ok, msg = station_summary_message(counts=(n_wind, n_brake, n_nc, n_rev))
@@ -343,7 +527,26 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: n
 
 def solve_rotor(rotor, operating: OperatingPoint, collective: float,
                 settings: BEMTSettings = BEMTSettings()) -> RotorResult:
-    """Isolated rotor at a fixed collective pitch [rad] (Eqs. 15-17 with tip loss, Eq. 9)."""
+    """Isolated rotor at a fixed collective pitch [rad] (Eqs. 15-17 with tip loss, Eq. 9).
+
+    Every station sees the free stream, lambda_in = lambda_inf, and starts cold.
+
+    Parameters
+    ----------
+    rotor : Rotor or PreparedRotor
+        The rotor.
+    operating : OperatingPoint
+        Rotor speed, climb speed and air.
+    collective : float
+        Collective theta_0 [rad] in [-pi/2, pi/2] (pitch = collective + twist).
+    settings : BEMTSettings, optional
+        Solver options (default: the paper's).
+
+    Returns
+    -------
+    RotorResult
+        Distributions and totals (coefficients on pi R^2 and Omega R).
+    """
     prep = prepare_rotor(rotor, settings)
     air = RotorAir(operating, prep.radius)
     collective = _as_angle("collective", collective)
@@ -355,18 +558,52 @@ def solve_rotor(rotor, operating: OperatingPoint, collective: float,
 
 @dataclass(frozen=True, eq=False)
 class PreparedCoaxial:
+    """Both rotors of a coaxial discretised for the kernels (:func:`prepare_coaxial`).
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor
+        The coaxial (separation [m], wake contraction r_c [-]).
+    upper : PreparedRotor
+        The upper rotor's stations.
+    lower : PreparedRotor
+        The lower rotor's stations.
+    """
+
     coaxial: CoaxialRotor
     upper: PreparedRotor
     lower: PreparedRotor
 
     def with_wake_contraction(self, wake_contraction: float | None) -> "PreparedCoaxial":
-        """The same prepared coaxial with another r_c (None: unchanged); the stations are shared."""
+        """The same prepared coaxial with another r_c (None: unchanged); the stations are shared.
+
+        Parameters
+        ----------
+        wake_contraction : float or None
+            Upper-wake contraction r_c at the lower rotor [-] (Eq. 18's A/A_c = 1 / r_c^2).
+
+        Returns
+        -------
+        PreparedCoaxial
+            ``self`` where r_c is unchanged, otherwise a copy on ``coaxial.with_wake_contraction``.
+        """
         if wake_contraction is None or wake_contraction == self.coaxial.wake_contraction:
             return self
         return PreparedCoaxial(self.coaxial.with_wake_contraction(wake_contraction), self.upper, self.lower)
 
     def lower_to_upper(self) -> np.ndarray:
-        """Influence matrix of the lower rotor's induced inflow on the upper rotor's stations."""
+        """Influence matrix of the lower rotor's induced inflow on the upper rotor's stations.
+
+        The lower rotor's far wake as nested semi-infinite vortex cylinders, a distance
+        ``separation`` / R downstream (``upper_inflow="lower-induced"``,
+        :func:`coaxrotor.bemt.interference.lower_to_upper_influence`).
+
+        Returns
+        -------
+        numpy.ndarray
+            G, shape (n upper stations, n lower stations) [-]: the upper rotor's added inflow is
+            G @ lambda_i,lower (both in the upper rotor's Omega R units).
+        """
         from .interference import lower_to_upper_influence
 
         edges = np.concatenate([[self.lower.r[0] - 0.5 * self.lower.dr[0]], self.lower.r + 0.5 * self.lower.dr])
@@ -374,6 +611,20 @@ class PreparedCoaxial:
 
 
 def prepare_coaxial(coaxial, settings: BEMTSettings = BEMTSettings()) -> PreparedCoaxial:
+    """Discretise both rotors of a coaxial (made once per coaxial, station count and spacing).
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor or PreparedCoaxial
+        The coaxial; a prepared one is returned as it is where its stations match ``settings``.
+    settings : BEMTSettings, optional
+        Its ``n_stations`` and ``spacing`` are used (default 100 uniform annuli).
+
+    Returns
+    -------
+    PreparedCoaxial
+        Both rotors' stations.
+    """
     if isinstance(coaxial, PreparedCoaxial):
         if coaxial.upper.n_stations == settings.n_stations and coaxial.upper.spacing == settings.spacing:
             return coaxial
@@ -386,10 +637,31 @@ def prepare_coaxial(coaxial, settings: BEMTSettings = BEMTSettings()) -> Prepare
 
 def lower_incoming_inflow(prep: PreparedCoaxial, upper_out: np.ndarray, climb_ratio: float,
                           settings: BEMTSettings, upper_incoming: np.ndarray | None = None):
-    """Axial and tangential velocity arriving at the lower rotor (Eqs. 18-19 as THEORY.md fixes
+    """Axial and tangential velocity arriving at the lower rotor (Eqs. 18-19 as docs/theory.md fixes
     them, or the developed slipstream; ``kernels.lower_incoming``); the upper rotor's own induced
     inflow is its total minus what arrives at it (``upper_incoming``, default lambda_inf).
-    Returns (lam_in, vt_in, idx, w, inside, source_radius, r_c)."""
+
+    Parameters
+    ----------
+    prep : PreparedCoaxial
+        Both rotors' stations and the coaxial's r_c and separation.
+    upper_out : numpy.ndarray
+        The upper rotor's station rows (:func:`solve_stations`).
+    climb_ratio : float
+        lambda_inf [-] in the upper rotor's units.
+    settings : BEMTSettings
+        ``lower_inflow`` and ``lower_swirl`` (with ``swirl``) choose the mapping.
+    upper_incoming : numpy.ndarray or None, optional
+        Axial inflow ratio that arrived at the upper stations [-] (default None: lambda_inf).
+
+    Returns
+    -------
+    tuple
+        ``(lam_in, vt_in, idx, w, inside, source_radius, r_c)``: the axial and tangential velocity
+        arriving at each lower station [-] in the upper rotor's Omega R units, the interpolation
+        data on the upper stations (index, weight, inside the slipstream) for the chain rule, the
+        upper radius each lower station's streamtube came from [-] and the contraction r_c used [-].
+    """
     rc = prep.coaxial.wake_contraction
     base = climb_ratio if upper_incoming is None else upper_incoming
     lam_iu = upper_out[K.O_LAM] - base
@@ -405,7 +677,23 @@ def lower_in_own_units(lam_in: np.ndarray, vt_in: np.ndarray, speed_ratio: float
     :func:`lower_incoming_inflow`) in the lower rotor's own units, for a lower rotor turning at
     ``speed_ratio`` s = Omega_l / Omega_u times the upper's: both divided by s (unchanged at s = 1).
     The slipstream mapping is linear in these velocities, so the chain-rule derivatives of the trims
-    scale by 1/s too."""
+    scale by 1/s too.
+
+    Parameters
+    ----------
+    lam_in : numpy.ndarray
+        Axial velocity arriving at the lower stations [-], upper rotor's Omega R units.
+    vt_in : numpy.ndarray
+        Tangential velocity arriving at the lower stations [-], upper rotor's Omega R units.
+    speed_ratio : float
+        s = Omega_l / Omega_u [-].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(lam_in / s, vt_in / s)`` [-] in the lower rotor's Omega_l R units (the inputs themselves
+        at s = 1).
+    """
     if speed_ratio == 1.0:
         return lam_in, vt_in
     return lam_in / speed_ratio, vt_in / speed_ratio
@@ -414,7 +702,31 @@ def lower_in_own_units(lam_in: np.ndarray, vt_in: np.ndarray, speed_ratio: float
 def solve_coaxial(coaxial, operating: OperatingPoint, collective_upper: float, collective_lower: float,
                   settings: BEMTSettings = BEMTSettings()) -> CoaxialResult:
     """Coaxial rotor at fixed collectives [rad]: upper rotor by Eq. 15, lower by Eqs. 18-19, with the
-    geometry's r_c (another r_c: ``coaxial.with_wake_contraction(rc)``)."""
+    geometry's r_c (another r_c: ``coaxial.with_wake_contraction(rc)``).
+
+    Where the lower rotor runs at its own speed (``operating.lower_speed_ratio`` s), its stations
+    are solved in its own units (docs/theory.md, "Rotors at different speeds"). The system message
+    and flag include the energy check (:func:`with_energy_check`).
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor or PreparedCoaxial
+        The coaxial (its ``wake_contraction`` r_c and ``separation``).
+    operating : OperatingPoint
+        Upper rotor speed, climb speed, air and the lower rotor's speed ratio.
+    collective_upper : float
+        Upper-rotor collective [rad] in [-pi/2, pi/2].
+    collective_lower : float
+        Lower-rotor collective [rad] in [-pi/2, pi/2].
+    settings : BEMTSettings, optional
+        Solver options (default: the paper's).
+
+    Returns
+    -------
+    CoaxialResult
+        Both rotors (each on its own tip speed; one rotor's disk area) and the system totals (on the
+        upper rotor's tip speed).
+    """
     prep = prepare_coaxial(coaxial, settings)
     air = RotorAir(operating, prep.upper.radius)
     cu = _as_angle("collective_upper", collective_upper)
@@ -427,7 +739,33 @@ MUTUAL_MAX_PASSES = 200
 
 
 class CoaxialStations:
-    """Station solutions of both rotors at fixed collectives (:func:`coaxial_stations`)."""
+    """Station solutions of both rotors at fixed collectives (:func:`coaxial_stations`).
+
+    Velocities are in each rotor's own Omega R units.
+
+    Parameters
+    ----------
+    out_u : numpy.ndarray
+        The upper rotor's station rows (:func:`solve_stations`).
+    lam_in_u : numpy.ndarray
+        Axial inflow ratio arriving at the upper stations [-] (lambda_inf, plus the lower rotor's
+        induced inflow with ``upper_inflow="lower-induced"``).
+    out_l : numpy.ndarray
+        The lower rotor's station rows.
+    lam_in_l : numpy.ndarray
+        Axial inflow ratio arriving at the lower stations [-] (Eqs. 18-19, its own units).
+    vt_in_l : numpy.ndarray
+        Tangential velocity arriving at the lower stations [-] (its own units).
+    chain : tuple
+        ``(idx, w, inside)``: the slipstream's interpolation data for the trim Jacobian.
+    wake_contraction : float
+        The contraction r_c used [-].
+    n_passes : int
+        Rotor-rotor passes (1 with ``upper_inflow="isolated"``).
+    resid : float
+        The coupling's residual, max |lambda_in,u(new) - lambda_in,u| of the last pass [-] (0 for
+        one pass), stored as ``coupling_residual``.
+    """
 
     __slots__ = ("out_u", "lam_in_u", "out_l", "lam_in_l", "vt_in_l", "chain", "wake_contraction", "n_passes",
                  "coupling_residual")
@@ -441,7 +779,30 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
     """Station solutions of both rotors at fixed collectives: the upper rotor, then the lower rotor
     in the upper slipstream (axial and, with swirl, tangential). ``chain`` holds the slipstream's
     interpolation data for the trim Jacobian. With ``upper_inflow="isolated"`` one pass; with
-    "lower-induced" a fixed-point iteration between the rotors (Aitken-accelerated)."""
+    "lower-induced" a fixed-point iteration between the rotors (Aitken-accelerated).
+
+    Parameters
+    ----------
+    prep : PreparedCoaxial
+        Both rotors' stations.
+    air : RotorAir
+        The upper rotor's tip speed, air and climb ratio.
+    cu : float
+        Upper-rotor collective [rad].
+    cl_ : float
+        Lower-rotor collective [rad].
+    settings : BEMTSettings
+        Solver options.
+    guesses : tuple or None, optional
+        ``(upper, lower)`` starting inflow ratios per station [-] (either may be None; default None:
+        both start cold).
+
+    Returns
+    -------
+    CoaxialStations
+        Both rotors' station rows and incoming velocities, the chain-rule data and the coupling's
+        passes and residual.
+    """
     th_u = cu + prep.upper.twist
     th_l = cl_ + prep.lower.twist
     g_u, g_l = (None, None) if guesses is None else guesses
@@ -484,7 +845,24 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
 def with_energy_check(up: RotorResult, lo: RotorResult, message: str, converged: bool) -> tuple[str, bool]:
     """The system message and flag of a pair with :func:`coaxrotor.results.energy_check`: a
     windmilling rotor is noted in the SYSTEM message (converged unchanged); a pair that creates
-    energy is not converged, whatever its residuals."""
+    energy is not converged, whatever its residuals.
+
+    Parameters
+    ----------
+    up : RotorResult
+        The upper rotor.
+    lo : RotorResult
+        The lower rotor.
+    message : str
+        The system message so far.
+    converged : bool
+        The system flag so far.
+
+    Returns
+    -------
+    tuple of (str, bool)
+        The message (with the energy check's note) and the flag (False where energy is created).
+    """
     created, note = energy_check(up, lo)
     if not note:
         return message, converged

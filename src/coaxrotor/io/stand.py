@@ -43,6 +43,39 @@ MODES = ("fixed-pitch", "trimmed")
 
 @dataclass(frozen=True)
 class StandPoint:
+    """One row of a stand file compared with the model.
+
+    Parameters
+    ----------
+    line : int
+        Line of the row in the file.
+    group : str
+        The row's group (the ``group_by`` column's value, else "configuration (rotors running)").
+    configuration : str
+        "coaxial" or "single".
+    rotors_running : str
+        "upper+lower", "upper", "lower" or "single" (the file's ``rotors_running``).
+    rpm : float
+        Rotor speed [rpm] (the upper rotor's of a coaxial; the lower rotor's where it runs alone).
+    collective_upper_deg : float
+        Collective of the (upper or single) rotor [deg] (solved for, or trimmed).
+    collective_lower_deg : float
+        Lower-rotor collective [deg] (NaN for a single rotor).
+    measured : dict
+        Column name -> measured value (SI or coefficient, as the column says).
+    model : dict
+        Column name -> the model's value (NaN where the model did not converge).
+    error : dict
+        Column name -> relative error (model - measured) / measured [-] (NaN where undefined).
+    converged : bool
+        Whether the model's solve or trim converged.
+    message : str
+        The model's message.
+    rpm_lower : float, optional
+        A coaxial's lower-rotor speed [rpm] (equal to ``rpm`` at one rotor speed; NaN for a single
+        rotor).
+    """
+
     line: int
     group: str
     configuration: str
@@ -60,6 +93,24 @@ class StandPoint:
 
 @dataclass(frozen=True)
 class QuantitySummary:
+    """Relative errors of one quantity over one group of rows (converged, finite ones).
+
+    Parameters
+    ----------
+    group : str
+        The group, or "overall" for all rows.
+    quantity : str
+        The column compared (e.g. ``thrust_N``, ``CP_upper``).
+    n : int
+        Number of rows with a finite error.
+    rms_error : float
+        RMS of (model - measured) / measured [-] (NaN where n = 0).
+    max_abs_error : float
+        Largest |relative error| [-].
+    bias : float
+        Mean relative error [-] (positive: the model over-predicts).
+    """
+
     group: str  # "overall" for all groups
     quantity: str
     n: int
@@ -70,6 +121,24 @@ class QuantitySummary:
 
 @dataclass(frozen=True)
 class StandComparison:
+    """The outcome of :func:`compare_stand`: every row compared, the error summaries and the rows left out.
+
+    Parameters
+    ----------
+    mode : str
+        "fixed-pitch" or "trimmed".
+    quantities : tuple of str
+        The columns compared.
+    points : tuple of StandPoint
+        One per row compared.
+    summary : tuple of QuantitySummary
+        Per group and quantity, then "overall" per quantity.
+    dropped : tuple
+        ``(line, reason)`` of each row (or quantity of a row) left out, sorted by line.
+    group_by : str
+        The column grouping the rows, or "configuration (rotors running)".
+    """
+
     mode: str
     quantities: tuple  # the columns compared
     points: tuple  # StandPoint
@@ -78,6 +147,20 @@ class StandComparison:
     group_by: str
 
     def rms(self, quantity: str, group: str = "overall") -> float:
+        """RMS relative error [-] of a quantity in a group (``KeyError`` where that pair has no summary).
+
+        Parameters
+        ----------
+        quantity : str
+            The column (e.g. ``thrust_N``).
+        group : str, optional
+            The group (default "overall").
+
+        Returns
+        -------
+        float
+            :attr:`QuantitySummary.rms_error` of that group and quantity [-].
+        """
         for s in self.summary:
             if s.group == group and s.quantity == quantity:
                 return s.rms_error
@@ -85,7 +168,20 @@ class StandComparison:
 
 
 def default_mode(data: StandData, case_run=None) -> str:
-    """Fixed pitch where the file gives collectives or the case runs fixed collectives; trimmed else."""
+    """Fixed pitch where the file gives collectives or the case runs fixed collectives; trimmed else.
+
+    Parameters
+    ----------
+    data : StandData
+        The stand file (its header's collective columns are looked for).
+    case_run : RunSpec or None, optional
+        The case's run (its ``mode`` "collective" means fixed pitch).
+
+    Returns
+    -------
+    str
+        "fixed-pitch" or "trimmed".
+    """
     if any(c in data.header for c in COLLECTIVE_COLUMNS):
         return "fixed-pitch"
     if case_run is not None and case_run.mode == "collective":
@@ -111,10 +207,37 @@ def compare_stand(rotor, data: StandData, settings, atmosphere, *, mode: str | N
                   trim: str = "torque-balance", lower_speed_ratio: float = 1.0) -> StandComparison:
     """Compare the model (a ``Rotor`` or ``CoaxialRotor``) with a test-stand file (module docstring).
 
-    ``case_run``: the case's :class:`~coaxrotor.io.case.RunSpec` (collectives for fixed pitch);
-    ``default_tip_speed`` [m/s]: the speed of rows without an rpm or tip-speed column (the case's,
-    or ``--rpm``); ``lower_speed_ratio``: Omega_l / Omega_u of a coaxial's rows without a lower-rotor
-    rpm column (the case's)."""
+    Parameters
+    ----------
+    rotor : Rotor or CoaxialRotor
+        The model's geometry.
+    data : StandData
+        The stand file (:func:`~coaxrotor.io.measurements.read_stand_data`).
+    settings : BEMTSettings
+        Solver options.
+    atmosphere : Atmosphere
+        The air of the test (density [kg/m^3], viscosity [Pa s], speed of sound [m/s]).
+    mode : {"fixed-pitch", "trimmed"} or None, optional
+        The comparison (default None: :func:`default_mode`).
+    case_run : RunSpec or None, optional
+        The case's :class:`~coaxrotor.io.case.RunSpec` (collectives for fixed pitch).
+    default_tip_speed : float or None, optional
+        Tip speed [m/s] of rows without an rpm or tip-speed column (the case's, or ``--rpm``).
+    group_by : str or None, optional
+        A column of the file grouping the rows in the summary (default: configuration and rotors
+        running).
+    trim : {"torque-balance", "equal-thrust"}, optional
+        A coaxial's trim in the "trimmed" mode (default "torque-balance").
+    lower_speed_ratio : float, optional
+        Omega_l / Omega_u [-] of a coaxial's rows without a lower-rotor rpm column (the case's;
+        default 1).
+
+    Returns
+    -------
+    StandComparison
+        Each row's measured and model values and relative errors, the RMS summaries and the rows
+        left out with their reasons.
+    """
     from ..bemt import solve_coaxial, solve_rotor
     from ..bemt.solver import prepare_coaxial, prepare_rotor
     from ..geometry import CoaxialRotor
