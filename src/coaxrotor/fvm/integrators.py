@@ -12,9 +12,13 @@ r(k, l) = r(psi_k, zeta_l); age 0 is the boundary condition (the trailing point 
 Along a characteristic psi - zeta = const the equation is the ODE dr/dt = V(r), so every scheme
 here maps r(k-1, l-1) to r(k, l); the oldest age leaves the grid (the wake is truncated there).
 
-A problem (:class:`MarkerProblem`) supplies the boundary positions and a velocity function; the
-state is a list of "families", arrays of shape (n_lines, n_ages, 3), so filaments of different
-lengths (short near-wake trailers, long tip vortices) march together.
+A problem (:class:`MarkerProblem`) supplies the boundary positions and the derivative of a state
+(the marker velocities); the state (:class:`~coaxrotor.fvm.state.WakeState`) holds the positions
+as "families", arrays of shape (n_lines, n_ages, 3), so filaments of different lengths (short
+near-wake trailers, long tip vortices) march together. A scheme's ``advance(problem, state)``
+returns the next state and owns no positions, so schemes can be swapped on one state and a saved
+state marches on exactly (docs/fvm.md, "Solver structure"). Problems whose velocity depends on
+the positions only (``coaxrotor.fvm.canonical``) enter through :class:`PositionProblem`.
 
 Schemes (``make_integrator``):
 
@@ -125,12 +129,15 @@ class PositionProblem:
 
     @property
     def rotation_senses(self):
+        """The wrapped problem's rotation senses per family (None if it has none)."""
         return getattr(self.problem, "rotation_senses", None)
 
     def boundary(self, k: int, state: WakeState) -> list[np.ndarray]:
+        """Age-0 positions [m] at level ``k`` (the wrapped problem's ``boundary(k)``)."""
         return self.problem.boundary(k)
 
     def derivative(self, state: WakeState, accept: bool) -> Evaluation:
+        """Velocities [m/s] at the state's markers (the wrapped ``velocity``); the state is returned unchanged."""
         return Evaluation(self.problem.velocity(state.time_index, list(state.positions), accept), state)
 
 
@@ -235,6 +242,7 @@ class PredictorCorrector(_Scheme):
         return got
 
     def advance(self, problem: MarkerProblem, state: WakeState) -> tuple[WakeState, Evaluation]:
+        """Predictor, corrector (two derivative evaluations); returns as :meth:`_Scheme.advance`."""
         k = state.time_index + 1
         dt = problem.step_angle / problem.rotor_speed
         prev = state.positions
@@ -280,6 +288,7 @@ class ExplicitEuler(_Scheme):
     n_sweeps = 1
 
     def advance(self, problem: MarkerProblem, state: WakeState) -> tuple[WakeState, Evaluation]:
+        """One explicit step (one derivative evaluation); returns as :meth:`_Scheme.advance`."""
         k = state.time_index + 1
         dt = problem.step_angle / problem.rotor_speed
         accepted = problem.derivative(state, True)

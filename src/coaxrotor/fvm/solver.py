@@ -143,6 +143,7 @@ class _March:
         return np.array(self.state.collectives)
 
     def set_collectives(self, collectives):
+        """Continue with ``collectives`` [rad] per rotor (a trim update)."""
         self.state = self.state.replace(collectives=tuple(float(c) for c in collectives))
 
     def start(self, state: WakeState | None = None):

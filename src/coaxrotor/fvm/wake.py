@@ -83,6 +83,7 @@ class RotorWakeProblem:
     # ------------------------------------------------------------------ shorthands
     @property
     def entries(self) -> list[RotorEntry]:
+        """The rotors (``topology.RotorEntry``), upper or only first."""
         return self.topology.entries
 
     @property
