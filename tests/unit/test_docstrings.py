@@ -30,15 +30,10 @@ SRC = Path(__file__).resolve().parents[2] / "src"
 PACKAGE = SRC / "coaxrotor"
 
 NOT_YET_COVERED = (
-    "coaxrotor",  # the package __init__ (re-exports only)
-    "coaxrotor.operating",
-    "coaxrotor.trim",
-    "coaxrotor.results",
     "coaxrotor.sweeps",
     "coaxrotor.reproduce",
     "coaxrotor.reproduce.",
     "coaxrotor.cases.",
-    "coaxrotor.bemt.solver",
     "coaxrotor.bemt.kernels",
     "coaxrotor.airfoils.kernels",
     "coaxrotor.design",  # the package __init__
@@ -60,8 +55,6 @@ NOT_YET_COVERED = (
     "coaxrotor.propeller.studies",
     "coaxrotor.propeller.models",
     "coaxrotor.data.",
-    "coaxrotor.io.case",
-    "coaxrotor.io.stand",
     "coaxrotor.io.design_case",
     "coaxrotor.cli.",
     "coaxrotor.plotting",

@@ -161,6 +161,41 @@ TOP_KEYS = {"case", "blade", "upper", "lower", "single", "coaxial", "operating",
 
 @dataclass(frozen=True)
 class RunSpec:
+    """What a case file's ``[run]`` table asks for (:func:`parse_run`): the points and the sweeps.
+
+    Parameters
+    ----------
+    mode : str
+        "thrust" (trim to each ``CT``) or "collective" (fixed collectives).
+    CT : tuple of float, optional
+        Thrust targets [-]: the system CW = CTu + CTl of a coaxial (one rotor's disk area, the upper
+        rotor's tip speed), or the single rotor's CT.
+    trim : str, optional
+        A coaxial's trim, "torque-balance" (default) or "equal-thrust".
+    collective : tuple of float, optional
+        Collectives [rad] of the upper (or single) rotor (mode "collective").
+    collective_lower : tuple of float, optional
+        Lower-rotor collectives [rad], one per ``collective``.
+    tip_speeds : tuple of float, optional
+        A rotor-speed sweep as (upper) tip speeds Omega R [m/s] (``[run] rotor_speed_rpm`` /
+        ``tip_speed`` / ``tip_speed_ft_s``); every point at every speed, the speed the outer loop.
+    speed_key : str, optional
+        The ``[run]`` key the sweep was given with.
+    speeds_given : tuple, optional
+        The sweep's values as written (in the key's unit).
+    lower_tip_speeds : tuple of float, optional
+        The lower rotor's tip speed [m/s] at each speed of the sweep (``[run] lower_*``).
+    lower_speed_key : str, optional
+        The ``[run]`` key the lower rotor's speeds were given with.
+    lower_speeds_given : tuple, optional
+        Those values as written.
+    climbs : tuple of float, optional
+        A climb sweep inside the speed loop: ``climb_speed`` values [m/s] or ``climb_ratio`` values
+        V / (Omega R) [-] (as ``climb_key`` says).
+    climb_key : str, optional
+        "climb_speed" or "climb_ratio" (empty without a climb sweep).
+    """
+
     mode: str  # "thrust" or "collective"
     CT: tuple = ()
     trim: str = "torque-balance"
@@ -177,12 +212,40 @@ class RunSpec:
 
     @property
     def n_points(self) -> int:
+        """Number of operating points of the run: targets times speeds times climbs."""
         n = len(self.CT) if self.mode == "thrust" else len(self.collective)
         return n * max(1, len(self.tip_speeds)) * max(1, len(self.climbs))
 
 
 @dataclass(frozen=True)
 class Case:
+    """A validated case file (:func:`load_case`): the rotor, its operating state, solver and run.
+
+    Parameters
+    ----------
+    path : str
+        The case file.
+    name : str
+        ``case.name`` (default: the file's stem).
+    kind : str
+        "single" or "coaxial".
+    rotor : Rotor or CoaxialRotor
+        The geometry (SI units).
+    operating : OperatingPoint
+        The operating state of ``[operating]`` (with a speed sweep: at its first speed).
+    settings : BEMTSettings
+        The ``[solver]`` settings (its preset with the table's keys overriding it).
+    run : RunSpec
+        What to run.
+    raw : dict, optional
+        The TOML document as read.
+    notes : tuple of str, optional
+        What the case file changed on request (e.g. ``extend_to_tip``), said in the run output.
+    lower_tip_speed : float or None, optional
+        A coaxial's lower-rotor tip speed at its own fixed speed ([lower]) [m/s]; None: the
+        upper's.
+    """
+
     path: str
     name: str
     kind: str  # "single" or "coaxial"
@@ -198,7 +261,14 @@ class Case:
         """The operating point of each rotor speed of the run (one: ``[operating]``'s; a
         ``[run]`` speed sweep: each speed in turn, the climb speed and atmosphere kept). A coaxial
         whose lower rotor has its own speed (``[lower]``, or ``[run] lower_rotor_speed_rpm`` beside
-        the sweep) gets ``lower_speed_ratio`` = Omega_l / Omega_u at each point."""
+        the sweep) gets ``lower_speed_ratio`` = Omega_l / Omega_u at each point.
+
+        Returns
+        -------
+        list of OperatingPoint
+            One per speed of the sweep, and per climb of a climb sweep inside it (speed the outer
+            loop).
+        """
         speeds = ([self.sweep_point(i) for i in range(len(self.run.tip_speeds))] if self.run.tip_speeds
                   else [self.operating])
         if not self.run.climbs:
@@ -207,12 +277,37 @@ class Case:
 
     def climb_point(self, operating: OperatingPoint, climb: float) -> OperatingPoint:
         """``operating`` at one climb of the ``[run]`` climb sweep: ``climb_speed`` [m/s], or
-        ``climb_ratio`` times the (upper) rotor's tip speed."""
+        ``climb_ratio`` times the (upper) rotor's tip speed.
+
+        Parameters
+        ----------
+        operating : OperatingPoint
+            The operating point (rotor speed, air) the climb is set on.
+        climb : float
+            One value of ``run.climbs``: a climb speed [m/s] or a climb ratio [-] (``run.climb_key``).
+
+        Returns
+        -------
+        OperatingPoint
+            ``operating`` with that ``climb_speed`` [m/s].
+        """
         v = climb if self.run.climb_key == "climb_speed" else climb * operating.tip_speed_for(self.rotor.radius)
         return replace(operating, climb_speed=v)
 
     def sweep_point(self, i: int) -> OperatingPoint:
-        """The operating point at speed ``i`` of the ``[run]`` speed sweep."""
+        """The operating point at speed ``i`` of the ``[run]`` speed sweep.
+
+        Parameters
+        ----------
+        i : int
+            Index into ``run.tip_speeds``.
+
+        Returns
+        -------
+        OperatingPoint
+            ``operating`` at that tip speed [m/s], with the lower rotor's speed ratio from
+            ``run.lower_tip_speeds`` or ``lower_tip_speed`` (1 where neither is given).
+        """
         v = self.run.tip_speeds[i]
         low = self.run.lower_tip_speeds[i] if self.run.lower_tip_speeds else self.lower_tip_speed
         return replace(self.operating, tip_speed=v, rotor_speed=None, lower_speed_ratio=1.0 if low is None else low / v)
@@ -239,7 +334,17 @@ def _shown(value):
 
 class Keys:
     """Dotted key names as the user wrote them: ``Keys("upper.", {"radius": "blade."})("radius")``
-    is ``"blade.radius"`` (a key inherited from [blade]), other keys take the table's prefix."""
+    is ``"blade.radius"`` (a key inherited from [blade]), other keys take the table's prefix.
+
+    Parameters
+    ----------
+    prefix : str
+        The table's dotted prefix (e.g. ``"upper."``).
+    origins : dict or None, optional
+        Key -> the prefix of the table it was inherited from (e.g. ``{"radius": "blade."}``).
+    missing : str or None, optional
+        The prefix under which a missing required key is named (default ``prefix``).
+    """
 
     def __init__(self, prefix: str, origins: dict | None = None, missing: str | None = None):
         self.prefix = prefix
@@ -250,7 +355,13 @@ class Keys:
         return self.origins.get(key, self.prefix) + key
 
     def missing(self, key: str) -> str:
-        """The name of a required key that no table gives (where to add it)."""
+        """Returns the name of a required key that no table gives (where to add it), e.g. ``"blade.radius"``.
+
+        Parameters
+        ----------
+        key : str
+            The key (e.g. ``"radius"``).
+        """
         return self.missing_prefix + key
 
 
@@ -259,7 +370,24 @@ def _keys(where) -> Keys:
 
 
 def table_of(path, parent: dict, name: str, where: str = "") -> dict:
-    """``parent[name]`` as a table (missing: empty); anything else is a :class:`CaseError`."""
+    """``parent[name]`` as a table (missing: empty); anything else is a :class:`CaseError`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The case file (named in the error).
+    parent : dict
+        The table holding it.
+    name : str
+        The sub-table's key.
+    where : str, optional
+        ``parent``'s dotted prefix (e.g. ``"blade."``; default "", the top level).
+
+    Returns
+    -------
+    dict
+        The table (a new empty dict where it is missing).
+    """
     t = parent.get(name, {})
     if not isinstance(t, dict):
         raise CaseError(f"{path}: {where}{name} = {_shown(t)}: expected a table ([{where}{name}] with keys)")
@@ -268,7 +396,19 @@ def table_of(path, parent: dict, name: str, where: str = "") -> dict:
 
 def check_keys(path, table: dict, allowed: set, where: str):
     """Raise :class:`CaseError` naming the file and the first key of ``table`` not in ``allowed``
-    (``where``: the table's dotted prefix, e.g. ``"blade."``). Shared by the case-file readers."""
+    (``where``: the table's dotted prefix, e.g. ``"blade."``). Shared by the case-file readers.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (named in the error).
+    table : dict
+        The table checked (not a dict: a :class:`CaseError`).
+    allowed : set of str
+        The keys it may hold.
+    where : str
+        Its dotted prefix.
+    """
     if not isinstance(table, dict):
         raise CaseError(f"{path}: {where.rstrip('.') or 'the file'} = {_shown(table)}: expected a table")
     for k in table:
@@ -278,7 +418,30 @@ def check_keys(path, table: dict, allowed: set, where: str):
 
 def parse_number(path, key, value, *, positive=False, integer=False, low=None, high=None, unit=""):
     """``value`` as a finite number (optionally positive, integral or inside [low, high], quoted in
-    ``unit``), else a :class:`CaseError` naming the file, the key and what was expected."""
+    ``unit``), else a :class:`CaseError` naming the file, the key and what was expected.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (named in the error).
+    key : str
+        The dotted key (named in the error).
+    value : object
+        The value read (a bool is not a number).
+    positive : bool, optional
+        Require a value > 0.
+    integer : bool, optional
+        Require a whole number.
+    low, high : float or None, optional
+        Inclusive limits, in the key's unit.
+    unit : str, optional
+        The unit quoted with the limits (e.g. ``"m"``, ``"deg"``).
+
+    Returns
+    -------
+    int or float
+        ``value`` itself, unchanged (the caller converts units).
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise _err(path, key, value, "a number")
     try:
@@ -463,7 +626,21 @@ def _span_sections(path, key, entries, root_cutout):
 
 
 def region_sections(starts, sections):
-    """``r -> section`` of the span region holding r (region k: starts[k] <= r < starts[k+1])."""
+    """``r -> section`` of the span region holding r (region k: starts[k] <= r < starts[k+1]).
+
+    Parameters
+    ----------
+    starts : sequence of float
+        Each region's inner edge r [-], increasing (the first region also holds r below it).
+    sections : sequence of SectionModel
+        One section per region.
+
+    Returns
+    -------
+    callable
+        ``section(r)`` -> the section of the region holding r; its ``regions`` attribute holds
+        ``(start, section)`` pairs.
+    """
     st = np.asarray(starts, float)
     secs = list(sections)
 
@@ -479,7 +656,20 @@ def blended_sections(positions, sections):
     constant inboard of the first and outboard of the last). Tabulated sections (files, the
     shipped NACA 0012) blend their coefficients (a :class:`~coaxrotor.airfoils.ThicknessFamily`
     over a span coordinate); NACA 00xx sections of one family blend their thickness; analytic
-    sections blend their parameters. Different kinds cannot be blended (use regions)."""
+    sections blend their parameters. Different kinds cannot be blended (use regions).
+
+    Parameters
+    ----------
+    positions : sequence of float
+        Span positions r [-], strictly increasing.
+    sections : sequence of SectionModel
+        One section per position, all of one kind.
+
+    Returns
+    -------
+    SectionModel or callable
+        The section itself where there is one, else ``section(r)`` -> the blended section at r.
+    """
     from .. import airfoils as A
 
     pos = np.asarray(positions, float)
@@ -585,7 +775,27 @@ def _cover_span(path, key, table, stations, chord, twist, root_cutout, extend):
 def parse_blade(path, where, table: dict, origins: dict | None = None):
     """A :class:`~coaxrotor.Blade` from a case file's blade table (SI or ``_ft``/``_deg`` keys).
     ``origins`` maps keys inherited from another table to that table's prefix (``{"radius":
-    "blade."}``), so errors name the key where the user wrote it."""
+    "blade."}``), so errors name the key where the user wrote it.
+
+    Parameters
+    ----------
+    path : str or Path
+        The case file (named in errors; a relative section table file is taken from its folder).
+    where : str or Keys
+        The table's dotted prefix (e.g. ``"blade."``), or a :class:`Keys`.
+    table : dict
+        The blade keys: ``radius`` [m] or ``radius_ft``, ``n_blades``, ``chord`` [m] or ``chord_in``,
+        ``twist_deg``, ``root_cutout`` (r/R), ``stations`` (r/R), ``section`` / ``sections``,
+        ``extend_to_tip``.
+    origins : dict or None, optional
+        Key -> the prefix of the table it was inherited from (used where ``where`` is a str).
+
+    Returns
+    -------
+    Blade
+        The blade in SI units and radians (a station list not reaching the tip or root with
+        ``extend_to_tip`` issues a :class:`CaseWarning`).
+    """
     from ..geometry import MAX_BLADES, MAX_RADIUS, MIN_RADIUS
 
     key = where if isinstance(where, Keys) else Keys(where, origins)
@@ -649,7 +859,24 @@ OPERATING_KEYS = {"tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed
 def parse_operating(path, table: dict, where: str = "operating."):
     """The rotor speed and the atmosphere of a case file's ``[operating]`` table: ``(kw, atm)`` with
     ``kw`` holding ``tip_speed`` or ``rotor_speed`` [SI]. See :func:`operating_point` for the
-    whole operating state (climb and the physical limits, which need the radius)."""
+    whole operating state (climb and the physical limits, which need the radius).
+
+    Parameters
+    ----------
+    path : str or Path
+        The case file (named in errors).
+    table : dict
+        The table: one of ``tip_speed`` [m/s], ``tip_speed_ft_s``, ``rotor_speed_rpm``,
+        ``rotor_speed`` [rad/s]; ``altitude`` [m] (ISA) or ``density`` [kg/m^3] with optional
+        ``viscosity`` [Pa s] and ``speed_of_sound`` [m/s].
+    where : str, optional
+        Its dotted prefix (default ``"operating."``).
+
+    Returns
+    -------
+    tuple of (dict, Atmosphere)
+        ``{"tip_speed": m/s}`` or ``{"rotor_speed": rad/s}``, and the atmosphere.
+    """
     from ..operating import MAX_DENSITY, MAX_VISCOSITY, SPEED_OF_SOUND_LIMITS
 
     check_keys(path, table, OPERATING_KEYS, where)
@@ -693,7 +920,25 @@ def parse_operating(path, table: dict, where: str = "operating."):
 def operating_point(path, table: dict, radius: float, where: str = "operating.") -> OperatingPoint:
     """The :class:`~coaxrotor.OperatingPoint` of an ``[operating]`` table for a rotor of this radius,
     with the physical limits checked in the user's keys and units: tip Mach at most
-    ``max_tip_mach`` (default 1.5), |climb speed| at most 3 times the tip speed."""
+    ``max_tip_mach`` (default 1.5), |climb speed| at most 3 times the tip speed.
+
+    Parameters
+    ----------
+    path : str or Path
+        The case file (named in errors).
+    table : dict
+        The ``[operating]`` keys (:func:`parse_operating`), with ``climb_speed`` [m/s] or
+        ``climb_ratio`` [-] and ``max_tip_mach`` [-].
+    radius : float
+        Tip radius R [m] (converting rotor speed to tip speed and climb ratio to climb speed).
+    where : str, optional
+        The table's dotted prefix (default ``"operating."``).
+
+    Returns
+    -------
+    OperatingPoint
+        Rotor speed, climb speed [m/s] and atmosphere.
+    """
     from ..operating import DEFAULT_MAX_TIP_MACH, MAX_CLIMB_RATIO
 
     kw, atm = parse_operating(path, table, where)
@@ -725,7 +970,18 @@ def operating_point(path, table: dict, radius: float, where: str = "operating.")
 
 def read_toml(path) -> dict:
     """The TOML document of a case file; a missing, unreadable or malformed file raises
-    :class:`CaseError` (one line naming the file, and the line of a bad byte or syntax error)."""
+    :class:`CaseError` (one line naming the file, and the line of a bad byte or syntax error).
+
+    Parameters
+    ----------
+    path : str or Path
+        The case file.
+
+    Returns
+    -------
+    dict
+        The parsed TOML document.
+    """
     path = str(path)
     text = read_user_text(path, CaseError, "a case file")
     try:
@@ -756,7 +1012,19 @@ def _field_types(cls) -> dict:
 
 def check_setting_types(path, where: str, table: dict, types: dict):
     """Each key's value of the type its setting takes (true/false, a whole number, a number, a
-    name): a one-line :class:`CaseError` otherwise, before the settings object sees it."""
+    name): a one-line :class:`CaseError` otherwise, before the settings object sees it.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (named in errors).
+    where : str
+        The table's dotted prefix (e.g. ``"solver."``).
+    table : dict
+        The keys and values (a ``_deg`` key takes a number, the type of the field without it).
+    types : dict
+        Field name -> "bool", "int", "float", "str" or "any" (e.g. from the settings' defaults).
+    """
     for k, v in table.items():
         t = types.get(k[:-4] if k.endswith("_deg") else k, "any")
         if k.endswith("_deg") and t in ("int", "float"):
@@ -774,7 +1042,27 @@ def check_setting_types(path, where: str, table: dict, types: dict):
 def parse_solver(path, solver_t: dict, preset: str | None = None, allowed: set | None = None,
                  where: str = "solver.") -> BEMTSettings:
     """The BEMT settings of a ``[solver]`` table: its ``preset`` (or ``preset`` here) with the
-    other keys overriding it; types, names and the problem size checked with the user's keys."""
+    other keys overriding it; types, names and the problem size checked with the user's keys.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (named in errors).
+    solver_t : dict
+        The ``[solver]`` table: :class:`~coaxrotor.bemt.BEMTSettings` fields and ``preset``.
+    preset : str or None, optional
+        A preset name replacing the table's (e.g. ``--preset``; default None: the table's, else
+        "paper").
+    allowed : set of str or None, optional
+        The keys allowed (default: the BEMTSettings fields and ``preset``).
+    where : str, optional
+        The table's dotted prefix (default ``"solver."``).
+
+    Returns
+    -------
+    BEMTSettings
+        The preset's settings with the table's keys overriding them.
+    """
     names = {f.name for f in fields(BEMTSettings)}
     check_keys(path, solver_t, (allowed if allowed is not None else names | {"preset"}), where)
     opts = {k: v for k, v in solver_t.items() if k != "preset"}
@@ -804,7 +1092,25 @@ SPEED_KEYS = ("tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed")
 
 def run_speeds(path, run_t: dict, radius: float, prefix: str = ""):
     """A ``[run]`` rotor-speed sweep: (tip speeds [m/s], the key given, the values as written), or
-    ((), "", ()); ``prefix = "lower_"`` reads the lower rotor's sweep (``lower_rotor_speed_rpm``...)."""
+    ((), "", ()); ``prefix = "lower_"`` reads the lower rotor's sweep (``lower_rotor_speed_rpm``...).
+
+    Parameters
+    ----------
+    path : str or Path
+        The case file (named in errors).
+    run_t : dict
+        The ``[run]`` table.
+    radius : float
+        Tip radius R [m] (converting ``rotor_speed_rpm`` to a tip speed).
+    prefix : str, optional
+        "" (the upper or single rotor's sweep, default) or "lower_".
+
+    Returns
+    -------
+    tuple
+        (tip speeds [m/s], the key given, the values as written), or ``((), "", ())`` without a
+        sweep.
+    """
     given = [prefix + k for k in RUN_SPEED_KEYS if prefix + k in run_t]
     if len(given) > 1:
         raise CaseError(f"{path}: run: give one of {', '.join(prefix + k for k in RUN_SPEED_KEYS)} for a speed sweep "
@@ -824,7 +1130,26 @@ def run_speeds(path, run_t: dict, radius: float, prefix: str = ""):
 def parse_run(path, run_t: dict, kind: str, radius: float = 1.0) -> RunSpec:
     """The ``[run]`` table: thrust targets (each in (0, 0.2]) or collectives (in [-90, 90] deg),
     optionally at each rotor speed of a sweep (``rotor_speed_rpm``, ``tip_speed`` or
-    ``tip_speed_ft_s`` = a list: every target at every speed, the speed the outer loop)."""
+    ``tip_speed_ft_s`` = a list: every target at every speed, the speed the outer loop).
+
+    Parameters
+    ----------
+    path : str or Path
+        The case file (named in errors).
+    run_t : dict
+        The ``[run]`` table: ``mode``, ``CT`` [-], ``trim``, ``collective_deg``,
+        ``collective_lower_deg`` [deg], the speed sweeps and ``climb_speed`` [m/s] / ``climb_ratio``
+        [-] sweeps.
+    kind : str
+        "single" or "coaxial" (lower-rotor keys are for a coaxial).
+    radius : float, optional
+        Tip radius R [m] (for a ``rotor_speed_rpm`` sweep; default 1).
+
+    Returns
+    -------
+    RunSpec
+        The targets or collectives (in radians), the speed sweeps as tip speeds [m/s] and the climbs.
+    """
     check_keys(path, run_t, {"mode", "CT", "trim", "collective_deg", "collective_lower_deg", "climb_speed",
                              "climb_ratio"} | set(RUN_SPEED_KEYS) | {"lower_" + k for k in RUN_SPEED_KEYS}, "run.")
     speeds, speed_key, given = run_speeds(path, run_t, radius)
@@ -902,7 +1227,21 @@ def load_case(path, preset: str | None = None) -> Case:
     """Read and validate a case file. Raises :class:`CaseError` with a one-line message.
 
     The BEMT settings are the ``[solver]`` table's ``preset`` (default "paper", the BEMTSettings
-    defaults; ``preset`` here replaces it) with the table's other keys overriding it."""
+    defaults; ``preset`` here replaces it) with the table's other keys overriding it.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML case file (keys: :data:`TEMPLATE`).
+    preset : str or None, optional
+        A BEMT preset replacing the ``[solver]`` table's (``--preset``).
+
+    Returns
+    -------
+    Case
+        The rotor, operating state, settings and run; ``notes`` lists what the file changed on
+        request (each also issued as a :class:`CaseWarning`).
+    """
     path = str(path)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", CaseWarning)
