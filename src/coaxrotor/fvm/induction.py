@@ -40,7 +40,7 @@ class FlowConditions:
 
     @classmethod
     def of(cls, operating: OperatingPoint, radius: float) -> "FlowConditions":
-        """The conditions of ``operating`` for a rotor of ``radius`` [m]."""
+        """Returns the conditions of ``operating`` (an ``OperatingPoint``) for a rotor of ``radius`` [m]."""
         atm = operating.atmosphere
         return cls(
             radius=radius, rotor_speed=operating.rotor_speed_for(radius), tip_speed=operating.tip_speed_for(radius),
@@ -55,7 +55,7 @@ class FlowConditions:
 
 
 def far_wake_speed(system_CT: float, climb_speed: float, tip_speed: float) -> float:
-    """Descent speed [m/s] of the far wake: the fully developed slipstream of momentum theory,
+    """Returns the descent speed [m/s] of the far wake: the fully developed slipstream of momentum theory,
     V + 2 v_i with v_i from the system thrust coefficient ``system_CT`` on one disk (the two
     slipstreams of a coaxial have merged there): lambda_i = -lambda_c/2 + sqrt(lambda_c^2/4 + CT/2)
     (docs/theory.md, momentum theory). climb_speed V and tip_speed Omega R in m/s."""
@@ -89,7 +89,7 @@ class WakeInduction:
         self.timings = timings
 
     def filament_core(self, ages, circulation, floor) -> np.ndarray:
-        """Viscous core radius [m] (``cores.core_radius``) of filament segments of wake ``ages``
+        """Returns the viscous core radius [m] (``cores.core_radius``) of filament segments of wake ``ages``
         [rad] and ``circulation`` [m^2/s], at least ``floor`` [m] (inboard filaments)."""
         s = self.settings
         rc = core_radius(
@@ -100,18 +100,21 @@ class WakeInduction:
         return np.maximum(rc, floor)
 
     def filament_sources(self, fil_pos, strength, include_first=True):
-        """Free and far-wake filament segments (``WakeTopology.filament_segments``) with their cores:
-        (starts [m], ends [m], circulation [m^2/s], core radii [m])."""
+        """Free and far-wake filament segments (``WakeTopology.filament_segments``) with their cores.
+
+        ``fil_pos`` (n_fl, L + 1, 3) markers [m]; ``strength`` (n_fl, L) [m^2/s]; ``include_first``
+        whether the newest segments are included. Returns (starts [m], ends [m], circulation
+        [m^2/s], core radii [m])."""
         starts, ends, gam, ages, floor = self.topology.filament_segments(fil_pos, strength, include_first)
         return starts, ends, gam, self.filament_core(ages, gam, floor)
 
     def first_segment_cores(self, strength0) -> np.ndarray:
-        """Core radii [m] of the newest filament segments (age 0 -> 1, strengths ``strength0`` [m^2/s])."""
+        """Returns the core radii [m] of the newest filament segments (age 0 -> 1, strengths ``strength0`` [m^2/s])."""
         t = self.topology
         return self.filament_core(np.full(t.n_fl, 0.5 * t.step_angle), strength0, t.fl_min_core)
 
     def induced(self, points, starts, ends, gam, cores) -> np.ndarray:
-        """Velocity [m/s] (n, 3) induced at ``points`` (n, 3) [m] by the segments starts -> ends
+        """Returns the velocity [m/s] (n, 3) induced at ``points`` (n, 3) [m] by the segments starts -> ends
         [m] of circulation ``gam`` [m^2/s] and core radii ``cores`` [m] (summed, ``core_model``)."""
         t0 = time.perf_counter()
         out = self.backend.induced_velocity_soa(
@@ -122,5 +125,6 @@ class WakeInduction:
         return out
 
     def influence(self, points, starts, ends, cores) -> np.ndarray:
-        """Velocity [m/s] per unit circulation (n_points, n_segments, 3) of every segment at every point."""
+        """Returns the velocity [m/s] per unit circulation (n_points, n_segments, 3) of every segment
+        ``starts`` -> ``ends`` [m] with core radii ``cores`` [m] at every one of ``points`` [m]."""
         return self.backend.influence(points, starts, ends, cores, self.settings.core_model)

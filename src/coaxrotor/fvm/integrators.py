@@ -105,10 +105,11 @@ class MarkerProblem(Protocol):
     rotor_speed: float
 
     def boundary(self, k: int, state: WakeState) -> list[np.ndarray]:
-        """Age-0 positions [m] at time level k, one (n_lines, 3) array per family."""
+        """Age-0 positions [m] at time level k for the controls of ``state``, one (n_lines, 3) array per family."""
 
     def derivative(self, state: WakeState, accept: bool) -> Evaluation:
-        """Velocities [m/s] at the markers of ``state`` and the state to continue from."""
+        """Velocities [m/s] at the markers of ``state`` and the state to continue from (``accept``:
+        the positions are the accepted geometry of the level)."""
 
 
 class PositionProblem:
@@ -133,11 +134,12 @@ class PositionProblem:
         return getattr(self.problem, "rotation_senses", None)
 
     def boundary(self, k: int, state: WakeState) -> list[np.ndarray]:
-        """Age-0 positions [m] at level ``k`` (the wrapped problem's ``boundary(k)``)."""
+        """Returns the age-0 positions [m] at level ``k`` (the wrapped problem's ``boundary(k)``; ``state`` unused)."""
         return self.problem.boundary(k)
 
     def derivative(self, state: WakeState, accept: bool) -> Evaluation:
-        """Velocities [m/s] at the state's markers (the wrapped ``velocity``); the state is returned unchanged."""
+        """Returns an ``Evaluation``: the velocities [m/s] at the markers of ``state`` (the wrapped
+        ``velocity(k, positions, accept)``) and the state itself, unchanged."""
         return Evaluation(self.problem.velocity(state.time_index, list(state.positions), accept), state)
 
 
@@ -242,7 +244,8 @@ class PredictorCorrector(_Scheme):
         return got
 
     def advance(self, problem: MarkerProblem, state: WakeState) -> tuple[WakeState, Evaluation]:
-        """Predictor, corrector (two derivative evaluations); returns as :meth:`_Scheme.advance`."""
+        """Predictor, corrector (two derivative evaluations) from ``state`` with ``problem``'s
+        derivative. Returns (state at the next level, accepted evaluation), as :meth:`_Scheme.advance`."""
         k = state.time_index + 1
         dt = problem.step_angle / problem.rotor_speed
         prev = state.positions
@@ -288,7 +291,8 @@ class ExplicitEuler(_Scheme):
     n_sweeps = 1
 
     def advance(self, problem: MarkerProblem, state: WakeState) -> tuple[WakeState, Evaluation]:
-        """One explicit step (one derivative evaluation); returns as :meth:`_Scheme.advance`."""
+        """One explicit step (one derivative evaluation) from ``state`` with ``problem``'s derivative.
+        Returns (state at the next level, accepted evaluation), as :meth:`_Scheme.advance`."""
         k = state.time_index + 1
         dt = problem.step_angle / problem.rotor_speed
         accepted = problem.derivative(state, True)
@@ -298,8 +302,9 @@ class ExplicitEuler(_Scheme):
 
 
 def make_integrator(name: str = "pc2b", pc2b_constant: float = DEFAULT_PC2B_CONSTANT, frame: str = "inertial"):
-    """``"pc2b"`` (constant c, 1/8 as published), ``"pc2c"`` (c = 0) or ``"euler"``; ``frame`` of
-    the predictor-corrector's fixed-age differences, "inertial" (as published) or "rotating"."""
+    """Returns the scheme ``name``: ``"pc2b"`` (constant c = ``pc2b_constant``, 1/8 as published),
+    ``"pc2c"`` (c = 0) or ``"euler"``; ``frame`` of the predictor-corrector's fixed-age
+    differences, "inertial" (as published) or "rotating"."""
     choice("integrator", name, INTEGRATORS)
     if name == "euler":
         return ExplicitEuler()
@@ -315,7 +320,7 @@ def pc2b_amplification(constant: float, growth_per_step: complex, wavenumber: fl
     (complex; 0 is pure convection) and a Fourier mode r(k, l) = G^k exp(i theta l) in wake age,
     theta = ``wavenumber`` [rad per step]. The exact solution has the single root
     G = exp(-i theta + lam dt); the others are parasitic modes of the three-level psi difference,
-    which must stay inside the unit circle. For pure convection the parasitic roots reach |G| = 1
+    which must stay inside the unit circle. Returns the roots (complex array). For pure convection the parasitic roots reach |G| = 1
     at c = 1/8 (the published PC2B: an undamped saw-tooth mode, G = -1 at theta = 0) and stay below
     0.72 for c = 1/16; c = 0 (PC2C) has none (docs/fvm.md)."""
     c = float(constant)

@@ -49,7 +49,8 @@ def _apply(per_unit: np.ndarray, values: np.ndarray) -> np.ndarray:
 
 
 def pack_blade_sections(topology: WakeTopology):
-    """Section data of every panel of every blade (``airfoils.pack_sections``), in global panel order."""
+    """Returns the section data of every panel of every blade of ``topology``
+    (``airfoils.pack_sections``: kinds, parameters, blob), in global panel order."""
     compiled = []
     for ei, _ in topology.blades:
         blade = topology.entries[ei].rotor.blade
@@ -113,7 +114,7 @@ class LiftingLine:
         self.timings = timings
 
     def blade_motion(self, points: np.ndarray) -> np.ndarray:
-        """Velocity [m/s] of blade points (n_panels_total, 3) [m], one per panel in global order
+        """Returns the velocity [m/s] of blade points (n_panels_total, 3) [m], one per panel in global order
         (rigid rotation about the z axis of each rotor)."""
         t = self.topology
         omega = self.flow.rotor_speed
@@ -133,7 +134,8 @@ class LiftingLine:
         """Bound circulation for the blade ``poses`` in the wake ``positions`` (families, [m]) with
         filament strengths ``strength`` (n_fl, L) [m^2/s], from the warm start ``gamma0`` [m^2/s] and
         ``dtheta0`` [rad] (neither is modified). The newest filament segments take the strength
-        of the solution (``BladeSolution.fresh``). Raises ``WakeDiverged`` on non-finite values."""
+        of the solution (``BladeSolution.fresh``). Returns the :class:`BladeSolution`; raises
+        ``WakeDiverged`` on non-finite values."""
         t0 = time.perf_counter()
         s = self.settings
         topo, ind = self.topology, self.induction
@@ -207,7 +209,7 @@ class LiftingLine:
         )  # fmt: skip
 
     def rotor_loads(self, blade: BladeSolution) -> list[dict]:
-        """Per rotor, the loads of ``blade``: CT, CQ (on one rotor's disk area pi R^2, tip speed
+        """Returns per rotor a dict of the loads of ``blade``: CT, CQ (on one rotor's disk area pi R^2, tip speed
         Omega R and density), dCT_dr, dCQ_dr (per unit r/R), inflow U_P / (Omega R), cl, cd,
         alpha [rad] and circulation [m^2/s] per panel, averaged over the rotor's blades."""
         t, flow = self.topology, self.flow

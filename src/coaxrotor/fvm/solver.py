@@ -255,15 +255,37 @@ def solve_fvm(rotor, operating: OperatingPoint, collectives, settings: FVMSettin
               progress: Progress | None = None) -> FVMSolution:  # fmt: skip
     """Free-vortex wake solution at fixed collective pitch.
 
-    rotor : ``Rotor`` or ``CoaxialRotor``; operating : rotor speed, climb speed and air;
-    collectives : collective pitch [rad] at r = 0 (the blade twist is added): a number for a single
-    rotor, (upper, lower) for a coaxial; settings : ``FVMSettings`` (defaults if None);
-    progress : optional callable(fraction, text), called after every revolution.
-
     The wake is marched from a prescribed helix until every rotor's revolution-averaged CT changes
     by less than ``settings.convergence_tolerance`` (relative) between consecutive revolutions,
     after at least ``min_revolutions`` and at most ``max_revolutions``. A wake that diverges gives
-    ``converged=False`` with the reason, never an exception."""
+    ``converged=False`` with the reason, never an exception.
+
+    Parameters
+    ----------
+    rotor : Rotor or CoaxialRotor
+        The rotor system (a coaxial's rotors must turn at the same speed).
+    operating : OperatingPoint
+        Rotor speed, climb speed [m/s] and air.
+    collectives : float or (float, float)
+        Collective pitch [rad] at r = 0 (the blade twist is added): a number for a single rotor,
+        (upper, lower) for a coaxial.
+    settings : FVMSettings, optional
+        Discretisation and march (the converged defaults if None).
+    progress : callable, optional
+        ``progress(fraction, text)``, called after every revolution.
+
+    Returns
+    -------
+    FVMSolution
+        Loads averaged over the last ``averaging_revolutions``, per rotor and in total, the
+        convergence history and (``keep_wake``) the final wake geometry.
+
+    Raises
+    ------
+    InputError
+        Invalid rotor, operating point, collectives or settings; a coaxial with
+        ``operating.lower_speed_ratio`` != 1.
+    """
     problem, settings = _build(rotor, operating, collectives, settings)
     t_start = time.perf_counter()
     march = _March(problem, settings)
@@ -313,7 +335,29 @@ def trim_fvm(rotor, operating: OperatingPoint, target_CT: float, settings: FVMSe
     mean rotor CQ) on a revolution that does not follow an update directly. A target outside
     ``collective_limits``, a wake that diverges or ``max_revolutions`` give converged=False with
     the reason (and the loads of the last revolution, never NaN unless the wake diverged before the
-    first revolution)."""
+    first revolution).
+
+    Parameters
+    ----------
+    rotor : Rotor or CoaxialRotor
+        The rotor system (a coaxial's rotors must turn at the same speed).
+    operating : OperatingPoint
+        Rotor speed, climb speed [m/s] and air.
+    target_CT : float
+        Thrust coefficient to trim to (system CT_u + CT_l for a coaxial; one disk's area and tip
+        speed).
+    settings : FVMSettings, optional
+        Discretisation, march and trim (the converged defaults if None).
+    progress : callable, optional
+        ``progress(fraction, text)``, called after every revolution.
+    initial_collectives : float or (float, float), optional
+        Starting collective(s) [rad] at r = 0; default a uniform-inflow momentum estimate.
+
+    Returns
+    -------
+    FVMSolution
+        The trimmed solution (``collective`` per rotor, ``n_trim_updates``, ``target_CT``).
+    """
     return trim_sweep_fvm(rotor, operating, [target_CT], settings, progress, initial_collectives)[0]
 
 
@@ -324,7 +368,28 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
     Each target is trimmed as in :func:`trim_fvm` with at most ``max_revolutions`` revolutions; the
     wake of the previous target is the starting point of the next (only the first target pays for
     the start from a prescribed wake), and the collectives are extrapolated with the last Jacobian.
-    Targets are taken in the order given (sorting them keeps the steps small)."""
+    Targets are taken in the order given (sorting them keeps the steps small).
+
+    Parameters
+    ----------
+    rotor : Rotor or CoaxialRotor
+        The rotor system (a coaxial's rotors must turn at the same speed).
+    operating : OperatingPoint
+        Rotor speed, climb speed [m/s] and air.
+    targets : sequence of float
+        Positive thrust coefficients, trimmed in turn.
+    settings : FVMSettings, optional
+        As for :func:`trim_fvm`.
+    progress : callable, optional
+        ``progress(fraction, text)`` over the whole sweep, called after every revolution.
+    initial_collectives : float or (float, float), optional
+        Starting collective(s) [rad] for the first target; default a momentum estimate.
+
+    Returns
+    -------
+    list of FVMSolution
+        One per target, in the order given (a wake that diverges fails the remaining targets).
+    """
     targets = [finite_float("target_CT", t) for t in targets]
     if not targets or any(t <= 0.0 for t in targets):
         raise InputError("target_CT", targets, "positive thrust coefficients")

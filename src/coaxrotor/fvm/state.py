@@ -114,16 +114,19 @@ class WakeState:
         put(self, "root_release", tuple((int(a), int(b)) for a, b in self.root_release))
 
     def replace(self, **changes: Any) -> "WakeState":
-        """A new state with ``changes`` (field names as in the constructor); unchanged arrays are shared."""
+        """Returns a new state with ``changes`` (keyword arguments named as the constructor's
+        fields); the arrays that do not change are shared."""
         return dataclasses.replace(self, **changes)
 
     def copy(self) -> "WakeState":
-        """A state equal to this one that shares no arrays with it."""
+        """Returns a state equal to this one that shares no arrays with it."""
         return WakeState.from_arrays({k: np.array(v, copy=True) for k, v in self.to_arrays().items()})
 
     # ------------------------------------------------------------------ checkpoints
     def to_arrays(self) -> dict[str, np.ndarray]:
-        """Every field as NumPy arrays (names as ``from_arrays`` expects; ``np.savez``-ready)."""
+        """Returns every field as a dict of NumPy arrays (the names ``from_arrays`` expects;
+        ``np.savez``-ready): positions as ``positions_<family>``, older levels as
+        ``older_<level>_<family>``."""
         out = {
             "time_index": np.array(self.time_index),
             "strength_level": np.array(self.strength_level),
@@ -145,7 +148,8 @@ class WakeState:
 
     @classmethod
     def from_arrays(cls, arrays) -> "WakeState":
-        """The state written by :meth:`to_arrays` (a mapping of arrays, e.g. an open ``.npz`` file)."""
+        """Returns the state written by :meth:`to_arrays`; ``arrays`` is a mapping of arrays (e.g.
+        an open ``.npz`` file). Raises ``InputError`` naming a missing key."""
         try:
             n_fam = int(arrays["n_families"])
             n_older = int(arrays["n_older"])
@@ -163,7 +167,8 @@ class WakeState:
             raise InputError("wake state arrays", sorted(arrays), f"the keys of WakeState.to_arrays (missing {exc})") from None
 
     def save(self, path) -> Path:
-        """Write the state to ``path`` (a NumPy ``.npz`` file, suffix added if missing); returns the path."""
+        """Write the state to ``path`` (a NumPy ``.npz`` file, suffix added if missing).
+        Returns the path written."""
         path = Path(path)
         if path.suffix != ".npz":
             path = path.with_name(path.name + ".npz")
@@ -172,7 +177,7 @@ class WakeState:
 
     @classmethod
     def load(cls, path) -> "WakeState":
-        """The state saved by :meth:`save` at ``path``."""
+        """Returns the state saved by :meth:`save` at ``path`` (a ``.npz`` file)."""
         with np.load(Path(path)) as data:
             return cls.from_arrays(data)
 

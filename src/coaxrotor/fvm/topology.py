@@ -65,9 +65,12 @@ class AttachedElements(NamedTuple):
 
 
 def lumped_bands(gamma_blade: np.ndarray, disc: BladeDiscretization) -> np.ndarray:
-    """Circulation [m^2/s] of the K lumped bands of one blade from its panel circulations
-    ``gamma_blade`` [m^2/s]: the width-weighted mean over each band, the peak for the outermost
-    (tip) band. Panels inboard of ``band_edges[0]`` carry no lumped circulation."""
+    """Circulation of the K lumped bands of one blade.
+
+    ``gamma_blade`` (N,) panel circulations [m^2/s]; ``disc`` the blade's discretisation (its
+    ``band_edges`` and panel ``width`` [m]). Returns (K,) [m^2/s]: the width-weighted mean over
+    each band, the peak for the outermost (tip) band. Panels inboard of ``band_edges[0]`` carry no
+    lumped circulation."""
     k = disc.band_edges.size - 1
     out = np.empty(k)
     for b in range(k):
@@ -82,8 +85,8 @@ def lumped_bands(gamma_blade: np.ndarray, disc: BladeDiscretization) -> np.ndarr
 
 
 def sheet_core(disc: BladeDiscretization) -> np.ndarray:
-    """Core radius [m] of the chordwise legs and near-wake trailers at the N + 1 nodes: half the
-    local trailer spacing, so the discrete trailers represent a continuous sheet. It must not
+    """Returns the core radius [m] of the chordwise legs and near-wake trailers at the N + 1 nodes
+    of ``disc`` (a blade discretisation): half the local trailer spacing, so the discrete trailers represent a continuous sheet. It must not
     depend on the chord: a control point sits half a panel width from its legs, and cores wider
     than that would hide the legs and leave a near-singular Weissinger-L system on narrow panels."""
     w = np.empty(disc.n_panels + 1)
@@ -98,8 +101,9 @@ def root_release_from_loading(entries: Sequence[RotorEntry], gamma: np.ndarray, 
     inboard trailed vorticity, sum(y_i g_i) / sum(g_i) over the nodes inboard of the peak
     circulation (g_i = Gamma_i - Gamma_{i-1} > 0), of the rotor's blade-averaged circulation.
 
-    gamma : (n_panels_total,) bound circulation [m^2/s]; panel_offset, blades : as on
-    :class:`WakeTopology`. Returns per rotor (release node, node of peak circulation)."""
+    entries : the rotors (:class:`RotorEntry`); gamma : (n_panels_total,) bound circulation
+    [m^2/s]; panel_offset, blades : as on :class:`WakeTopology`. Returns per rotor (release node,
+    node of peak circulation)."""
     out = []
     for ei, e in enumerate(entries):
         idx = [gb for gb, (ej, _) in enumerate(blades) if ej == ei]
@@ -164,7 +168,8 @@ class WakeTopology:
         self._attached = None
 
     def with_root_release(self, root_release) -> "WakeTopology":
-        """The same rotors with the root filaments released at ``root_release`` (see the class)."""
+        """Returns the topology of the same rotors with the root filaments released at
+        ``root_release`` (per rotor (release node, peak node), see the class)."""
         return WakeTopology(self._base_entries, self.settings, root_release)
 
     def _build_lines(self):
@@ -227,7 +232,7 @@ class WakeTopology:
 
     # ------------------------------------------------------------------ strengths
     def trailer_strengths(self, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """From the bound circulation ``gamma`` (n_unknowns,) [m^2/s]: the newest-segment strengths
+        """Returns, from the bound circulation ``gamma`` (n_unknowns,) [m^2/s], the newest-segment strengths
         (n_fl,) [m^2/s] of the lumped filaments (the jump in lumped band circulation at their edge,
         times the rotation sense) and the lumped distribution per panel (n_unknowns,) [m^2/s]."""
         fresh = np.empty(self.n_fl)
@@ -249,8 +254,8 @@ class WakeTopology:
         return fresh, lumped_panel
 
     def strength_for_level(self, strength: np.ndarray, strength_level: int, k: int) -> np.ndarray:
-        """Filament segment strengths (n_fl, L) [m^2/s] to use at level ``k`` from the ones accepted
-        at ``strength_level``: a copy when k is that level, shifted one age older when it is the
+        """Returns the filament segment strengths (n_fl, L) [m^2/s] to use at level ``k`` from the
+        ones, ``strength`` [m^2/s], accepted at ``strength_level``: a copy when k is that level, shifted one age older when it is the
         next (age 0 keeps the previous newest strength until the blade solve replaces it)."""
         if k == strength_level:
             return strength.copy()
@@ -263,7 +268,8 @@ class WakeTopology:
 
     # ------------------------------------------------------------------ element assembly
     def node_lines_of(self, positions: Sequence[np.ndarray], gb: int) -> np.ndarray:
-        """Near-wake marker lines (n_nodes, n_nw + 1, 3) [m] of every node of blade ``gb``."""
+        """Returns the near-wake marker lines (n_nodes, n_nw + 1, 3) [m] of every node of blade
+        ``gb``, taken from the marker ``positions`` (families) [m]."""
         fil, nw = positions
         out = np.empty((len(self.node_lines[gb]), self.n_nw + 1, 3))
         for i, (fam, li) in enumerate(self.node_lines[gb]):
@@ -271,7 +277,7 @@ class WakeTopology:
         return out
 
     def attached_elements(self, poses, positions: Sequence[np.ndarray]) -> AttachedElements:
-        """:class:`AttachedElements` for the blade ``poses`` (``blades.BladePose`` per global blade) and
+        """Returns the :class:`AttachedElements` for the blade ``poses`` (``blades.BladePose`` per global blade) and
         the marker ``positions`` (families) [m]; the maps, cores and owners are built once."""
         if self._attached is None:
             self._attached = self._attached_maps()

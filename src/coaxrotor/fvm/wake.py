@@ -128,13 +128,13 @@ class RotorWakeProblem:
 
     # ------------------------------------------------------------------ kinematics
     def blade_azimuth(self, k: int, gb: int) -> float:
-        """Azimuth [rad] of global blade ``gb`` at time level ``k``."""
+        """Returns the azimuth [rad] of global blade ``gb`` at time level ``k``."""
         ei, b = self.topology.blades[gb]
         e = self.topology.entries[ei]
         return e.phase + e.sign * (k * self.step_angle + 2.0 * math.pi * b / e.disc.n_blades)
 
     def poses(self, k: int, collectives: Sequence[float] | None = None) -> list:
-        """``blades.BladePose`` of every blade at level ``k`` with ``collectives`` [rad] (default:
+        """Returns the ``blades.BladePose`` of every blade at level ``k`` with ``collectives`` [rad] (default:
         the problem's initial ones)."""
         col = self.initial_collectives if collectives is None else tuple(float(c) for c in collectives)
         key = (k, col)
@@ -151,7 +151,7 @@ class RotorWakeProblem:
         return p
 
     def boundary(self, k: int, state: WakeState | None = None) -> list[np.ndarray]:
-        """Age-0 marker positions [m] at level ``k``, one (n_lines, 3) array per family: the
+        """Returns the age-0 marker positions [m] at level ``k``, one (n_lines, 3) array per family: the
         trailing-edge nodes the lines leave from, with the collectives of ``state`` (default: the
         initial collectives)."""
         if state is not None:
@@ -178,7 +178,7 @@ class RotorWakeProblem:
         return lc, li, max(ct, 1e-4)
 
     def initial_positions(self, collectives: Sequence[float] | None = None) -> list[np.ndarray]:
-        """Prescribed helical wake [m] at level 0 (families as the state's positions).
+        """Returns the prescribed helical wake [m] at level 0 (families as the state's positions).
 
         Landgrebe-type contraction r = A + (1-A) exp(-L zeta) (Landgrebe's prescribed wake as given
         in Leishman, Principles of Helicopter Aerodynamics, 2nd ed., ch. 10; A = 0.78 in hover, the
@@ -220,7 +220,7 @@ class RotorWakeProblem:
         return np.stack([rho0 * contraction * np.cos(ang), rho0 * contraction * np.sin(ang), z], axis=1)
 
     def start_state(self, collectives: Sequence[float] | None = None) -> WakeState:
-        """The state at level 0: the prescribed wake for ``collectives`` [rad] (default: the initial
+        """Returns the state at level 0: the prescribed wake for ``collectives`` [rad] (default: the initial
         ones), the root filament placed from the first loading (``root_vortex="centroid"`` with one
         trailed filament), and the filament strengths matched to the blade loading by three passes."""
         col = self.initial_collectives if collectives is None else tuple(float(c) for c in collectives)
@@ -247,7 +247,7 @@ class RotorWakeProblem:
 
     # ------------------------------------------------------------------ derivative
     def solve_blades(self, state: WakeState, collectives: Sequence[float] | None = None) -> BladeSolution:
-        """Blade solution at the state's level in its wake (``lifting_line.LiftingLine.solve``), with
+        """Returns the blade solution at the state's level in its wake (``lifting_line.LiftingLine.solve``), with
         the state's collectives or ``collectives`` [rad] (the frozen-wake trim Jacobian)."""
         self._for(state)
         k = state.time_index
@@ -256,8 +256,8 @@ class RotorWakeProblem:
         return self.lifting_line.solve(poses, state.positions, strength, state.bound_circulation, state.pitch_correction)
 
     def strengths_after(self, state: WakeState, blade: BladeSolution) -> np.ndarray:
-        """Filament segment strengths (n_fl, L) [m^2/s] at the state's level once ``blade`` (solved on
-        that state) gives the newest segments theirs."""
+        """Returns the filament segment strengths (n_fl, L) [m^2/s] at the level of ``state`` once
+        ``blade`` (solved on that state) gives the newest segments theirs."""
         s = self.topology.strength_for_level(state.strength, state.strength_level, state.time_index)
         s[:, 0] = blade.fresh
         return s
@@ -268,7 +268,8 @@ class RotorWakeProblem:
         ``accept`` is True when the state's positions are the accepted (corrected) geometry of its
         level: the returned state then carries the filament strengths of that level (the level is
         committed, and its loads are ``rotor_loads(evaluation.blade)``); otherwise (a predicted
-        geometry) only the warm start of the next blade solve changes."""
+        geometry) only the warm start of the next blade solve changes. Returns an ``Evaluation``
+        (velocities, state to continue from, blade solution)."""
         self.evaluations += 1
         blade = self.solve_blades(state)
         strength = self.strengths_after(state, blade)
@@ -281,7 +282,7 @@ class RotorWakeProblem:
         return Evaluation(velocities, nxt, blade)
 
     def marker_velocities(self, state: WakeState, blade: BladeSolution) -> list[np.ndarray]:
-        """Velocity [m/s] of every marker of ``state`` given its blade solution ``blade``
+        """Returns the velocity [m/s] of every marker of ``state`` given its blade solution ``blade``
         (:meth:`solve_blades` on the same state): [filaments (n_fl, L + 1, 3), near wake
         (n_nwl, n_nw + 1, 3)]. Raises ``WakeDiverged`` on non-finite or runaway velocities."""
         self._for(state)
@@ -368,18 +369,18 @@ class RotorWakeProblem:
 
     # ------------------------------------------------------------------ loads
     def rotor_loads(self, blade: BladeSolution) -> list[dict]:
-        """Per-rotor loads of a blade solution (``lifting_line.LiftingLine.rotor_loads``)."""
+        """Returns the per-rotor loads of the blade solution ``blade`` (``LiftingLine.rotor_loads``)."""
         return self.lifting_line.rotor_loads(blade)
 
     def instantaneous_totals(self, state: WakeState, collectives: Sequence[float]) -> list[tuple[float, float]]:
-        """(CT, CQ) per rotor at the state's level with its wake frozen and ``collectives`` [rad]
+        """Returns (CT, CQ) per rotor at the level of ``state`` with its wake frozen and ``collectives`` [rad]
         (the frozen-wake trim Jacobian); the state is not modified."""
         loads = self.rotor_loads(self.solve_blades(state, collectives))
         return [(r["CT"], r["CQ"]) for r in loads]
 
     # ------------------------------------------------------------------ outputs
     def wake_geometry(self, state: WakeState) -> WakeGeometry:
-        """The markers, strengths [m^2/s] and core radii [m] of ``state`` as a ``WakeGeometry``."""
+        """Returns the markers [m], strengths [m^2/s] and core radii [m] of ``state`` as a ``WakeGeometry``."""
         self._for(state)
         t = self.topology
         fil, nw = state.positions
@@ -412,7 +413,8 @@ class RotorWakeProblem:
                 if t.fl_rotor[i] == rotor_index and t.fl_node[i] == t.entries[rotor_index].disc.n_panels]  # fmt: skip
 
     def tip_vortex_radius_at(self, positions, plane_z, rotor_index=0) -> float:
-        """Mean radius / R where the rotor's tip filaments first cross the plane z = ``plane_z`` [m]."""
+        """Returns the mean radius / R where the tip filaments of rotor ``rotor_index`` first cross the
+        plane z = ``plane_z`` [m], from the marker ``positions`` (families) [m]; NaN if none does."""
         fil = positions[0]
         radii = []
         for i in self._tip_lines(rotor_index):
@@ -427,8 +429,9 @@ class RotorWakeProblem:
         return float(np.mean(radii)) / self.radius if radii else float("nan")
 
     def tip_vortex_developed_radius(self, positions, rotor_index=0) -> float:
-        """Median radius / R of the rotor's tip filaments over wake ages of one to two revolutions
-        (or the last free revolution if the free wake is shorter): the developed contraction."""
+        """Returns the median radius / R of the tip filaments of rotor ``rotor_index`` (marker
+        ``positions``, families [m]) over wake ages of one to two revolutions (or the last free
+        revolution if the free wake is shorter): the developed contraction."""
         fil = positions[0]
         n, n_free = self.steps_per_rev, self.topology.n_free
         lo, hi = min(n, max(n_free - n, 1)), min(2 * n, n_free)
