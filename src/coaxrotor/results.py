@@ -69,7 +69,8 @@ class TrimInfo:
     Parameters
     ----------
     mode : str
-        The trim: "fixed", "thrust" (a single rotor), "equal-thrust" or "torque-balance".
+        The trim: "thrust" (a single rotor to a CT), "equal-thrust" or "torque-balance" (a
+        coaxial); "fixed" is reserved for a fixed-collective solve (no solver sets it today).
     target_CT : float or None
         The thrust coefficient aimed at [-] (a coaxial's system CW on the upper rotor's tip speed);
         None for a fixed-collective solve.
@@ -255,7 +256,7 @@ class RotorResult(Dimensional):
 
     @property
     def brake_fraction(self) -> float:
-        """Fraction of the lifting span (by dr) in the brake/turbulent-wake or unconverged states."""
+        """Fraction of the lifting span (by dr) in the brake/turbulent-wake or unconverged states [-]."""
         bad = self.station_state >= 2
         return float(np.sum(self.dr[bad]) / np.sum(self.dr))
 
@@ -391,12 +392,12 @@ class RotorSystem(Dimensional):
 
     @property
     def torque_imbalance(self) -> float:
-        """CQu - CQl on the system's basis (zero at torque balance: equal torques [N m])."""
+        """Torque imbalance CQu - CQl [-] on the system's basis (zero at torque balance: equal torques [N m])."""
         return self.upper.CQ - self.on_system_basis(self.lower)[1]
 
     @property
     def thrust_sharing(self) -> float:
-        """CTu / CTl, the ratio of the rotors' thrusts (on the system's basis)."""
+        """Thrust sharing CTu / CTl [-], the ratio of the rotors' thrusts (on the system's basis)."""
         low = self.on_system_basis(self.lower)[0]
         return self.upper.CT / low if low != 0 else math.inf
 
@@ -452,7 +453,7 @@ class RotorSystem(Dimensional):
 
     @property
     def efficiency(self) -> float:
-        """Propulsive efficiency of the system, CT lambda_inf / CP (Eq. 31); NaN at zero power."""
+        """Propulsive efficiency of the system, CT lambda_inf / CP [-] (Eq. 31); NaN at zero power."""
         return self.CT * self.climb_ratio / self.CP if self.CP != 0 else math.nan
 
 
@@ -534,17 +535,17 @@ class CoaxialResult(RotorSystem):
     # swirl in the slipstream (Omega R units, positive in the upper rotor's sense of rotation)
     @property
     def upper_outgoing_swirl(self) -> np.ndarray:
-        """Swirl left just behind the upper rotor, 2 u_t,u (twice its value at the disk)."""
+        """Swirl left just behind the upper rotor, 2 u_t,u per station [-] (Omega R; twice its value at the disk)."""
         return 2.0 * self.upper.swirl_factor * self.upper.r
 
     @property
     def lower_incoming_swirl(self) -> np.ndarray:
-        """Upper-rotor swirl arriving at the lower rotor's stations (0 without swirl transport)."""
+        """Upper-rotor swirl arriving at the lower rotor's stations [-] (its Omega R; 0 without swirl transport)."""
         return self.lower.incoming_swirl if self.lower.incoming_swirl is not None else np.zeros_like(self.lower.r)
 
     @property
     def lower_outgoing_swirl(self) -> np.ndarray:
-        """Swirl left behind the pair: the arriving swirl minus the lower rotor's own 2 u_t,l."""
+        """Swirl left behind the pair per lower station [-]: the arriving swirl minus the lower rotor's own 2 u_t,l."""
         return self.lower_incoming_swirl - 2.0 * self.lower.swirl_factor * self.lower.r
 
     @staticmethod
@@ -554,12 +555,12 @@ class CoaxialResult(RotorSystem):
 
     @property
     def CP_swirl(self) -> float:
-        """Swirl kinetic-energy loss left behind the pair, int lambda_l w^2 r dr (system basis)."""
+        """Swirl kinetic-energy loss left behind the pair, int lambda_l w^2 r dr [-] (a CP, system basis)."""
         return self._swirl_loss(self.lower, self.lower_outgoing_swirl) * self.speed_ratio_of(self.lower) ** 3
 
     @property
     def CP_swirl_upper(self) -> float:
-        """Swirl loss the upper rotor alone leaves behind it (what the lower rotor can recover)."""
+        """Swirl loss the upper rotor alone leaves behind it [-] (a CP; what the lower rotor can recover)."""
         return self._swirl_loss(self.upper, self.upper_outgoing_swirl)
 
     def totals(self) -> dict[str, Any]:

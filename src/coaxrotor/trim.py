@@ -67,8 +67,8 @@ class RotorEvaluator:
 
     The stations are the BEMT annuli (Eq. 13 per annulus, Eq. 15 the cold start); the totals are
     integrated station by station as Eqs. 16-17, CT = sum dCT/dr dr and CQ = sum dCQ/dr dr, the
-    derivatives total ones through implicit differentiation (docs/theory.md, "Trims"). Coefficients are on the rotor's own disk area and
-    tip speed.
+    derivatives total ones through implicit differentiation (docs/theory.md, "Trims"). Coefficients
+    are on the rotor's own disk area and tip speed.
 
     Parameters
     ----------

@@ -16,7 +16,8 @@ SI columns are compared with the model's SI values at the row's rotor speed in t
 atmosphere (density, viscosity, speed of sound), coefficient columns with its coefficients (one
 rotor's disk area, rotorcraft convention). A coaxial whose rotors run on their own motors gives
 each rotor's speed (``rpm_upper``/``rpm`` and ``rpm_lower``, else the case's lower-rotor speed);
-per-rotor coefficients are then on each rotor's own tip speed, the system's on the upper rotor's. Errors are relative, (model - measured) / measured;
+per-rotor coefficients are then on each rotor's own tip speed, the system's on the upper rotor's
+(docs/theory.md, "Rotors at different speeds"). Errors are relative, (model - measured) / measured;
 RMS per group (a column the user names, default configuration and rotors running) and overall,
 per quantity. Every row left out is listed with the reason.
 """
