@@ -165,3 +165,25 @@ def test_solvers_that_run_one_speed_say_so():
 
     with pytest.raises(InputError, match="operating.lower_speed_ratio.*ideal"):
         ideal_coaxial(pair(), op(4000.0, 1.02), 0.01)
+
+
+def test_lower_tip_mach_limit_given_a_rotor_speed():
+    """OperatingPoint cannot check the lower rotor's tip Mach from a rotor speed (no radius): the
+    solve does, before any work."""
+    o = OperatingPoint(rotor_speed=1200.0, lower_speed_ratio=2.0)  # R = 0.4 m: 480 and 960 m/s
+    with pytest.raises(InputError, match="lower_speed_ratio.*lower-rotor tip speed of at most Mach 1.5"):
+        solve_coaxial(pair(), o, 0.1, 0.1)
+    with pytest.raises(InputError, match="lower_speed_ratio"):
+        trim_coaxial(pair(), o, 0.01)
+
+
+def test_case_file_lower_tip_mach_names_the_key(tmp_path):
+    from coaxrotor.io.case import TEMPLATE, CaseError, load_case
+
+    p = tmp_path / "c.toml"
+    text = TEMPLATE.replace("tip_speed_ft_s = 500.0 ", "rotor_speed_rpm = 1200.0").replace(
+        '[lower]\nrotation = "counterclockwise"', '[lower]\nrotation = "counterclockwise"\nrotor_speed_rpm = 3000')
+    p.write_text(text, encoding="utf-8")
+    with pytest.raises(CaseError, match=r"lower.rotor_speed_rpm = 3000: the lower rotor's speed: expected a lower-rotor "
+                                        r"tip speed of at most Mach 1.5"):
+        load_case(p)

@@ -378,6 +378,12 @@ class RotorAir:
         self.climb_ratio = operating.climb_speed / self.tip_speed
         self.lower_speed_ratio = operating.lower_speed_ratio
         self._lower = self if self.lower_speed_ratio == 1.0 else None
+        if self.lower_speed_ratio > 1.0 and self.tip_speed * self.lower_speed_ratio > operating.max_tip_mach * self.sound:
+            # (OperatingPoint checks this where it knows the tip speed; given a rotor speed, here)
+            v = self.tip_speed * self.lower_speed_ratio
+            raise InputError("operating.lower_speed_ratio", self.lower_speed_ratio,
+                             f"a lower-rotor tip speed of at most Mach {operating.max_tip_mach:g} (got {v:.4g} m/s, Mach "
+                             f"{v / self.sound:.3g}; set max_tip_mach to allow more)")
 
     def for_lower(self) -> "RotorAir":
         """The lower rotor's air of a coaxial: this one, or where the rotors run at different speeds

@@ -900,10 +900,11 @@ def parse_operating(path, table: dict, where: str = "operating."):
             raise CaseError(f"{path}: {where.rstrip('.')}: give altitude or density, not both")
         atm = Atmosphere(density=float(parse_number(path, where + "density", table["density"], positive=True,
                                                     high=MAX_DENSITY, unit="kg/m^3")),
-                         viscosity=float(parse_number(path, where + "viscosity", table.get("viscosity", 1.7894e-5),
+                         viscosity=float(parse_number(path, where + "viscosity", table.get("viscosity", Atmosphere.viscosity),
                                                       positive=True, high=MAX_VISCOSITY, unit="Pa s")),
                          speed_of_sound=float(parse_number(path, where + "speed_of_sound",
-                                                           table.get("speed_of_sound", 340.294), positive=True,
+                                                           table.get("speed_of_sound", Atmosphere.speed_of_sound),
+                                                           positive=True,
                                                            low=SPEED_OF_SOUND_LIMITS[0], high=SPEED_OF_SOUND_LIMITS[1],
                                                            unit="m/s")))
     else:
@@ -1371,6 +1372,7 @@ def _load_case(path, preset):
         k, v = rotor_speeds["lower"]
         try:
             operating = replace(operating, lower_speed_ratio=lower_tip / operating.tip_speed_for(rotor.radius))
+            _lower_tip_mach(operating, rotor.radius)
         except InputError as e:
             raise CaseError(f"{path}: lower.{k} = {_shown(v)}: the lower rotor's speed: expected {e.expected}") from None
     settings = parse_solver(path, table_of(path, raw, "solver"), preset)
@@ -1393,13 +1395,24 @@ def _load_case(path, preset):
     if spec.tip_speeds and (lower_tip is not None or spec.lower_tip_speeds):
         for i in range(len(spec.tip_speeds)):  # the speed ratio's limits and the lower tip's Mach, in the user's key
             try:
-                case.sweep_point(i)
+                _lower_tip_mach(case.sweep_point(i), rotor.radius)
             except InputError as e:
                 where, given = ((f"run.{spec.lower_speed_key}[{i}]", spec.lower_speeds_given[i]) if spec.lower_tip_speeds
                                 else (f"lower.{rotor_speeds['lower'][0]}", rotor_speeds["lower"][1]))
                 raise CaseError(f"{path}: {where} = {_shown(given)}: the lower rotor's speed (with run."
                                 f"{spec.speed_key}[{i}] = {_shown(spec.speeds_given[i])}): expected {e.expected}") from None
     return case
+
+
+def _lower_tip_mach(operating: OperatingPoint, radius: float) -> None:
+    """Raise :class:`InputError` where the lower rotor's tip Mach number exceeds ``max_tip_mach``
+    (an OperatingPoint given a rotor speed cannot check it: it does not know the radius)."""
+    v = operating.lower_tip_speed_for(radius)
+    a = operating.atmosphere.speed_of_sound
+    if v > operating.max_tip_mach * a:
+        raise InputError("lower_speed_ratio", operating.lower_speed_ratio,
+                         f"a lower-rotor tip speed of at most Mach {operating.max_tip_mach:g} = "
+                         f"{operating.max_tip_mach * a:.4g} m/s (got {v:.4g} m/s; set operating.max_tip_mach to allow more)")
 
 
 def _tip_speed_of(key: str, value: float, radius: float) -> float:
