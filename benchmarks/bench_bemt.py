@@ -23,7 +23,7 @@ import time
 import numpy as np
 
 from coaxrotor.bemt import BEMTSettings, prepare_coaxial, prepare_rotor, solve_rotor
-from coaxrotor.data import harrington as H
+from coaxrotor.cases import harrington as H
 from coaxrotor.sweeps import batch_coaxial
 from coaxrotor.trim import trim_coaxial
 

@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 from coaxrotor.bemt.solver import RotorAir, prepare_coaxial
-from coaxrotor.data import harrington as H
+from coaxrotor.cases import harrington as H
 from coaxrotor.design import ideal_coaxial, mtr
 from coaxrotor.design.optimize import Parameterisation, optimise
 from coaxrotor.design.sensitivity import coaxial_sensitivities

@@ -49,7 +49,7 @@ def biot_savart_rate(n: int, repeats: int, serial: bool = False) -> float:
 
 
 def coaxial_trim(settings: FVMSettings):
-    from coaxrotor.data.harrington import harrington_rotor, operating_point
+    from coaxrotor.cases.harrington import harrington_rotor, operating_point
 
     co = harrington_rotor(1, "best")
     op = operating_point(500)

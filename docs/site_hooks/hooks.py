@@ -129,7 +129,7 @@ def _api_page() -> str:
 
 def _validation_page() -> str:
     from coaxrotor.analysis import compare_with_measurements
-    from coaxrotor.data import harrington as H
+    from coaxrotor.cases import harrington as H
 
     lines = ["# Validation: Harrington (NACA TN 2318)", "",
              "Computed at build time with the paper's BEMT settings (small-angle form, Prandtl tip loss, "

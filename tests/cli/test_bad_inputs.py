@@ -14,7 +14,7 @@ import pytest
 import tomli_w
 
 from coaxrotor import Atmosphere, Blade, CoaxialRotor, InputError, OperatingPoint, Rotor
-from coaxrotor.cli.design_command import TEMPLATE as DESIGN_TEMPLATE
+from coaxrotor.io.design_case import TEMPLATE as DESIGN_TEMPLATE
 from coaxrotor.cli.main import main
 
 DELETE = object()

@@ -4,7 +4,7 @@ import csv
 
 import pytest
 
-from coaxrotor.cli.design_command import TEMPLATE
+from coaxrotor.io.design_case import TEMPLATE
 from coaxrotor.cli.main import main
 
 

@@ -6,11 +6,11 @@ import json
 import pytest
 
 from coaxrotor.cli import propeller_command
-from coaxrotor.cli.main import UserError
+from coaxrotor.cli.common import UserError
 from coaxrotor.io.measurements import DataFileError
 from coaxrotor.propeller.models import PropellerModel, PropellerPhysics
 from coaxrotor.propeller.solver import solve_propeller
-from coaxrotor.propeller import studies as S
+from coaxrotor.reproduce import propeller as S
 
 CASE = """\
 [case]

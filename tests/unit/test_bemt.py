@@ -165,7 +165,7 @@ def test_station_state_is_the_state_at_the_returned_inflow():
     import warnings
 
     from coaxrotor.airfoils import naca0012
-    from coaxrotor.data import harrington as H
+    from coaxrotor.cases import harrington as H
 
     op = H.operating_point(500)
     settings = BEMTSettings(n_stations=60)
@@ -185,7 +185,7 @@ def test_station_state_is_the_state_at_the_returned_inflow():
 
 
 def test_fast_assembled_result_equals_the_dataclass_built_one():
-    from coaxrotor.data import harrington as H
+    from coaxrotor.cases import harrington as H
 
     """rotor_result builds RotorResult without the per-field __init__: same fields, same values."""
     import dataclasses

@@ -87,7 +87,7 @@ def test_find_brackets_all_and_bracketed_root():
 
 
 def test_one_rotor_pair_family_and_one_figure_of_merit():
-    from coaxrotor.data import harrington as H
+    from coaxrotor.cases import harrington as H
     from coaxrotor.fvm.results import FVMSolution
     from coaxrotor.metrics import coaxial_figures_of_merit, figure_of_merit_coleman
     from coaxrotor.results import CoaxialResult, RotorSystem

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from coaxrotor import InputError
-from coaxrotor.design import mtr
+from coaxrotor.cases import mtr
 from coaxrotor.design.optimize import (
     DesignCondition,
     Parameterisation,

@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from coaxrotor.design import studies
+from coaxrotor.reproduce import design as studies
 
 
 def _check(items, out: Path):

@@ -4,7 +4,7 @@ import pytest
 
 from coaxrotor import BEMTSettings, InputError, bemt_preset
 from coaxrotor.bemt import presets as P
-from coaxrotor.data import harrington as H
+from coaxrotor.cases import harrington as H
 from coaxrotor.io.case import TEMPLATE, CaseError, load_case
 from coaxrotor.propeller import models as M
 from coaxrotor.propeller.models import PAIR_OPTIONS, PropellerPhysics

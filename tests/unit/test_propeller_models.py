@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from coaxrotor import InputError
+from coaxrotor.cases.propellers import builtin_propeller
 from coaxrotor.io.measurements import DataFileError
 from coaxrotor.propeller import reference as ref
-from coaxrotor.propeller.models import PropellerPhysics, builtin_propeller
+from coaxrotor.propeller.models import PropellerPhysics
 from coaxrotor.propeller.polars import AIRFOILS, cache_path
 from coaxrotor.propeller.sections import (
     CLARK_Y_FACE_SLOPE,

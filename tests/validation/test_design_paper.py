@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from coaxrotor import BEMTSettings
-from coaxrotor.data import harrington as H
+from coaxrotor.cases import harrington as H
 from coaxrotor.design import ideal_coaxial, mtr
 from coaxrotor.design.performance import balanced_sweep
 from coaxrotor.metrics import coaxial_figures_of_merit

@@ -12,7 +12,7 @@ from collections import defaultdict
 import numpy as np
 import pytest
 
-from coaxrotor.data.harrington import harrington_rotor, operating_point, usable_measurements
+from coaxrotor.cases.harrington import harrington_rotor, operating_point, usable_measurements
 from coaxrotor.fvm import FVMSettings, trim_sweep_fvm
 
 SETS = {  # (rotor number, configuration, rotors running)
@@ -122,7 +122,7 @@ def test_spanwise_against_the_bemt(coaxial_ct_0004):
     """The paper's comparison (Figs. 12-19): BEMT and FVM agree in magnitude and form, less in
     detail: the free wake has more inflow inboard (the BEMT's annuli are independent) and the
     tip vortex of the preceding blade shapes the tip region."""
-    from coaxrotor.data.harrington import bemt_settings
+    from coaxrotor.cases.harrington import bemt_settings
     from coaxrotor.trim import trim_coaxial
 
     co, sol = coaxial_ct_0004

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from coaxrotor.data.harrington import harrington_rotor, operating_point
+from coaxrotor.cases.harrington import harrington_rotor, operating_point
 from coaxrotor.fvm import FVMSettings, solve_fvm
 
 

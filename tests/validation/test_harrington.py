@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from coaxrotor.analysis import compare_with_measurements, interference_factors
-from coaxrotor.data import harrington as H
+from coaxrotor.cases import harrington as H
 from coaxrotor.metrics import induced_power_factor
 from coaxrotor.trim import trim_coaxial, trim_rotor
 

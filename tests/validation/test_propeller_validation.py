@@ -11,10 +11,11 @@ import math
 
 import pytest
 
-from coaxrotor.propeller import studies as S
-from coaxrotor.propeller.models import PropellerPhysics, builtin_propeller
+from coaxrotor.cases.propellers import builtin_propeller
+from coaxrotor.propeller.models import PropellerPhysics
 from coaxrotor.propeller.reference import NACA658_DATA, UIUC_APC10X7SF_AXIAL, read_propeller_measurements, reference_file
 from coaxrotor.propeller.solver import sweep_advance_ratio
+from coaxrotor.reproduce import propeller as S
 
 pytestmark = pytest.mark.skipif(not S.data_available(), reason="shared/validation/reference is not present")
 

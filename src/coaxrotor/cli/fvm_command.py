@@ -111,7 +111,7 @@ def cmd_fvm(args) -> int:
     from ..fvm.export import write_wake_vtk
     from ..io.case import CaseError, load_case
     from ..io.writers import OutputSet, csv_text, provenance_lines
-    from .main import output_folder
+    from .common import output_folder
     from dataclasses import replace
 
     case = load_case(args.case)

@@ -16,15 +16,11 @@ import sys
 from pathlib import Path
 
 from .._validation import InputError
+from . import design_command, fvm_command, sweep_command
+from .common import EXIT_INTERRUPTED, EXIT_USAGE, UserError, output_folder
 
-EXIT_USAGE = 2
-EXIT_INTERRUPTED = 130
 SPANWISE_LIMIT = 200  # `run` writes the spanwise table for at most this many points unless asked
 PROGRESS_MIN_POINTS = 20  # `run` shows a progress bar for sweeps of at least this many points
-
-
-class UserError(Exception):
-    """An error to report in one line."""
 
 
 # ---------------------------------------------------------------------------------------------
@@ -209,16 +205,6 @@ def _write_netcdf(path, ds):
     ds.to_netcdf(path, engine="scipy")
 
 
-def output_folder(args_out, case_path, suffix: str = "") -> Path:
-    """The output folder (``--out`` or the case file's name without .toml, plus ``suffix``),
-    checked before any computation."""
-    from ..io.writers import check_output_folder
-
-    p = Path(case_path)
-    out = Path(args_out) if args_out else p.with_name(p.stem + suffix)
-    return check_output_folder(out)
-
-
 def cmd_run(args) -> int:
     import warnings
 
@@ -351,7 +337,7 @@ def cmd_validate_stand(args) -> int:
     trim = "torque-balance"
     if args.rotor in BUILTIN_ROTORS:
         from ..bemt.presets import bemt_preset
-        from ..data import harrington as H
+        from ..cases import harrington as H
         from ..operating import Atmosphere
 
         model = H.harrington_rotor(int(args.rotor[-1]), args.fidelity)
@@ -452,7 +438,7 @@ def cmd_validate(args) -> int:
     from ..bemt.presets import bemt_preset
 
     if builtin:
-        from ..data import harrington as H
+        from ..cases import harrington as H
 
         model = H.harrington_rotor(int(args.rotor[-1]), args.fidelity)
         settings = bemt_preset(args.preset) if args.preset else H.bemt_settings(args.fidelity)
@@ -550,27 +536,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.set_defaults(func=cmd_validate)
     s = sub.add_parser("presets", help="list the named BEMT physics presets (case files: [solver] preset = NAME)")
     s.set_defaults(func=cmd_presets)
-    _add_optional_commands(sub)
+    for module in (fvm_command, design_command, sweep_command):  # each registers its subcommand
+        module.add_parser(sub)
     return p
-
-
-OPTIONAL_COMMANDS = ("fvm_command", "design_command", "sweep_command")  # modules of this package providing add_parser(sub)
-
-
-def _add_optional_commands(sub):
-    """Subcommands contributed by other modules (free wake, design): each module
-    ``coaxrotor.cli.<name>`` provides ``add_parser(subparsers)`` that registers its subcommand
-    with ``set_defaults(func=...)``."""
-    import importlib
-
-    for name in OPTIONAL_COMMANDS:
-        try:
-            mod = importlib.import_module(f"{__package__}.{name}")
-        except ModuleNotFoundError as e:
-            if e.name == f"{__package__}.{name}":
-                continue
-            raise
-        mod.add_parser(sub)
 
 
 def _one_line(e) -> str:

@@ -18,11 +18,7 @@ import json
 import math
 from pathlib import Path
 
-
-def _user_error(msg):
-    from .main import UserError
-
-    return UserError(msg)
+from .common import UserError
 
 
 def _physics(args):
@@ -36,7 +32,8 @@ def _physics(args):
 
 
 def _model(args):
-    from ..propeller.models import BUILTIN_NAMES, PropellerModel, PropellerPhysics, builtin_propeller
+    from ..cases.propellers import BUILTIN_NAMES, builtin_propeller
+    from ..propeller.models import PropellerModel, PropellerPhysics
 
     name = str(args.rotor)
     if name.lower().endswith(".toml") or Path(name).is_file():
@@ -44,7 +41,7 @@ def _model(args):
 
         case = load_case(name, preset=getattr(args, "preset", None))
         if case.kind != "single":
-            raise _user_error(f"{name}: a propeller validation needs a single-rotor case (case.type = \"single\")")
+            raise UserError(f"{name}: a propeller validation needs a single-rotor case (case.type = \"single\")")
         cols = case.run.collective if case.run.mode == "collective" else ()
         collective = float(cols[0]) if cols else 0.0
         st = case.settings  # a case file's own [solver] options (--fidelity is for the built-in propellers)
@@ -55,9 +52,9 @@ def _model(args):
     try:
         return builtin_propeller(name, physics)
     except FileNotFoundError as e:
-        raise _user_error(f"--rotor {name}: {e}") from None
+        raise UserError(f"--rotor {name}: {e}") from None
     except ValueError as e:
-        raise _user_error(f"--rotor {name}: not a built-in propeller ({', '.join(BUILTIN_NAMES)}) or a case file: "
+        raise UserError(f"--rotor {name}: not a built-in propeller ({', '.join(BUILTIN_NAMES)}) or a case file: "
                           f"{e}") from None
 
 
@@ -92,13 +89,13 @@ def _read_points(args, model):
     if has_rpm and delim == "," and rpm is None:
         return read_propeller_measurements(path)
     if has_rpm and rpm is not None:
-        raise _user_error(f"--rpm {rpm:g}: {path} has an rpm column already")
+        raise UserError(f"--rpm {rpm:g}: {path} has an rpm column already")
     if not has_rpm:
         rpm = rpm if rpm is not None else _case_rpm(args)
         if rpm is None:
-            raise _user_error(f"{path}: no rpm column: give --rpm (or a case file with [operating] rotor_speed_rpm)")
+            raise UserError(f"{path}: no rpm column: give --rpm (or a case file with [operating] rotor_speed_rpm)")
         if not (rpm > 0 and math.isfinite(rpm)):
-            raise _user_error(f"--rpm {rpm:g}: expected a positive rotor speed in rpm")
+            raise UserError(f"--rpm {rpm:g}: expected a positive rotor speed in rpm")
     import csv
     import io
     import tempfile
@@ -134,11 +131,11 @@ def validate(args) -> int:
     if any(math.isfinite(p.beta075) for p in points) and model.beta075 is not None:
         if not any(math.isfinite(p.beta075) and abs(p.beta075 - model.beta075) < 1e-9 for p in points):
             have = sorted({round(math.degrees(p.beta075), 3) for p in points if math.isfinite(p.beta075)})
-            raise _user_error(f"{args.data}: no points at the blade angle of --rotor {args.rotor} "
+            raise UserError(f"{args.data}: no points at the blade angle of --rotor {args.rotor} "
                               f"({math.degrees(model.beta075):g} deg); the file has {have} deg")
     cmp = compare_propeller(model, points)
     if not cmp.points:
-        raise _user_error(f"{args.data}: no points to compare with {args.rotor}")
+        raise UserError(f"{args.data}: no points to compare with {args.rotor}")
     if getattr(args, "json", False):
         obj = {
             "rotor": model.name, "physics": cmp.physics, "efficiency_threshold": cmp.efficiency_threshold,

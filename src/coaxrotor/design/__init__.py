@@ -7,8 +7,9 @@
 * :mod:`~coaxrotor.design.performance`: torque-balanced sweeps over collective and tip speed ratio.
 * :mod:`~coaxrotor.design.sensitivity`: exact gradients of the coaxial BEMT w.r.t. pitch and chord.
 * :mod:`~coaxrotor.design.optimize`: multi-point optimisation of twist and chord (SLSQP).
-* :mod:`~coaxrotor.design.mtr`: the paper's MTR proprotor and the parameters chosen for it.
-* :mod:`~coaxrotor.design.studies`: the paper's Figs. 23-53 for ``coaxrotor reproduce``.
+
+The paper's MTR proprotor is a named case (:mod:`coaxrotor.cases.mtr`); the paper's Figs. 23-53 are
+written by :mod:`coaxrotor.reproduce.design`.
 """
 
 from .ideal import (

@@ -2,8 +2,8 @@
 
 Public entry points: :func:`solve_fvm` (fixed collectives), :func:`trim_fvm` (thrust target, torque
 balance for a coaxial), :class:`FVMSettings`, the result types and the Biot-Savart backend
-interface. Physics modules here never print, read files or plot; ``export`` writes VTK files and
-``studies`` produces the paper's figures (both are I/O modules on top of the physics).
+interface. Physics modules here never print, read files or plot; ``export`` writes VTK files (an
+I/O module on top of the physics); the paper's figures are written by :mod:`coaxrotor.reproduce.fvm`.
 """
 
 from .backend import BiotSavartBackend, CPUBackend, get_backend

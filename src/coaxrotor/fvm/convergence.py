@@ -81,7 +81,7 @@ def case_system(case: str, climb_ratio: float = 0.0):
     """
     from dataclasses import replace as _replace
 
-    from ..data.harrington import harrington_rotor, operating_point
+    from ..cases.harrington import harrington_rotor, operating_point
 
     choice("case", case, tuple(CASES))
     number, coax, tip, thrusts = CASES[case]

@@ -1,66 +1,30 @@
-"""`coaxrotor reproduce`: the paper's tables and figures from the package alone.
+"""Momentum theory and BEMT against Harrington's rotors: the paper's Table 1, Figs. 4-8 and 20-22,
+the stall sweep and the validation error table, for :func:`coaxrotor.reproduce.reproduce`.
 
-Writes into one output folder: Table 1 (CSV and Markdown), Figs. 4-8 and 20-22 as PNG with the
-data behind each as CSV, the validation error table against Harrington's measurements, and an
-index page (index.md and index.html) that shows them all. Other modules (free wake, design,
-propellers) register their own figure sets through :data:`EXTRA_STUDIES`.
+Each study writes its PNG (with the data behind it as CSV) or table (CSV and Markdown) into the
+report's folder and adds its entry to the :class:`~coaxrotor.reproduce.report.Report`.
 """
 
 from __future__ import annotations
 
-import html
 import math
-import time
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
-from .analysis import compare_with_measurements, interference_factors, sweep_coaxial, sweep_single
-from .bemt import BEMTSettings
-from .data import harrington as H
-from .io.writers import atomic_write_text, provenance_lines, save_figure, write_csv
-from .metrics import (
+from ..analysis import compare_with_measurements, interference_factors, sweep_coaxial, sweep_single
+from ..bemt import BEMTSettings
+from ..cases import harrington as H
+from ..io.writers import atomic_write_text, provenance_lines, save_figure, write_csv
+from ..metrics import (
     figure_of_merit,
     figure_of_merit_coleman,
     figure_of_merit_equal_sharing,
     figure_of_merit_thrust_sharing,
     induced_power_factor,
 )
-from .momentum import fit_power_polars, power_coaxial_eq22, power_single, table1
-from .plotting import COLORS, new_axes, performance_polar, xy_curves
-
-
-@dataclass
-class Item:
-    """One entry of the index: a figure (png + csv) or a table (csv + markdown text)."""
-
-    key: str
-    title: str
-    caption: str
-    png: str | None = None
-    csv: str | None = None
-    markdown: str | None = None
-
-
-@dataclass
-class Report:
-    out: Path
-    items: list[Item] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)
-
-    def add(self, item: Item):
-        self.items.append(item)
-
-
-def _markdown_table(header, rows, fmt="{:.4f}"):
-    def cell(v):
-        return fmt.format(v) if isinstance(v, float) else str(v)
-
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(cell(v) for v in row) + " |" for row in rows]
-    return "\n".join(lines)
+from ..momentum import fit_power_polars, power_coaxial_eq22, power_single, table1
+from ..plotting import COLORS, new_axes, performance_polar, xy_curves
+from .report import Item, Report, markdown_table
 
 
 def _measured(rotor):
@@ -93,7 +57,7 @@ def table_1(rep: Report):
     data = [[r.case, r.description, r.lower_inflow_ratio, r.kappa_int, r.kappa_int_half_thrust,
              r.kappa_int_own_thrusts, r.thrust_sharing] for r in rows]
     write_csv(rep.out / "table1.csv", header, data, provenance_lines())
-    md = _markdown_table(header, data)
+    md = markdown_table(header, data)
     atomic_write_text(rep.out / "table1.md", md + "\n")
     rep.add(Item("table1", "Table 1: minimum induced power factors of a coaxial (momentum theory)",
                  "Computed from the appendix equations (A1-A25). The paper's values 1.414, 1.414, 1.281, 1.219 are "
@@ -305,7 +269,7 @@ def fig_8(rep: Report, settings: BEMTSettings):
                    (cts, np.array(k_int), rf"coaxial $\kappa_{{int}}$, {label}", dict(color=COLORS["lower"], ls=ls)),
                    (cts, np.array(k_net), rf"coaxial net $\kappa_{{int}}\kappa$, {label}", dict(color=COLORS["coaxial"], ls=ls))]
         rows += [[tip, a, b, c, d] for a, b, c, d in zip(cts, k_single, k_int, k_net)]
-    from .momentum import coaxial_momentum
+    from ..momentum import coaxial_momentum
 
     k_mt = coaxial_momentum(0.005, "torque-balance", wake_contraction=co.wake_contraction).kappa_int_own_thrusts
     curves.append((cts, np.full(cts.size, k_mt), rf"momentum theory $\kappa_{{int}}$, torque balance, $r_c$ = "
@@ -334,8 +298,8 @@ def stall_sweep(rep: Report, settings: BEMTSettings):
     """Hover FM of a coaxial through stall: torque balance at each upper collective (issue: stall)."""
     import warnings
 
-    from .airfoils import naca0012
-    from .analysis import torque_balanced_collective_sweep
+    from ..airfoils import naca0012
+    from ..analysis import torque_balanced_collective_sweep
 
     co = H.harrington_rotor(2, "paper", section=naca0012())
     st = BEMTSettings(form="general", n_stations=settings.n_stations)
@@ -394,7 +358,7 @@ def validation_table(rep: Report, settings: BEMTSettings):
     header = ["rotor", "model", "points", "configuration", "rotors_running", "tip_speed_ft_s", "n",
               "rms_error_percent", "max_abs_error_percent"]
     rows = []
-    from .airfoils import naca4_family
+    from ..airfoils import naca4_family
 
     models = (("paper", "paper settings", {}), ("best", "best physics", {}),
               ("best", "best physics, unfitted drag level", {"fit_drag_level": False}),
@@ -409,7 +373,7 @@ def validation_table(rep: Report, settings: BEMTSettings):
                     rows.append([rotor, label, which, s.configuration, s.rotors_running, s.tip_speed_ft_s, s.n,
                                  100 * s.rms_error, 100 * s.max_abs_error])
     write_csv(rep.out / "validation_errors.csv", header, rows, provenance_lines())
-    md = _markdown_table(header, rows, "{:.2f}")
+    md = markdown_table(header, rows, "{:.2f}")
     atomic_write_text(rep.out / "validation_errors.md", md + "\n")
     rep.add(Item("validation", "Validation: BEMT power against Harrington's measurements",
                  "Each measured point: the model trimmed to the measured thrust as flown (torque balance for the "
@@ -420,116 +384,3 @@ def validation_table(rep: Report, settings: BEMTSettings):
                  "NeuralFoil NACA 00xx family at each station's thickness, Reynolds and Mach number instead "
                  "(issue 3's realistic sections; docs/airfoils.md).",
                  csv="validation_errors.csv", markdown=md))
-
-
-# registry for other modules: callables (out_dir: Path, quick: bool) -> list of dicts
-EXTRA_STUDIES: list[tuple[str, Callable]] = []
-
-
-OPTIONAL_STUDIES = (("free-vortex wake", "fvm.studies"), ("optimum design", "design.studies"),
-                    ("propellers in axial flight", "propeller.studies"))
-
-
-def _register_extra_studies():
-    """Figure sets of other modules: ``coaxrotor.<module>.reproduce_figures(out_dir, quick)``
-    returning dicts with keys figure, title, caption, png, csv."""
-    import importlib
-
-    studies = []
-    for name, modname in OPTIONAL_STUDIES:
-        try:
-            mod = importlib.import_module(f"{__package__}.{modname}")
-        except ModuleNotFoundError as e:
-            if e.name and e.name.startswith(f"{__package__}.{modname.split('.')[0]}"):
-                continue
-            raise
-        studies.append((name, mod.reproduce_figures))
-    return studies
-
-
-def write_index(rep: Report):
-    md = ["# coaxrotor: reproduction of Leishman & Ananthan (2006)", "",
-          *(ln.lstrip("# ") for ln in provenance_lines()), "", "## Summary", ""]
-    md += [f"- {n}" for n in rep.notes]
-    html_parts = ["<!doctype html><html><head><meta charset='utf-8'><title>coaxrotor reproduce</title>",
-                  "<style>body{font-family:sans-serif;max-width:980px;margin:auto}img{max-width:100%}"
-                  "table{border-collapse:collapse}td,th{border:1px solid #aaa;padding:2px 6px;font-size:12px}</style>",
-                  "</head><body><h1>coaxrotor: reproduction of Leishman &amp; Ananthan (2006)</h1><ul>"]
-    html_parts += [f"<li>{html.escape(n)}</li>" for n in rep.notes]
-    html_parts.append("</ul>")
-    for it in rep.items:
-        md += ["", f"## {it.title}", "", it.caption, ""]
-        html_parts.append(f"<h2>{html.escape(it.title)}</h2><p>{html.escape(it.caption)}</p>")
-        if it.png:
-            md.append(f"![{it.title}]({it.png})")
-            html_parts.append(f"<img src='{it.png}' alt='{html.escape(it.title)}'>")
-        if it.markdown:
-            md += ["", it.markdown]
-            html_parts.append(_md_table_to_html(it.markdown))
-        if it.csv:
-            md.append(f"\nData: [{it.csv}]({it.csv})")
-            html_parts.append(f"<p>Data: <a href='{it.csv}'>{it.csv}</a></p>")
-    html_parts.append("</body></html>")
-    atomic_write_text(rep.out / "index.md", "\n".join(md) + "\n")
-    atomic_write_text(rep.out / "index.html", "\n".join(html_parts) + "\n")
-
-
-def _md_table_to_html(md):
-    lines = [ln for ln in md.splitlines() if ln.startswith("|") and not ln.startswith("|---")]
-    out = ["<table>"]
-    for i, ln in enumerate(lines):
-        cells = [c.strip() for c in ln.strip("|").split("|")]
-        tag = "th" if i == 0 else "td"
-        out.append("<tr>" + "".join(f"<{tag}>{html.escape(c)}</{tag}>" for c in cells) + "</tr>")
-    out.append("</table>")
-    return "".join(out)
-
-
-def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | None = None,
-              include_extras: bool = True) -> Report:
-    """Run every study and write the outputs; returns the report (items and notes)."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    rep = Report(out)
-    settings = BEMTSettings()
-    steps = [("Table 1", lambda: table_1(rep)), ("Figs. 4-5", lambda: figs_4_5(rep)),
-             ("Figs. 6-7, 20-22", lambda: figs_6_7_20_21_22(rep, settings)), ("Fig. 8", lambda: fig_8(rep, settings)),
-             ("stall sweep", lambda: stall_sweep(rep, settings)),
-             ("validation table", lambda: validation_table(rep, settings))]
-    for name, fn in steps:
-        t0 = time.perf_counter()
-        fn()
-        if progress:
-            progress(f"{name}: done in {time.perf_counter() - t0:.1f} s")
-    if include_extras:
-        import warnings
-
-        for name, fn in _register_extra_studies() + EXTRA_STUDIES:
-            t0 = time.perf_counter()
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
-                items = fn(out, quick=quick)
-            for d in items:
-                rep.add(Item(d.get("figure", name), d.get("title", name), d.get("caption", ""),
-                             png=_rel(out, d.get("png")), csv=_rel(out, d.get("csv"))))
-            if not items:
-                rep.notes.append(f"{name}: no figures written (the study found none of its input data; "
-                                 "e.g. shared/validation/reference beside the repository)")
-            distinct = sorted({str(w.message) for w in caught})
-            for msg in distinct:
-                rep.notes.append(f"{name}: warning: {msg}")
-            if progress:
-                progress(f"{name}: done in {time.perf_counter() - t0:.1f} s"
-                         + (f" ({len(distinct)} warning(s), listed in the index)" if distinct else ""))
-    write_index(rep)
-    return rep
-
-
-def _rel(out: Path, p):
-    if p is None:
-        return None
-    p = Path(p)
-    try:
-        return str(p.relative_to(out))
-    except ValueError:
-        return str(p)

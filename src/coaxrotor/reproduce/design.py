@@ -1,8 +1,8 @@
 """The paper's design studies (Figs. 23-39, 42-53), written as PNG + CSV for ``coaxrotor reproduce``.
 
-:func:`reproduce_figures` is the entry point (``coaxrotor.reproduce`` finds it automatically). Each
+:func:`reproduce_figures` is the entry point (:func:`coaxrotor.reproduce.reproduce` calls it). Each
 figure's CSV holds the data behind it, with a provenance header (package version, time and the
-parameters used). The parameters the paper leaves open are those of :mod:`coaxrotor.design.mtr`
+parameters used). The parameters the paper leaves open are those of :mod:`coaxrotor.cases.mtr`
 and are repeated in each caption where they matter.
 
 Harrington rotor 2 (Figs. 23-30): the paper's BEMT settings (untapered blades of solidity 0.076,
@@ -26,7 +26,10 @@ import numpy as np
 
 from ..analysis import sweep_coaxial
 from ..bemt import BEMTSettings
-from ..data import harrington as H
+from ..cases import harrington as H
+from ..cases import mtr
+from ..design.ideal import hybrid_design, ideal_coaxial
+from ..design.performance import axial_map, balanced_sweep, isolated_map
 from ..io.writers import provenance_lines, save_figure, write_csv
 from ..metrics import (
     coaxial_figures_of_merit,
@@ -34,9 +37,6 @@ from ..metrics import (
     figure_of_merit_thrust_sharing,
 )
 from ..trim import trim_coaxial
-from . import mtr
-from .ideal import hybrid_design, ideal_coaxial
-from .performance import axial_map, balanced_sweep, isolated_map
 
 
 @dataclass
@@ -593,7 +593,7 @@ def optimiser_study(ctx: _Ctx):
     along a thrust schedule."""
     from ..plotting import COLORS, new_axes
     from ..plotting.design import design_comparison, efficiency_comparison
-    from .optimize import DesignCondition, Parameterisation, condition_performance, optimise, optimise_multistart
+    from ..design.optimize import DesignCondition, Parameterisation, condition_performance, optimise, optimise_multistart
 
     plt = _plt()
     st = mtr.mtr_settings()
@@ -793,7 +793,7 @@ def _largest_loss(a, b) -> float:
 
 
 def _alpha_table(margin):
-    from .optimize import _alpha_limit_table
+    from ..design.optimize import _alpha_limit_table
 
     return _alpha_limit_table(_SEC, mtr.CL_MAX - margin)
 

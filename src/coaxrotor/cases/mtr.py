@@ -33,12 +33,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 from ..airfoils import AnalyticSection
 from ..bemt import BEMTSettings
+from ..design.ideal import tapered_chord
 from ..geometry import Blade, CoaxialRotor, Rotor
 from ..operating import Atmosphere, OperatingPoint
-from .ideal import tapered_chord
 
 N_BLADES = 5
 NET_SOLIDITY = 0.129
@@ -120,13 +121,14 @@ class MTRParameters:
                 f"sea level, axial ISA {self.cruise_altitude:.0f} m; general-form BEMT, Prandtl tip loss")
 
 
+@lru_cache(maxsize=None)
 def hybrid(taper_ratio: float = 1.0, root_cutout: float = HYBRID_ROOT_CUTOUT, weight: float = 0.5,
            settings: BEMTSettings | None = None):
     """The paper's hybrid blade for an MTR planform: ``weight`` x the hover ideal (CT 0.016, r_c 0.82,
     sea level) + (1 - weight) x the axial ideal (CT 0.008, lambda_inf 0.5, r_c 0.95, 20,000 ft), both
     designed with the attached-flow lift curve for this planform. Returns (hybrid, hover ideal,
-    axial ideal)."""
-    from .ideal import hybrid_design, ideal_coaxial
+    axial ideal). Memoised: the two inverse designs run once per set of arguments."""
+    from ..design.ideal import hybrid_design, ideal_coaxial
 
     st = mtr_settings() if settings is None else settings
     base = mtr_coaxial(root_cutout, taper_ratio)
@@ -140,7 +142,7 @@ def hybrid(taper_ratio: float = 1.0, root_cutout: float = HYBRID_ROOT_CUTOUT, we
 def two_point_conditions(hover_weight: float = 0.15):
     """The paper's two design points as optimiser conditions: hover FM (Eq. 30) at CT = 0.016 and
     cruise propulsive efficiency (Eq. 31) at CT = 0.008, lambda_inf = 0.5 (weights w, 1 - w)."""
-    from .optimize import DesignCondition
+    from ..design.optimize import DesignCondition
 
     return (DesignCondition("hover", HOVER_CT, hover_operating(), "FM", hover_weight, HOVER_WAKE_CONTRACTION),
             DesignCondition("cruise", AXIAL_CT, axial_operating(AXIAL_CLIMB_RATIO), "eta", 1.0 - hover_weight,

@@ -13,9 +13,9 @@ description of each figure for ``coaxrotor reproduce``. The physics lives in the
   (CT = 0.008, lambda_inf = 0.5).
 * FVM-A: wake-length study; FVM-B: PC2B step refinement on the canonical problem.
 
-Assumptions (written into the captions): Harrington's rotors as ``coaxrotor.data.harrington``'s
+Assumptions (written into the captions): Harrington's rotors as ``coaxrotor.cases.harrington``'s
 "best" model (measured taper, root cut-outs, thick-section drag); the MTR as the design module's
-ideal blades for hover and for axial flight (``coaxrotor.design.mtr.hybrid``'s components: 5 blades
+ideal blades for hover and for axial flight (``coaxrotor.cases.mtr.hybrid``'s components: 5 blades
 per rotor, net solidity 0.129, root cut-out 0.2, R = 5 m, Omega R = 206 m/s, separation 0.1 R),
 flown at their BEMT design collectives, hover at ISA sea level and axial flight at 20,000 ft.
 """
@@ -30,11 +30,9 @@ from typing import Callable
 
 import numpy as np
 
-from .canonical import PrescribedFieldProblem
-from .export import write_wake_vtk
-from .integrators import PredictorCorrector, make_integrator
-from .settings import FVMSettings
-from .solver import solve_fvm, trim_fvm, trim_sweep_fvm
+from ..fvm import FVMSettings, PredictorCorrector, make_integrator, solve_fvm, trim_fvm, trim_sweep_fvm
+from ..fvm.canonical import PrescribedFieldProblem
+from ..fvm.export import write_wake_vtk
 
 
 @dataclass
@@ -90,7 +88,7 @@ WAKE_HEADER = ["rotor", "blade", "release_r", "age_index", "wake_age_deg", "free
 def harrington_ct0004(ctx: _Ctx):
     """Trimmed FVM (and BEMT) of Harrington rotor 1 at system CT = 0.004 (cached)."""
     if "h1" not in ctx.cache:
-        from ..data.harrington import bemt_settings, harrington_rotor, operating_point
+        from ..cases.harrington import bemt_settings, harrington_rotor, operating_point
         from ..trim import trim_coaxial
 
         co = harrington_rotor(1, "best")
@@ -183,7 +181,7 @@ def figs_12_19(ctx: _Ctx):
 def figs_10_11(ctx: _Ctx):
     save_figure, write_csv, provenance_lines = _writers()
     plt = _plt()
-    from ..data.harrington import harrington_rotor, load_measurements, operating_point, usable_measurements
+    from ..cases.harrington import harrington_rotor, load_measurements, operating_point, usable_measurements
     from ..plotting import fvm as P
 
     for number, fig_no in ((1, 10), (2, 11)):
@@ -237,7 +235,7 @@ def figs_10_11(ctx: _Ctx):
 def figs_40_41(ctx: _Ctx):
     save_figure, write_csv, provenance_lines = _writers()
     plt = _plt()
-    from ..design import mtr
+    from ..cases import mtr
     from ..plotting import fvm as P
 
     _, hover_design, axial_design = mtr.hybrid()
@@ -275,7 +273,7 @@ def figs_40_41(ctx: _Ctx):
         vtk = write_wake_vtk(sol.wake, ctx.out / f"{stem}.vtp")
         ctx.add(f"Fig. {fig_no}", f"MTR coaxial proprotor wake in {name} (FVM)",
                 f"Representative FVM wake of the MTR's coaxial proprotor: the design module's ideal blades for this "
-                f"condition (coaxrotor.design.mtr: {'hover, CT 0.016, r_c 0.82' if fig_no == 40 else 'axial flight, CT 0.008, lambda_inf 0.5, r_c 0.95'}; "
+                f"condition (coaxrotor.cases.mtr: {'hover, CT 0.016, r_c 0.82' if fig_no == 40 else 'axial flight, CT 0.008, lambda_inf 0.5, r_c 0.95'}; "
                 f"5 blades per rotor, net solidity 0.129, root cut-out 0.2, R = 5 m, Omega R = 206 m/s, separation "
                 f"0.1 R) flown at the BEMT design collectives ({math.degrees(design.collective_upper):.1f} / "
                 f"{math.degrees(design.collective_lower):.1f} deg): FVM CT = {sol.CT:.4f} (CTu {sol.upper.CT:.4f}, CTl "
@@ -305,7 +303,7 @@ def wake_length_study(rotor, operating, collectives, lengths, settings: FVMSetti
 def fvm_a_wake_length(ctx: _Ctx):
     save_figure, write_csv, provenance_lines = _writers()
     plt = _plt()
-    from ..data.harrington import harrington_rotor, operating_point
+    from ..cases.harrington import harrington_rotor, operating_point
 
     co = harrington_rotor(1, "best")
     _, sol, _ = harrington_ct0004(ctx)

@@ -1,7 +1,8 @@
 """Harrington's coaxial rotors (NACA TN 2318, 1951): geometry, test conditions and measurements.
 
-The CSV files beside this module were digitized by the coaxrotor team from the TN 2318 scan (each
-file's ``#`` lines give the source). Two model fidelities are offered:
+The CSV files in :mod:`coaxrotor.data` (package data, read through importlib.resources) were
+digitized by the coaxrotor team from the TN 2318 scan (each file's ``#`` lines give the source).
+Two model fidelities are offered:
 
 ``fidelity="paper"``  the settings of Leishman & Ananthan's comparison: untapered blades with the
     published solidity (0.027 / 0.076 per rotor), no root cutout, lift slope 2 pi, Cd0 = 0.011.
@@ -11,6 +12,11 @@ file's ``#`` lines give the source). Two model fidelities are offered:
     for single and coaxial runs and not tuned per data set; with :func:`bemt_settings` ("best") the
     BEMT also includes the lower rotor's induced inflow at the upper rotor and uses the general-angle
     form with swirl (the paper's small-angle form without swirl is the "paper" fidelity).
+
+Nothing is computed on import: the "best" rotors' drag level (:func:`profile_drag_level`, a BEMT fit
+to the measurements) is fitted when the first such rotor is asked for, and the rotors, the fit and
+the data files are memoised, so a second request is free (the rotors are frozen: the same object
+is returned).
 """
 
 from __future__ import annotations
@@ -28,6 +34,8 @@ from ..airfoils import AnalyticSection
 from ..bemt.presets import FIDELITIES, bemt_preset, fidelity_preset
 from ..geometry import DEFAULT_WAKE_CONTRACTION, Blade, CoaxialRotor, Rotor
 from ..operating import FT, Atmosphere, OperatingPoint
+
+DATA_PACKAGE = "coaxrotor.data"  # where the CSV files lie (package data)
 
 INCH = 0.0254
 RADIUS = 12.5 * FT
@@ -57,16 +65,20 @@ class Measurement:
         return f"{self.rotors_running} at {self.tip_speed_ft_s:g} ft/s"
 
 
+@lru_cache(maxsize=None)
+def _data_text(name: str) -> str:
+    return resources.files(DATA_PACKAGE).joinpath(name).read_text(encoding="utf-8")
+
+
 def _read_csv(name: str) -> list[dict[str, str]]:
-    text = resources.files(__package__).joinpath(name).read_text(encoding="utf-8")
+    text = _data_text(name)
     lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
     return list(csv.DictReader(lines))
 
 
 def source_lines(name: str) -> list[str]:
     """The ``#`` provenance lines of a packaged data file."""
-    text = resources.files(__package__).joinpath(name).read_text(encoding="utf-8")
-    return [ln for ln in text.splitlines() if ln.lstrip().startswith("#")]
+    return [ln for ln in _data_text(name).splitlines() if ln.lstrip().startswith("#")]
 
 
 def load_measurements(rotor: int) -> list[Measurement]:
@@ -193,6 +205,18 @@ def harrington_rotor(number: int, fidelity: str = "paper", *, wake_contraction: 
     if number not in FILES:
         raise InputError("number", number, "1 or 2 (Harrington rotor number)")
     choice("fidelity", fidelity, FIDELITIES)
+    if section is None:
+        return _named_rotor(number, fidelity, wake_contraction, bool(fit_drag_level))
+    return _build_rotor(number, fidelity, wake_contraction, section, fit_drag_level)
+
+
+@lru_cache(maxsize=None)
+def _named_rotor(number, fidelity, wake_contraction, fit_drag_level):
+    """The rotors with their own section models, memoised (a "best" rotor's drag fit runs once)."""
+    return _build_rotor(number, fidelity, wake_contraction, None, fit_drag_level)
+
+
+def _build_rotor(number, fidelity, wake_contraction, section, fit_drag_level) -> CoaxialRotor:
     if fidelity == "paper":
         chord = SOLIDITY[number] * math.pi * RADIUS / 2.0
         blade = Blade(radius=RADIUS, n_blades=2, chord=chord, twist=0.0, root_cutout=0.0,

@@ -20,16 +20,16 @@ from pathlib import Path
 import numpy as np
 
 from ..airfoils.tables import TableRangeWarning
-from ..io.writers import provenance_lines, save_figure, write_csv
-from . import reference as ref
 from ..bemt import solve_coaxial, solve_rotor
 from ..bemt.solver import prepare_coaxial, prepare_rotor
+from ..cases.propellers import builtin_propeller, naca658_blade
+from ..io.writers import provenance_lines, save_figure, write_csv
+from ..propeller import reference as ref
+from ..propeller.conventions import CT_PROP_PER_CT, operating_point
+from ..propeller.models import PAIR_OPTIONS, PropellerPhysics, contra_rotating_pair
+from ..propeller.solver import sweep_advance_ratio
+from ..propeller.validation import FLOOR_CT, FLOOR_CP, FLOOR_ETA, PropellerComparison, compare_propeller
 from ..trim import CollectiveRange, trim_coaxial
-from .models import PAIR_OPTIONS
-from .conventions import CT_PROP_PER_CT, operating_point
-from .models import PropellerPhysics, builtin_propeller, contra_rotating_pair, naca658_blade
-from .solver import sweep_advance_ratio
-from .validation import FLOOR_CT, FLOOR_CP, FLOOR_ETA, PropellerComparison, compare_propeller
 
 VALIDATION_SETS = (("apc10x7sf", ref.UIUC_APC10X7SF_AXIAL), ("naca658", ref.NACA658_DATA))
 FLOOR_GROUPS = {"naca658": ("beta=15deg", "beta=25deg", "beta=35deg")}  # apc10x7sf: every run

@@ -1,0 +1,24 @@
+"""What every subcommand of the `coaxrotor` command shares: the one-line user error, the exit
+statuses and the output-folder rule. :mod:`coaxrotor.cli.main` and the subcommand modules import
+it; it imports none of them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+EXIT_USAGE = 2  # an error the user can fix: one line on stderr, nothing written
+EXIT_INTERRUPTED = 130  # Ctrl-C (SIGTERM exits 128 + 15)
+
+
+class UserError(Exception):
+    """An error to report in one line."""
+
+
+def output_folder(args_out, case_path, suffix: str = "") -> Path:
+    """The output folder (``--out`` or the case file's name without .toml, plus ``suffix``),
+    checked before any computation."""
+    from ..io.writers import check_output_folder
+
+    p = Path(case_path)
+    out = Path(args_out) if args_out else p.with_name(p.stem + suffix)
+    return check_output_folder(out)

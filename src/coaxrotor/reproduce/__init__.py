@@ -1,0 +1,72 @@
+"""`coaxrotor reproduce`: the paper's tables and figures from the package alone.
+
+Writes into one output folder: Table 1 (CSV and Markdown), Figs. 4-8 and 20-22 as PNG with the
+data behind each as CSV, the validation error table against Harrington's measurements
+(:mod:`.bemt`), the free-vortex-wake figures (:mod:`.fvm`), the design studies (:mod:`.design`), the
+propeller studies (:mod:`.propeller`) and an index page (index.md and index.html, :mod:`.report`)
+that shows them all. Each module is one group of figures; nothing in the physics packages imports
+this package.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from pathlib import Path
+from typing import Callable
+
+from ..bemt import BEMTSettings
+from . import design, fvm, propeller
+from .bemt import figs_4_5, figs_6_7_20_21_22, fig_8, stall_sweep, table_1, validation_table
+from .report import Item, Report, relative_name, write_index
+
+# the figure groups run after the BEMT studies, in this order: (name in the index, entry point
+# (out_dir: Path, quick: bool) -> list of dicts with keys figure, title, caption, png, csv)
+STUDIES: tuple[tuple[str, Callable], ...] = (("free-vortex wake", fvm.reproduce_figures),
+                                             ("optimum design", design.reproduce_figures),
+                                             ("propellers in axial flight", propeller.reproduce_figures))
+
+
+def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | None = None,
+              include_extras: bool = True) -> Report:
+    """Run every study and write the outputs into ``out_dir``; returns the report (items and notes).
+
+    ``quick`` runs the shorter grids of the expensive studies; ``progress`` receives one line per
+    finished group; ``include_extras`` False runs only the BEMT studies (Table 1, Figs. 4-8, 20-22,
+    the stall sweep and the validation table)."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rep = Report(out)
+    settings = BEMTSettings()
+    steps = [("Table 1", lambda: table_1(rep)), ("Figs. 4-5", lambda: figs_4_5(rep)),
+             ("Figs. 6-7, 20-22", lambda: figs_6_7_20_21_22(rep, settings)), ("Fig. 8", lambda: fig_8(rep, settings)),
+             ("stall sweep", lambda: stall_sweep(rep, settings)),
+             ("validation table", lambda: validation_table(rep, settings))]
+    for name, fn in steps:
+        t0 = time.perf_counter()
+        fn()
+        if progress:
+            progress(f"{name}: done in {time.perf_counter() - t0:.1f} s")
+    for name, fn in STUDIES if include_extras else ():
+        t0 = time.perf_counter()
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            items = fn(out, quick=quick)
+        for d in items:
+            rep.add(Item(d.get("figure", name), d.get("title", name), d.get("caption", ""),
+                         png=relative_name(out, d.get("png")), csv=relative_name(out, d.get("csv"))))
+        if not items:
+            rep.notes.append(f"{name}: no figures written (the study found none of its input data; "
+                             "e.g. shared/validation/reference beside the repository)")
+        distinct = sorted({str(w.message) for w in caught})
+        for msg in distinct:
+            rep.notes.append(f"{name}: warning: {msg}")
+        if progress:
+            progress(f"{name}: done in {time.perf_counter() - t0:.1f} s"
+                     + (f" ({len(distinct)} warning(s), listed in the index)" if distinct else ""))
+    write_index(rep)
+    return rep
+
+
+__all__ = ["Item", "Report", "STUDIES", "fig_8", "figs_4_5", "figs_6_7_20_21_22", "reproduce", "stall_sweep",
+           "table_1", "validation_table", "write_index"]
