@@ -24,7 +24,7 @@ incidence scales by 1/beta); Korn/Lock drag rise (kappa_a = :data:`KORN_KAPPA`, 
 and one diagnostic knob, ``lift_scale`` (default 1, the model): the incompressible cl is multiplied
 by it before the tables are built, i.e. the lift curve is scaled about the zero-lift angle (alpha_0,
 and so the zero-thrust advance ratio, unchanged; lift slope and cl_max scaled). It exists for the
-sensitivity studies of the validation note (``coaxrotor.propeller.studies.sensitivity_study``:
+sensitivity studies of the validation note (``coaxrotor.reproduce.propeller.sensitivity_study``:
 "a lift slope lower by X% would meet the floor"); it is no physical model and never a default.
 
 Blade-angle reference of a Clark Y blade: propeller practice measures the blade angle of Clark Y

@@ -5,17 +5,22 @@ data behind each as CSV, the validation error table against Harrington's measure
 (:mod:`.bemt`), the free-vortex-wake figures (:mod:`.fvm`), the design studies (:mod:`.design`), the
 propeller studies (:mod:`.propeller`) and an index page (index.md and index.html, :mod:`.report`)
 that shows them all. Each module is one group of figures; nothing in the physics packages imports
-this package.
+this package. The files are written as one set with a manifest, ``run.json`` (:func:`reproduce`).
 """
 
 from __future__ import annotations
 
+import os
+import re
+import shutil
+import tempfile
 import time
 import warnings
 from pathlib import Path
 from typing import Callable
 
 from ..bemt import BEMTSettings
+from ..io.writers import OutputSet, _pid_running
 from . import design, fvm, propeller
 from .bemt import figs_4_5, figs_6_7_20_21_22, fig_8, stall_sweep, table_1, validation_table
 from .report import Item, Report, relative_name, write_index
@@ -27,15 +32,57 @@ STUDIES: tuple[tuple[str, Callable], ...] = (("free-vortex wake", fvm.reproduce_
                                              ("propellers in axial flight", propeller.reproduce_figures))
 
 
+_STAGING_RE = re.compile(r"^\.reproduce\.(\d+)-.+\.staging$")
+
+
 def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | None = None,
               include_extras: bool = True) -> Report:
     """Run every study and write the outputs into ``out_dir``; returns the report (items and notes).
 
     ``quick`` runs the shorter grids of the expensive studies; ``progress`` receives one line per
     finished group; ``include_extras`` False runs only the BEMT studies (Table 1, Figs. 4-8, 20-22,
-    the stall sweep and the validation table)."""
+    the stall sweep and the validation table).
+
+    The outputs are one set (:class:`coaxrotor.io.writers.OutputSet`): the studies write into a
+    hidden staging folder inside ``out_dir`` (``.reproduce.<pid>-<random>.staging``), and only when
+    every study has finished are the files moved into place together, the manifest ``run.json``
+    written last. An error or an interrupt (Ctrl-C, SIGTERM) leaves the previous set as it was; the
+    staging folder of a killed run is removed by the next run into the folder."""
     out = Path(out_dir)
+    created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
+    _remove_stale_staging(out)
+    staging = Path(tempfile.mkdtemp(prefix=f".reproduce.{os.getpid()}-", suffix=".staging", dir=out))
+    try:
+        rep = _run_studies(staging, quick, progress, include_extras)
+        with OutputSet(out, "reproduce", {"quick": quick, "include_extras": include_extras}) as outputs:
+            for path in sorted(staging.iterdir()):
+                if not path.is_file():
+                    raise RuntimeError(f"reproduce: a study wrote {path.name}/, a folder, which an output set "
+                                       "cannot hold")
+                outputs.add_file(path.name, lambda tmp, path=path: path)  # moved onto the set's temporary
+            outputs.commit()
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+        if created:
+            try:
+                out.rmdir()  # only if nothing was committed
+            except OSError:
+                pass
+    rep.out = out
+    return rep
+
+
+def _remove_stale_staging(out: Path) -> None:
+    """Remove the staging folders left in ``out`` by reproduce runs whose process no longer runs."""
+    for path in out.iterdir():
+        m = _STAGING_RE.match(path.name)
+        if m and path.is_dir() and not _pid_running(int(m.group(1))):
+            shutil.rmtree(path, ignore_errors=True)
+
+
+def _run_studies(out: Path, quick: bool, progress, include_extras: bool) -> Report:
+    """Every study, writing into ``out``, then the index page; returns the report."""
     rep = Report(out)
     settings = BEMTSettings()
     steps = [("Table 1", lambda: table_1(rep)), ("Figs. 4-5", lambda: figs_4_5(rep)),
