@@ -187,23 +187,29 @@ def _write(root: Path, files: dict[str, str]) -> Path:
     return root
 
 
+# a small package with one fault of each kind: a physics module importing plotting inside a function,
+# a two-module cycle through a function-level import, a three-module cycle; and what does not count
+BAD_PACKAGE = {
+    "pkg/__init__.py": "from .geometry import Blade\n",
+    "pkg/geometry.py": "class Blade: ...\n",
+    "pkg/bemt/__init__.py": "from .solver import solve\n",
+    "pkg/bemt/solver.py": "from ..geometry import Blade\n\ndef solve():\n    from ..plotting import plot\n",
+    "pkg/plotting/__init__.py": "def plot(): ...\n",
+    "pkg/trim.py": "from . import metrics\n",
+    "pkg/metrics.py": "def f():\n    from .trim import g\n",
+    "pkg/a.py": "import pkg.b\n",
+    "pkg/b.py": "from pkg import c\n",
+    "pkg/c.py": "from .a import x\n",
+    "pkg/io/__init__.py": "",
+    "pkg/io/case.py": "from ..bemt.solver import solve\n",  # io may import physics
+    "pkg/results.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .io.case import X\n",
+}
+FIXED = {"pkg/bemt/solver.py": "from ..geometry import *\nfrom . import kernels\n", "pkg/bemt/kernels.py": "import math\n",
+         "pkg/metrics.py": "import numpy\n", "pkg/c.py": "x = 1\n"}
+
+
 def test_a_bad_package_is_caught(tmp_path):
-    src = _write(tmp_path, {
-        "pkg/__init__.py": "from .geometry import Blade\n",
-        "pkg/geometry.py": "class Blade: ...\n",
-        "pkg/bemt/__init__.py": "from .solver import solve\n",
-        "pkg/bemt/solver.py": "from ..geometry import Blade\n\ndef solve():\n    from ..plotting import plot\n",
-        "pkg/plotting/__init__.py": "def plot(): ...\n",
-        "pkg/trim.py": "from . import metrics\n",
-        "pkg/metrics.py": "def f():\n    from .trim import g\n",
-        "pkg/a.py": "import pkg.b\n",
-        "pkg/b.py": "from pkg import c\n",
-        "pkg/c.py": "from .a import x\n",
-        "pkg/io/__init__.py": "",
-        "pkg/io/case.py": "from ..bemt.solver import solve\n",
-        "pkg/results.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .io.case import X\n",
-    })
-    graph = import_graph(src, "pkg")
+    graph = import_graph(_write(tmp_path, BAD_PACKAGE), "pkg")
     assert graph["pkg.bemt.solver"] == {"pkg.geometry", "pkg.plotting"}
     assert graph["pkg.results"] == set()  # TYPE_CHECKING imports never run
     assert layer_violations(graph, "pkg", exempt=()) == [("pkg.bemt.solver", "pkg.plotting")]
@@ -211,15 +217,7 @@ def test_a_bad_package_is_caught(tmp_path):
     assert cycles(graph) == [["pkg.a", "pkg.b", "pkg.c"], ["pkg.metrics", "pkg.trim"]]
 
 
-def test_a_clean_package_passes(tmp_path):
-    src = _write(tmp_path, {
-        "pkg/__init__.py": "from .bemt import solve\n",
-        "pkg/geometry.py": "",
-        "pkg/bemt/__init__.py": "from .solver import solve\n",
-        "pkg/bemt/solver.py": "from ..geometry import *\nfrom . import kernels\n",
-        "pkg/bemt/kernels.py": "import math\nimport numpy\n",
-        "pkg/plotting/__init__.py": "from ..bemt import solve\n",
-    })
-    graph = import_graph(src, "pkg")
+def test_the_same_package_fixed_passes(tmp_path):
+    graph = import_graph(_write(tmp_path, BAD_PACKAGE | FIXED), "pkg")
     assert graph["pkg.bemt.solver"] == {"pkg.geometry", "pkg.bemt.kernels"}
     assert layer_violations(graph, "pkg") == [] and cycles(graph) == []
