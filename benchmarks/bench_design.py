@@ -23,7 +23,8 @@ import numpy as np
 
 from coaxrotor.bemt.solver import RotorAir, prepare_coaxial
 from coaxrotor.cases import harrington as H
-from coaxrotor.design import ideal_coaxial, mtr
+from coaxrotor.cases import mtr
+from coaxrotor.design import ideal_coaxial
 from coaxrotor.design.optimize import Parameterisation, optimise
 from coaxrotor.design.sensitivity import coaxial_sensitivities
 

@@ -7,7 +7,8 @@ import pytest
 
 from coaxrotor import BEMTSettings
 from coaxrotor.cases import harrington as H
-from coaxrotor.design import ideal_coaxial, mtr
+from coaxrotor.cases import mtr
+from coaxrotor.design import ideal_coaxial
 from coaxrotor.design.performance import balanced_sweep
 from coaxrotor.metrics import coaxial_figures_of_merit
 from coaxrotor.trim import trim_coaxial
