@@ -35,6 +35,10 @@ DIVERGED_SPEED_RATIO = 20.0
 class RotorWakeProblem:
     """The wake of one or two rotors as a marker problem (``integrators.MarkerProblem``).
 
+    Families of marker lines: 0 = lumped free filaments (n_fl, L + 1, 3), 1 = near-wake trailers
+    (n_nwl, n_nw + 1, 3). The problem holds configuration only (rotors, air, settings, topology,
+    caches and timings); everything that changes during the march is in the :class:`WakeState`.
+
     Parameters
     ----------
     entries : list of RotorEntry
@@ -44,10 +48,6 @@ class RotorWakeProblem:
     settings : FVMSettings
     collectives : sequence of float
         Collective pitch [rad] per rotor at r = 0, the default controls of :meth:`start_state`.
-
-    Families of marker lines: 0 = lumped free filaments (n_fl, L + 1, 3), 1 = near-wake trailers
-    (n_nwl, n_nw + 1, 3). The problem holds configuration only (rotors, air, settings, topology,
-    caches and timings); everything that changes during the march is in the :class:`WakeState`.
     """
 
     def __init__(self, entries: Sequence[RotorEntry], operating: OperatingPoint, settings: FVMSettings,
