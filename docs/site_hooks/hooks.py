@@ -34,6 +34,7 @@ API_MODULES = (
     "coaxrotor.trim", "coaxrotor.results", "coaxrotor.metrics", "coaxrotor.analysis", "coaxrotor.sweeps",
     "coaxrotor.sweep.spec", "coaxrotor.sweep.engine", "coaxrotor.sweep.runner", "coaxrotor.airfoils.formats",
     "coaxrotor.design.ideal", "coaxrotor.design.optimize", "coaxrotor.fvm.solver", "coaxrotor.fvm.settings",
+    "coaxrotor.fvm.convergence", "coaxrotor.io.case", "coaxrotor.io.stand", "coaxrotor.io.measurements",
 )
 STATS = {"executed_blocks": 0}
 
@@ -183,6 +184,21 @@ def on_page_markdown(markdown, page, config, files):
         return shown + (f"\nOutput:\n\n```text\n{out}\n```\n" if out else "")
 
     return _BLOCK.sub(run, markdown)
+
+
+# Sphinx-style cross-reference roles in the docstrings (:func:`x`, :class:`~a.b.C`): rendered by
+# mkdocstrings as the role's name before the code span; shown as the code span alone, the last part of a
+# "~"-prefixed name as Sphinx shows it
+_ROLE = re.compile(r":(?:func|class|mod|meth|data|attr|obj|exc|const):(<code>)~?((?:[\w]+\.)*)([\w]+</code>)")
+
+
+def _role(m):
+    tilde = m.group(0).split(":", 2)[2].startswith("<code>~")
+    return m.group(1) + ("" if tilde else m.group(2)) + m.group(3)
+
+
+def on_page_content(html, page, config, files):
+    return _ROLE.sub(_role, html)
 
 
 def on_post_build(config):

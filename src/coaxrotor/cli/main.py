@@ -92,16 +92,20 @@ def _run_points(case, quiet: bool = False):
 
 # units of the point columns (points.csv header comment, sweep.nc attrs); the rest are coefficients
 # on one rotor's disk area (rotorcraft convention) or flags
-POINT_UNITS = {"tip_speed_m_s": "m/s", "rotor_speed_rpm": "rpm", "collective_deg": "deg",
+POINT_UNITS = {"tip_speed_m_s": "m/s", "rotor_speed_rpm": "rpm", "tip_speed_lower_m_s": "m/s",
+               "rotor_speed_lower_rpm": "rpm", "climb_speed_m_s": "m/s", "collective_deg": "deg",
                "collective_upper_deg": "deg", "collective_lower_deg": "deg"}
 for _r in ("", "_upper", "_lower"):
     POINT_UNITS.update({f"thrust{_r}_N": "N", f"torque{_r}_Nm": "N m", f"power{_r}_W": "W"})
-SI_COLUMNS = tuple(k for k in POINT_UNITS if k.endswith(("_N", "_Nm", "_W"))) + ("tip_speed_m_s",)
+SI_COLUMNS = tuple(k for k in POINT_UNITS if k.endswith(("_N", "_Nm", "_W"))) + ("tip_speed_m_s", "tip_speed_lower_m_s",
+                                                                                  "climb_speed_m_s")
 
 
 def _point_rows(case, results):
     """One row per point: collectives, coefficients (one rotor's disk area), the figures of merit,
-    thrust [N], torque [N m] and power [W] per rotor and of the system, the tip speed and rpm."""
+    thrust [N], torque [N m] and power [W] per rotor and of the system, the tip speed and rpm (a
+    coaxial: the upper rotor's, and the lower rotor's in ``*_lower_*``). Each rotor's coefficients
+    use its own tip speed, the system's the upper rotor's (the same where both run at one speed)."""
     from ..metrics import (
         composite_efficiency,
         figure_of_merit,
@@ -117,13 +121,15 @@ def _point_rows(case, results):
     per_speed = max(1, len(results) // max(1, len(given)))
 
     def speed(r, i):
+        """climb ratio, climb speed [m/s], tip speed [m/s] and rpm of the (upper) rotor."""
         v = r.normalisation.tip_speed
         rpm = float(given[i // per_speed]) if given else v / R * 60 / (2 * math.pi)
-        return [v, rpm]
+        return [r.climb_ratio, r.climb_ratio * v, v, rpm]
 
     if case.kind == "single":
         header = ["point", "converged", "collective_deg", "CT", "CQ", "CP", "CT_over_sigma", "FM", "eta_propulsive",
-                  "CP_induced", "CP_profile", "tip_speed_m_s", "rotor_speed_rpm", "thrust_N", "torque_Nm", "power_W",
+                  "CP_induced", "CP_profile", "climb_ratio", "climb_speed_m_s", "tip_speed_m_s", "rotor_speed_rpm",
+                  "thrust_N", "torque_Nm", "power_W",
                   "message"]
         for i, r in enumerate(results):
             rows.append([i, r.converged, math.degrees(r.collective), r.CT, r.CQ, r.CP, r.blade_loading,
@@ -132,18 +138,21 @@ def _point_rows(case, results):
     else:
         header = ["point", "converged", "collective_upper_deg", "collective_lower_deg", "CT", "CT_upper", "CT_lower",
                   "CP", "CP_upper", "CP_lower", "CQ", "CQ_upper", "CQ_lower", "CQ_upper_minus_lower", "FM_coleman",
-                  "FM_thrust_sharing", "eta_propulsive", "eta_composite", "tip_speed_m_s", "rotor_speed_rpm",
-                  "thrust_upper_N", "thrust_lower_N", "thrust_N", "torque_upper_Nm", "torque_lower_Nm", "torque_Nm",
+                  "FM_thrust_sharing", "eta_propulsive", "eta_composite", "climb_ratio", "climb_speed_m_s",
+                  "tip_speed_m_s", "rotor_speed_rpm",
+                  "tip_speed_lower_m_s", "rotor_speed_lower_rpm", "thrust_upper_N", "thrust_lower_N", "thrust_N", "torque_upper_Nm", "torque_lower_Nm", "torque_Nm",
                   "power_upper_W", "power_lower_W", "power_W", "message"]
         for i, r in enumerate(results):
             u, lo = r.upper, r.lower
+            ctl = r.on_system_basis(lo)[0]  # the lower rotor's thrust on the system's basis
+            v_lo = lo.normalisation.tip_speed
             rows.append([i, r.converged, math.degrees(u.collective), math.degrees(lo.collective), r.CT,
-                         u.CT, lo.CT, r.CP, u.CP, lo.CP, u.CQ + lo.CQ, u.CQ, lo.CQ, r.torque_imbalance,
+                         u.CT, lo.CT, r.CP, u.CP, lo.CP, r.CQ, u.CQ, lo.CQ, r.torque_imbalance,
                          float(figure_of_merit_coleman(r.CT, r.CP)),
-                         float(figure_of_merit_thrust_sharing(u.CT, lo.CT, r.CP)),
+                         float(figure_of_merit_thrust_sharing(u.CT, ctl, r.CP)),
                          float(propulsive_efficiency(r.CT, r.CP, r.climb_ratio)),
-                         float(composite_efficiency(u.CT, lo.CT, r.CP, r.climb_ratio)), *speed(u, i),
-                         u.thrust, lo.thrust, u.thrust + lo.thrust, u.torque, lo.torque, u.torque + lo.torque,
+                         float(composite_efficiency(u.CT, ctl, r.CP, r.climb_ratio)), *speed(u, i),
+                         v_lo, v_lo / R * 60 / (2 * math.pi), u.thrust, lo.thrust, u.thrust + lo.thrust, u.torque, lo.torque, u.torque + lo.torque,
                          u.power, lo.power, u.power + lo.power, r.message])
     return header, rows
 
@@ -194,7 +203,8 @@ def _sweep_dataset(case, results, header, rows, case_text, spanwise: bool = True
             ds[name].attrs["units"] = "1"
             ds[name].attrs["long_name"] = name + " (rotorcraft coefficient on one rotor's disk area)"
     ds.attrs.update({"coaxrotor_version": __version__, "case": case_text,
-                     "normalisation": "coefficients on one rotor's disk area; CP = CQ; angles in rad"})
+                     "normalisation": "coefficients on one rotor's disk area, each rotor's on its own tip speed and "
+                                      "the system's on the upper rotor's; CP = CQ at one rotor speed; angles in rad"})
     return ds
 
 
@@ -219,7 +229,9 @@ def cmd_run(args) -> int:
     results = _run_points(case, quiet=args.quiet)
     header, rows = _point_rows(case, results)
     # table on stdout
-    show = [h for h in header if h not in SI_COLUMNS and (h != "rotor_speed_rpm" or case.run.tip_speeds)]
+    unequal = case.kind == "coaxial" and any(op.lower_speed_ratio != 1.0 for op in case.operating_points())
+    show = [h for h in header if h not in SI_COLUMNS and (h != "rotor_speed_rpm" or case.run.tip_speeds or unequal)
+            and (h != "rotor_speed_lower_rpm" or unequal) and (h != "climb_ratio" or case.run.climbs)]
     idx = [header.index(h) for h in show]
     for n in case.notes:
         print(f"note: {n}")
@@ -342,7 +354,7 @@ def cmd_validate_stand(args) -> int:
 
         model = H.harrington_rotor(int(args.rotor[-1]), args.fidelity)
         settings = bemt_preset(args.preset) if args.preset else H.bemt_settings(args.fidelity)
-        atm, run, tip = Atmosphere(), None, None
+        atm, run, tip, lower_ratio = Atmosphere(), None, None, 1.0
     else:
         p = Path(args.rotor)
         if not p.is_file():
@@ -356,12 +368,13 @@ def cmd_validate_stand(args) -> int:
         model = case.rotor if case.kind == "coaxial" else case.rotor
         settings, atm, run, trim = case.settings, case.operating.atmosphere, case.run, case.run.trim
         tip = case.operating.tip_speed_for(case.rotor.radius)
+        lower_ratio = case.operating.lower_speed_ratio
     if args.rpm is not None:
         if not (args.rpm > 0 and math.isfinite(args.rpm)):
             raise UserError(f"--rpm {args.rpm:g}: expected a positive rotor speed in rpm")
         tip = args.rpm * 2 * math.pi / 60 * model.radius
     cmp = compare_stand(model, data, settings, atm, mode=args.mode, case_run=run, default_tip_speed=tip,
-                        group_by=args.group_by, trim=trim)
+                        group_by=args.group_by, trim=trim, lower_speed_ratio=lower_ratio)
     for line, why in cmp.dropped:
         print(f"coaxrotor validate: note: {args.data}, line {line}: {why}", file=sys.stderr)
     if args.json:
@@ -370,7 +383,7 @@ def cmd_validate_stand(args) -> int:
 
         obj = {"mode": cmp.mode, "group_by": cmp.group_by, "quantities": list(cmp.quantities),
                "points": [{"line": p.line, "group": p.group, "configuration": p.configuration,
-                           "rotors_running": p.rotors_running, "rpm": p.rpm,
+                           "rotors_running": p.rotors_running, "rpm": p.rpm, "rpm_lower": num(p.rpm_lower),
                            "collective_upper_deg": num(p.collective_upper_deg),
                            "collective_lower_deg": num(p.collective_lower_deg),
                            "measured": {k: num(v) for k, v in p.measured.items()},
@@ -385,13 +398,15 @@ def cmd_validate_stand(args) -> int:
     q = cmp.quantities
     print(f"{cmp.mode} comparison of {args.data} with {args.rotor} (errors: model / measured - 1; "
           f"groups: {cmp.group_by})")
-    head = f"{'line':>5s} {'group':>22s} {'rpm':>8s} {'coll u':>7s} {'coll l':>7s}"
+    two_speeds = any(math.isfinite(p.rpm_lower) and p.rpm_lower != p.rpm for p in cmp.points)
+    head = f"{'line':>5s} {'group':>22s} {'rpm':>8s}" + (f" {'rpm l':>8s}" if two_speeds else "") + \
+        f" {'coll u':>7s} {'coll l':>7s}"
     for c in q:
         head += f" {c + ' meas':>17s} {c + ' model':>17s} {'err %':>7s}"
     print(head)
     for p in cmp.points:
-        cells = f"{p.line:5d} {p.group:>22s} {p.rpm:8.1f} {_fmt(p.collective_upper_deg, '7.2f')} " \
-                f"{_fmt(p.collective_lower_deg, '7.2f')}"
+        cells = f"{p.line:5d} {p.group:>22s} {p.rpm:8.1f}" + (f" {_fmt(p.rpm_lower, '8.1f')}" if two_speeds else "") + \
+            f" {_fmt(p.collective_upper_deg, '7.2f')} {_fmt(p.collective_lower_deg, '7.2f')}"
         for c in q:
             if c in p.error:
                 cells += f" {_fmt(p.measured[c], '17.5g')} {_fmt(p.model[c], '17.5g')} {_fmt(100 * p.error[c], '7.2f')}"
@@ -464,9 +479,17 @@ def cmd_validate(args) -> int:
         print(f"{p.configuration:>12s} {p.rotors_running:>12s} {p.tip_speed_ft_s:8.1f} {p.CT:10.6f} {p.CP_measured:11.4e} "
               f"{p.CP_model:11.4e} {100 * p.relative_error:8.2f}" + ("" if p.converged else f"  ({p.message})"))
     print()
-    for s in cmp.summary:
-        print(f"RMS CP error {s.configuration} ({s.rotors_running}) at {s.tip_speed_ft_s:g} ft/s: "
-              f"{100 * s.rms_error:.2f}% over {s.n} points")
+    # one group per configuration and rotors running, whatever the number of tip speeds (an rpm sweep
+    # is one test); the tip speeds of each group are listed
+    groups = {}
+    for p in cmp.points:
+        groups.setdefault((p.configuration, p.rotors_running), []).append(p)
+    for (conf, running), pts in groups.items():
+        e = [p.relative_error for p in pts if p.converged and math.isfinite(p.relative_error)]
+        speeds = sorted({p.tip_speed_ft_s for p in pts})
+        at = f"{speeds[0]:g} ft/s" if len(speeds) == 1 else f"{speeds[0]:g}-{speeds[-1]:g} ft/s ({len(speeds)} speeds)"
+        rms = 100 * math.sqrt(sum(x * x for x in e) / len(e)) if e else math.nan
+        print(f"RMS CP error {conf} ({running}) at {at}: {rms:.2f}% over {len(e)} points")
     errs = [p.relative_error for p in cmp.points if p.converged and math.isfinite(p.relative_error)]
     if errs:
         print(f"RMS CP error overall: {100 * math.sqrt(sum(e * e for e in errs) / len(errs)):.2f}% over "

@@ -1,5 +1,5 @@
 """Optimum coaxial rotor design (Leishman & Ananthan 2006, "Optimum Hovering Coaxial Rotor" to
-"Composite Efficiency Metric"; THEORY.md "Optimum design").
+"Composite Efficiency Metric"; docs/design.md).
 
 * :mod:`~coaxrotor.design.ideal`: the paper's inverse (ideal) designs - uniform disk loading on both
   rotors, hyperbolic twist on the upper and double-hyperbolic twist on the lower rotor, trimmed to
