@@ -50,7 +50,25 @@ ROOT_CUTOUT = {1: 20.0 / 150.0, 2: 30.0 / 150.0}
 
 @dataclass(frozen=True)
 class Measurement:
-    """One measured point (coefficients on one rotor's disk area; CP = CQ, TOTAL of the rotors running)."""
+    """One measured point (coefficients on one rotor's disk area; CP = CQ, TOTAL of the rotors running).
+
+    Parameters
+    ----------
+    configuration : str
+        "coaxial" or "single".
+    rotors_running : str
+        "upper+lower", "upper only" or "lower only".
+    tip_speed_ft_s : float
+        Tip speed Omega R of the test [ft/s].
+    CT : float
+        Thrust coefficient, total thrust of the rotors running on one rotor's disk area [-].
+    CP : float
+        Power (= torque) coefficient, total of the rotors running, on one rotor's disk area [-].
+    figure : str
+        The TN 2318 figure the point was digitized from ("Fig. 7").
+    flag : str
+        The digitizer's flag: "ok", "manual-refined", "manual" or "overlap" (identity uncertain).
+    """
 
     configuration: str  # "coaxial" or "single"
     rotors_running: str  # "upper+lower", "upper only", "lower only"
@@ -62,6 +80,7 @@ class Measurement:
 
     @property
     def data_set(self) -> str:
+        """The data set's label: rotors running and tip speed ("upper+lower at 500 ft/s")."""
         return f"{self.rotors_running} at {self.tip_speed_ft_s:g} ft/s"
 
 
@@ -77,12 +96,34 @@ def _read_csv(name: str) -> list[dict[str, str]]:
 
 
 def source_lines(name: str) -> list[str]:
-    """The ``#`` provenance lines of a packaged data file."""
+    """The ``#`` provenance lines of a packaged data file.
+
+    Parameters
+    ----------
+    name : str
+        File name in :mod:`coaxrotor.data` ("harrington_rotor1_hover_ct_cp.csv").
+
+    Returns
+    -------
+    list of str
+        The comment lines, ``#`` included, in file order.
+    """
     return [ln for ln in _data_text(name).splitlines() if ln.lstrip().startswith("#")]
 
 
 def load_measurements(rotor: int) -> list[Measurement]:
-    """Measured hover CT-CP points of Harrington rotor 1 or 2."""
+    """Measured hover CT-CP points of Harrington rotor 1 or 2.
+
+    Parameters
+    ----------
+    rotor : int
+        Harrington rotor number, 1 or 2.
+
+    Returns
+    -------
+    list of Measurement
+        Every digitized point of the rotor (single and coaxial, all tip speeds), in file order.
+    """
     if rotor not in FILES:
         raise InputError("rotor", rotor, "1 or 2 (Harrington rotor number)")
     out = []
@@ -93,7 +134,19 @@ def load_measurements(rotor: int) -> list[Measurement]:
 
 
 def planform(rotor: int) -> dict[str, np.ndarray]:
-    """Digitized chord [m] and thickness ratio along the blade (TN 2318 Fig. 1): r, chord, t/c."""
+    """Digitized chord [m] and thickness ratio along the blade (TN 2318 Fig. 1): r, chord, t/c.
+
+    Parameters
+    ----------
+    rotor : int
+        Harrington rotor number, 1 or 2.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``"r"``: radial station r/R [-]; ``"chord"``: chord [m]; ``"thickness"``: thickness ratio
+        t/c [-] (NaN where the file gives no value).
+    """
     if rotor not in FILES:
         raise InputError("rotor", rotor, "1 or 2 (Harrington rotor number)")
     rows = [r for r in _read_csv(PLANFORM_FILE) if r["rotor"] == f"rotor{rotor}"]
@@ -105,14 +158,36 @@ def planform(rotor: int) -> dict[str, np.ndarray]:
 
 def chord_distribution(rotor: int):
     """Chord [m] as a function of r: rotor 1 the linear fit of Fig. 1 (12.41 in at the axis, 4.32 in
-    at the tip), rotor 2 a constant 18 in."""
+    at the tip), rotor 2 a constant 18 in.
+
+    Parameters
+    ----------
+    rotor : int
+        Harrington rotor number, 1 or 2 (any other number gets rotor 2's chord).
+
+    Returns
+    -------
+    callable
+        ``chord(r)``: chord [m] at the radial station(s) r = y/R [-].
+    """
     if rotor == 1:
         return lambda r: (12.41 - 0.0539 * 150.0 * np.asarray(r)) * INCH
     return lambda r: np.full(np.shape(r), 18.0 * INCH)
 
 
 def thickness_distribution(rotor: int):
-    """Thickness ratio t/c(r) from the digitized Fig. 1 (linear interpolation, ends held)."""
+    """Thickness ratio t/c(r) from the digitized Fig. 1 (linear interpolation, ends held).
+
+    Parameters
+    ----------
+    rotor : int
+        Harrington rotor number, 1 or 2 (rotor 2: the printed linear fit 30.6 - 0.1038 y % instead).
+
+    Returns
+    -------
+    callable
+        ``t_over_c(r)``: thickness ratio [-] at the radial station(s) r = y/R [-].
+    """
     p = planform(rotor)
     ok = np.isfinite(p["thickness"])
     r, t = p["r"][ok], p["thickness"][ok]
@@ -132,8 +207,22 @@ def thick_section_drag(thickness: float, reynolds_ref: float = 2.0e6, drag_level
     the value of the NACA 0012 polar cd = 0.0087 - 0.0216 alpha + 0.400 alpha^2 that Bailey (NACA
     Rep. 716) and Gessow used for rotor performance. Lift slope 5.73 /rad (Harrington's value),
     Cl_max 1.2 (thick sections at these Reynolds numbers). The same description is used for single
-    and coaxial runs of a rotor; nothing is tuned per data set. ``drag_level`` scales the zero-lift
-    part (see :func:`profile_drag_level`)."""
+    and coaxial runs of a rotor; nothing is tuned per data set.
+
+    Parameters
+    ----------
+    thickness : float
+        Thickness ratio t/c [-].
+    reynolds_ref : float, optional
+        Reynolds number [-] at which the skin friction Cf is evaluated.
+    drag_level : float, optional
+        Scale [-] on the zero-lift drag (see :func:`profile_drag_level`).
+
+    Returns
+    -------
+    AnalyticSection
+        The section model.
+    """
     cf = 0.074 * reynolds_ref**-0.2
     cd0 = drag_level * 2.0 * cf * (1.0 + 2.0 * thickness + 60.0 * thickness**4)
     return AnalyticSection(lift_slope=5.73, d0=cd0, d2=0.40, cl_max=1.2, cl_min=-1.2,
@@ -145,7 +234,18 @@ PROFILE_FIT_MAX_LOADING = 0.03  # CT/sigma of the points used for the profile-dr
 
 def usable_measurements(rotor: int) -> list[Measurement]:
     """The measured points whose marker identity is certain: points flagged ``overlap`` by the
-    digitizer ("overlapping/partly hidden markers, identity or centre uncertain") are left out."""
+    digitizer ("overlapping/partly hidden markers, identity or centre uncertain") are left out.
+
+    Parameters
+    ----------
+    rotor : int
+        Harrington rotor number, 1 or 2.
+
+    Returns
+    -------
+    list of Measurement
+        The points of :func:`load_measurements` not flagged ``overlap``.
+    """
     return [m for m in load_measurements(rotor) if m.flag != "overlap"]
 
 
@@ -155,7 +255,18 @@ def profile_drag_level(rotor: int) -> float:
     for his own theory (TN 2318: cd polar "fitted to CT = 0 torque"), to the profile-dominated
     points (CT/sigma <= 0.03) of ALL this rotor's data sets pooled, single and coaxial, so one
     drag description serves every configuration of the rotor. Least squares on relative CP error;
-    CP is linear in the scale to a very good approximation, refined by one secant step."""
+    CP is linear in the scale to a very good approximation, refined by one secant step.
+
+    Parameters
+    ----------
+    rotor : int
+        Harrington rotor number, 1 or 2.
+
+    Returns
+    -------
+    float
+        The fitted scale on the zero-lift drag [-] (memoised: the fit runs once per rotor).
+    """
     from ..analysis import compare_with_measurements
 
     pts = []
@@ -201,7 +312,27 @@ def harrington_rotor(number: int, fidelity: str = "paper", *, wake_contraction: 
     with fidelity "best", a :class:`~coaxrotor.airfoils.ThicknessFamily` such as
     ``naca4_family("tripped")``, whose member at the blade's thickness is used at each radius).
     With fidelity "best", ``fit_drag_level`` scales the Hoerner zero-lift drag by
-    :func:`profile_drag_level` (False: the unscaled Hoerner value)."""
+    :func:`profile_drag_level` (False: the unscaled Hoerner value).
+
+    Parameters
+    ----------
+    number : int
+        Harrington rotor number, 1 or 2.
+    fidelity : str, optional
+        "paper" (untapered, published solidity, Cd0 = 0.011) or "best" (real planform, root cutout,
+        thickness-based drag); see the module docstring.
+    wake_contraction : float, optional
+        Contracted-wake radius of the upper rotor at the lower rotor, as a fraction of R [-].
+    section : optional
+        Section model overriding the fidelity's (see above); None: the fidelity's own.
+    fit_drag_level : bool, optional
+        With "best" and no ``section``: scale the zero-lift drag by the fitted level.
+
+    Returns
+    -------
+    CoaxialRotor
+        The coaxial rotor, radius 12.5 ft, two blades per rotor (memoised without ``section``).
+    """
     if number not in FILES:
         raise InputError("number", number, "1 or 2 (Harrington rotor number)")
     choice("fidelity", fidelity, FIDELITIES)
@@ -236,11 +367,34 @@ def bemt_settings(fidelity: str = "paper", **overrides):
     general-angle form with swirl (lift and drag resolved through the inflow angle, tangential
     induction from the annulus's angular momentum; against the small-angle form it changes the RMS CP
     errors by -0.4 to +0.15 points, lower on four of the five data sets). These are the presets
-    "paper" and "best-physics" of :mod:`coaxrotor.bemt.presets`; ``overrides`` set further
-    BEMTSettings fields."""
+    "paper" and "best-physics" of :mod:`coaxrotor.bemt.presets`.
+
+    Parameters
+    ----------
+    fidelity : str, optional
+        "paper" or "best".
+    **overrides
+        Further :class:`~coaxrotor.bemt.BEMTSettings` fields.
+
+    Returns
+    -------
+    BEMTSettings
+        The settings of the fidelity's preset with the overrides.
+    """
     return bemt_preset(fidelity_preset(fidelity, "rotor"), **overrides)
 
 
 def operating_point(tip_speed_ft_s: float) -> OperatingPoint:
-    """Static thrust test at sea-level standard air (the full-scale tunnel, zero wind)."""
+    """Static thrust test at sea-level standard air (the full-scale tunnel, zero wind).
+
+    Parameters
+    ----------
+    tip_speed_ft_s : float
+        Tip speed Omega R [ft/s] (Harrington's 262, 327 or 500).
+
+    Returns
+    -------
+    OperatingPoint
+        Hover at that tip speed (stored in m/s), ISA sea level.
+    """
     return OperatingPoint(tip_speed=tip_speed_ft_s * FT, atmosphere=Atmosphere())

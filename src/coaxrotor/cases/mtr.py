@@ -59,20 +59,62 @@ SEPARATION = 0.1 * RADIUS
 
 
 def mtr_section(cl_max: float = CL_MAX) -> AnalyticSection:
-    """The section model chosen for the MTR studies (see the module docstring)."""
+    """The section model chosen for the MTR studies (see the module docstring).
+
+    Parameters
+    ----------
+    cl_max : float, optional
+        Maximum lift coefficient [-] (default 1.65, the paper's "state-of-the-art airfoil").
+
+    Returns
+    -------
+    AnalyticSection
+        2 pi lift slope with Prandtl-Glauert, cd = 0.008 + 0.40 alpha^2, Viterna post-stall, Korn drag rise.
+    """
     return AnalyticSection(lift_slope=2.0 * math.pi, zero_lift_angle=0.0, d0=0.008, d1=0.0, d2=0.40,
                            cl_max=cl_max, cl_min=-1.2, stall="viterna", compressibility="prandtl-glauert",
                            drag_rise="korn", korn_kappa=0.87, thickness=0.09)
 
 
 def mtr_settings(n_stations: int = 100) -> BEMTSettings:
+    """BEMT settings of the MTR studies: general form (no small-angle approximation), Prandtl tip loss.
+
+    Parameters
+    ----------
+    n_stations : int, optional
+        Number of annuli per blade.
+
+    Returns
+    -------
+    BEMTSettings
+        The settings.
+    """
     return BEMTSettings(form="general", tip_loss="prandtl", n_stations=n_stations)
 
 
 def mtr_coaxial(root_cutout: float = ROOT_CUTOUT, taper_ratio: float = 1.0, solidity: float = SOLIDITY,
                 wake_contraction: float = HOVER_WAKE_CONTRACTION, section=None) -> CoaxialRotor:
     """The MTR planform (untwisted; the designs supply the pitch): 5 blades per rotor, linear taper
-    c(root cut-out)/c(tip) = ``taper_ratio`` at the given thrust-weighted solidity per rotor."""
+    c(root cut-out)/c(tip) = ``taper_ratio`` at the given thrust-weighted solidity per rotor.
+
+    Parameters
+    ----------
+    root_cutout : float, optional
+        Root cut-out r_0 as a fraction of R [-] (default 0.2; the hybrid blade uses 0.15).
+    taper_ratio : float, optional
+        Chord at the root cut-out over chord at the tip [-] (1: untapered).
+    solidity : float, optional
+        Thrust-weighted solidity of one rotor [-] (default 0.0645, half the net 0.129).
+    wake_contraction : float, optional
+        r_c, the upper wake's radius at the lower rotor over R [-] (default 0.82, hover).
+    section : optional
+        Section model of both rotors; None: :func:`mtr_section`.
+
+    Returns
+    -------
+    CoaxialRotor
+        Upper clockwise, lower counter-clockwise, R = 5 m, separation 0.1 R.
+    """
     chord = tapered_chord(RADIUS, N_BLADES, solidity, taper_ratio, root_cutout)
     sec = mtr_section() if section is None else section
     blade = Blade(radius=RADIUS, n_blades=N_BLADES, chord=chord, twist=0.0, root_cutout=root_cutout, section=sec)
@@ -86,19 +128,73 @@ ALTERNATIVE_TIP_SPEED = 240.0  # m/s
 
 
 def hover_operating(tip_speed: float = TIP_SPEED) -> OperatingPoint:
-    """Hover at ISA sea level, Omega R = ``tip_speed`` (default 206 m/s)."""
+    """Hover at ISA sea level, Omega R = ``tip_speed`` (default 206 m/s).
+
+    Parameters
+    ----------
+    tip_speed : float, optional
+        Tip speed Omega R [m/s].
+
+    Returns
+    -------
+    OperatingPoint
+        The hover operating point.
+    """
     return OperatingPoint(tip_speed=tip_speed, atmosphere=Atmosphere.isa(0.0))
 
 
 def axial_operating(climb_ratio: float, tip_speed: float = TIP_SPEED) -> OperatingPoint:
-    """Axial flight at ISA 20,000 ft, Omega R = ``tip_speed`` (default 206 m/s), V = lambda_inf Omega R."""
+    """Axial flight at ISA 20,000 ft, Omega R = ``tip_speed`` (default 206 m/s), V = lambda_inf Omega R.
+
+    Parameters
+    ----------
+    climb_ratio : float
+        Tip speed ratio lambda_inf = V / (Omega R) [-].
+    tip_speed : float, optional
+        Tip speed Omega R [m/s].
+
+    Returns
+    -------
+    OperatingPoint
+        The axial-flight operating point.
+    """
     return OperatingPoint(tip_speed=tip_speed, climb_speed=climb_ratio * tip_speed,
                           atmosphere=Atmosphere.isa(CRUISE_ALTITUDE))
 
 
 @dataclass(frozen=True)
 class MTRParameters:
-    """The values above as one record (written into the CSV headers of the studies)."""
+    """The values above as one record (written into the CSV headers of the studies).
+
+    Parameters
+    ----------
+    n_blades : int
+        Blades per rotor.
+    net_solidity : float
+        Solidity of both rotors together [-].
+    radius : float
+        Rotor radius R [m].
+    tip_speed : float
+        Tip speed Omega R [m/s] (chosen here; the paper does not state it).
+    cruise_altitude : float
+        Altitude of the axial-flight studies [m].
+    hover_CT : float
+        Hover design thrust coefficient CTu + CTl [-].
+    hover_wake_contraction : float
+        r_c in hover [-].
+    axial_CT : float
+        Axial-flight design thrust coefficient [-].
+    axial_climb_ratio : float
+        Axial design tip speed ratio lambda_inf [-].
+    axial_wake_contraction : float
+        r_c in axial flight [-].
+    root_cutout : float
+        Root cut-out over R [-].
+    hybrid_root_cutout : float
+        Root cut-out of the hybrid blade over R [-].
+    cl_max : float
+        Section maximum lift coefficient [-].
+    """
 
     n_blades: int = N_BLADES
     net_solidity: float = NET_SOLIDITY
@@ -115,6 +211,13 @@ class MTRParameters:
     cl_max: float = CL_MAX
 
     def describe(self) -> str:
+        """One line stating the parameters (the studies' CSV header).
+
+        Returns
+        -------
+        str
+            The description.
+        """
         return (f"MTR: {self.n_blades} blades/rotor, net solidity {self.net_solidity}, R = {self.radius} m, "
                 f"Omega R = {self.tip_speed} m/s, section 2 pi + Prandtl-Glauert, cd = 0.008 + 0.4 alpha^2, "
                 f"Cl_max {self.cl_max} (Viterna post-stall), Korn drag rise (t/c 0.09, kappa_a 0.87); hover ISA "
@@ -126,8 +229,26 @@ def hybrid(taper_ratio: float = 1.0, root_cutout: float = HYBRID_ROOT_CUTOUT, we
            settings: BEMTSettings | None = None):
     """The paper's hybrid blade for an MTR planform: ``weight`` x the hover ideal (CT 0.016, r_c 0.82,
     sea level) + (1 - weight) x the axial ideal (CT 0.008, lambda_inf 0.5, r_c 0.95, 20,000 ft), both
-    designed with the attached-flow lift curve for this planform. Returns (hybrid, hover ideal,
-    axial ideal). Memoised: the two inverse designs run once per set of arguments."""
+    designed with the attached-flow lift curve for this planform. Memoised: the two inverse designs
+    run once per set of arguments.
+
+    Parameters
+    ----------
+    taper_ratio : float, optional
+        Root-to-tip chord ratio of the planform [-].
+    root_cutout : float, optional
+        Root cut-out over R [-] (default 0.15, the paper's hybrid blade).
+    weight : float, optional
+        Weight w of the hover ideal's pitch [-] (the paper: 0.5).
+    settings : BEMTSettings, optional
+        BEMT settings of the two designs; None: :func:`mtr_settings`.
+
+    Returns
+    -------
+    tuple
+        (hybrid, hover ideal, axial ideal): a :class:`~coaxrotor.design.ideal.HybridDesign` and two
+        :class:`~coaxrotor.design.ideal.IdealCoaxialDesign`.
+    """
     from ..design.ideal import hybrid_design, ideal_coaxial
 
     st = mtr_settings() if settings is None else settings
@@ -141,7 +262,18 @@ def hybrid(taper_ratio: float = 1.0, root_cutout: float = HYBRID_ROOT_CUTOUT, we
 
 def two_point_conditions(hover_weight: float = 0.15):
     """The paper's two design points as optimiser conditions: hover FM (Eq. 30) at CT = 0.016 and
-    cruise propulsive efficiency (Eq. 31) at CT = 0.008, lambda_inf = 0.5 (weights w, 1 - w)."""
+    cruise propulsive efficiency (Eq. 31) at CT = 0.008, lambda_inf = 0.5 (weights w, 1 - w).
+
+    Parameters
+    ----------
+    hover_weight : float, optional
+        Weight w of the hover condition [-]; the cruise condition gets 1 - w.
+
+    Returns
+    -------
+    tuple of DesignCondition
+        (hover, cruise).
+    """
     from ..design.optimize import DesignCondition
 
     return (DesignCondition("hover", HOVER_CT, hover_operating(), "FM", hover_weight, HOVER_WAKE_CONTRACTION),

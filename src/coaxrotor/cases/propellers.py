@@ -64,14 +64,40 @@ def _uiuc_propeller(name: str, label: str, geometry_file: str, diameter_in: floa
 
 @lru_cache(maxsize=None)
 def apc10x7sf(physics: PropellerPhysics = PropellerPhysics(), airfoil: str = "e63") -> PropellerModel:
-    """UIUC APC 10x7 SF (see the module docstring)."""
+    """UIUC APC 10x7 SF (see the module docstring).
+
+    Parameters
+    ----------
+    physics : PropellerPhysics, optional
+        Physics switches (sections' Reynolds and Mach dependence, transition; BEMT options).
+    airfoil : str, optional
+        Section along the whole span: "e63" (default), "naca4412" or "clarky" (12 %).
+
+    Returns
+    -------
+    PropellerModel
+        The propeller (D = 10 in, 2 blades, blade angle on the chord line; memoised).
+    """
     return _uiuc_propeller("apc10x7sf", "APC 10x7 SF", ref.UIUC_APC10X7SF_GEOMETRY, 10.0, ref.UIUC_APC10X7SF_AXIAL,
                            physics, airfoil)
 
 
 @lru_cache(maxsize=None)
 def apc42x4(physics: PropellerPhysics = PropellerPhysics(), airfoil: str = "clarky") -> PropellerModel:
-    """UIUC APC 4.2x4 (see the module docstring)."""
+    """UIUC APC 4.2x4 (see the module docstring).
+
+    Parameters
+    ----------
+    physics : PropellerPhysics, optional
+        Physics switches.
+    airfoil : str, optional
+        Section along the whole span: "clarky" (12 %, default), "e63" or "naca4412".
+
+    Returns
+    -------
+    PropellerModel
+        The propeller (D = 4.2 in, 2 blades, blade angle on the chord line; memoised).
+    """
     return _uiuc_propeller("apc4.2x4", "APC 4.2x4", ref.UIUC_APC42X4_GEOMETRY, 4.2, ref.UIUC_APC42X4_AXIAL,
                            physics, airfoil)
 
@@ -79,7 +105,23 @@ def apc42x4(physics: PropellerPhysics = PropellerPhysics(), airfoil: str = "clar
 @lru_cache(maxsize=None)
 def naca658_blade(physics: PropellerPhysics = PropellerPhysics(), blade_angle_reference: str = "flat-face",
                   rotation: str = "counterclockwise") -> Rotor:
-    """The NACA Report 658 propeller 5868-9 as a Rotor with twist = beta_r (+ the flat-face angle)."""
+    """The NACA Report 658 propeller 5868-9 as a Rotor with twist = beta_r (+ the flat-face angle).
+
+    Parameters
+    ----------
+    physics : PropellerPhysics, optional
+        Physics switches.
+    blade_angle_reference : str, optional
+        "flat-face" (the measured angles are on the flat face: the Clark Y flat-face angle of each
+        station's thickness is added to give chord-line angles) or "chord".
+    rotation : str, optional
+        "counterclockwise" or "clockwise".
+
+    Returns
+    -------
+    Rotor
+        The rotor, twist in rad on the chord line (memoised).
+    """
     choice("blade_angle_reference", blade_angle_reference, BLADE_ANGLE_REFERENCES)
     g = ref.read_naca658_geometry(ref.reference_file(ref.NACA658_GEOMETRY))
     r = np.array(g.r)
@@ -96,8 +138,23 @@ def naca658_blade(physics: PropellerPhysics = PropellerPhysics(), blade_angle_re
 
 def naca658(beta075_deg: float | None = None, physics: PropellerPhysics = PropellerPhysics(),
             blade_angle_reference: str = "flat-face") -> PropellerModel:
-    """NACA Report 658 propeller 5868-9 at blade angle ``beta075_deg`` [deg] at 0.75R (None: the
-    blade angle comes from the measurement file)."""
+    """NACA Report 658 propeller 5868-9 at a blade angle at 0.75R.
+
+    Parameters
+    ----------
+    beta075_deg : float or None, optional
+        Blade angle at 0.75R [deg] (-10 to 80); None: the blade angle comes from the measurement
+        file (collective 0).
+    physics : PropellerPhysics, optional
+        Physics switches.
+    blade_angle_reference : str, optional
+        "flat-face" or "chord" (see :func:`naca658_blade`).
+
+    Returns
+    -------
+    PropellerModel
+        The propeller, named "naca658" or "naca658-<angle>deg".
+    """
     rotor = naca658_blade(physics, blade_angle_reference)
     beta = None if beta075_deg is None else math.radians(in_range("beta075_deg", beta075_deg, -10.0, 80.0))
     name = "naca658" if beta is None else f"naca658-{beta075_deg:g}deg"
@@ -113,7 +170,22 @@ _NACA_RE = re.compile(r"^naca658(?:-(?P<b>-?\d+(?:\.\d+)?)deg)?$")
 
 def builtin_propeller(name: str, physics: PropellerPhysics = PropellerPhysics(), **options) -> PropellerModel:
     """One of :data:`BUILTIN_NAMES` (``naca658-<angle>deg`` takes any angle). Needs the shared
-    reference geometry (FileNotFoundError when absent)."""
+    reference geometry (FileNotFoundError when absent).
+
+    Parameters
+    ----------
+    name : str
+        Propeller name, case-insensitive ("apc42x4" is accepted for "apc4.2x4").
+    physics : PropellerPhysics, optional
+        Physics switches.
+    **options
+        Passed to the builder (``airfoil`` for the APCs, ``blade_angle_reference`` for NACA 658).
+
+    Returns
+    -------
+    PropellerModel
+        The propeller (InputError for an unknown name).
+    """
     key = name.strip().lower()
     if key == "apc10x7sf":
         return apc10x7sf(physics, **options)

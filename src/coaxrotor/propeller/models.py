@@ -31,21 +31,36 @@ _BEST = bemt_preset("propeller")
 class PropellerPhysics:
     """Physics switches of a propeller calculation (strings, SI inside).
 
-    form : "general" (phi = atan(lambda / (r (1 - a'))), lift and drag resolved through phi) or
-        "small-angle" (the paper's Eqs. 12-19).
-    swirl : tangential induction (general form only).
-    tip_loss, hub_loss : "prandtl-sine" (Glauert's propeller form f = (B/2)(1 - r)/(r sin phi)),
-        "prandtl" (the paper's Eq. 10, phi in place of sin phi) or "none"; the hub factor uses
-        (r - r_hub)/r_hub with r_hub the blade's root cutout.
-    reynolds : "local" (section polars at each station's Reynolds number) or a reference Reynolds
-        number used everywhere.
-    mach : "local" (compressible tables at the station's helical Mach number) or "incompressible".
-    transition : boundary-layer transition of the NeuralFoil polars, "tripped" (x/c = 0.05) or "free".
-    n_stations, spacing : radial discretisation of the core BEMT.
     The BEMT switches default to the "propeller" preset (:mod:`coaxrotor.bemt.presets`).
-    lift_scale : DIAGNOSTIC ONLY (default 1 = the model): section lift multiplied about the
-        zero-lift angle, for the sensitivity studies of the validation note
-        (``coaxrotor.propeller.sections``); not a physical model, never to be tuned into a default.
+
+    Parameters
+    ----------
+    form : str
+        "general" (phi = atan(lambda / (r (1 - a'))), lift and drag resolved through phi) or
+        "small-angle" (the paper's Eqs. 12-19).
+    swirl : bool
+        Tangential induction (general form only).
+    tip_loss : str
+        "prandtl-sine" (Glauert's propeller form f = (B/2)(1 - r)/(r sin phi)), "prandtl" (the
+        paper's Eq. 10, phi in place of sin phi) or "none".
+    hub_loss : str
+        The same choices for the hub; the hub factor uses (r - r_hub)/r_hub with r_hub the blade's
+        root cutout.
+    reynolds : str or float
+        "local" (section polars at each station's Reynolds number) or a reference Reynolds number
+        [-] used everywhere.
+    mach : str
+        "local" (compressible tables at the station's helical Mach number) or "incompressible".
+    transition : str
+        Boundary-layer transition of the NeuralFoil polars, "tripped" (x/c = 0.05) or "free".
+    n_stations : int
+        Number of annuli of the core BEMT.
+    spacing : str
+        Radial spacing of the annuli (a :class:`~coaxrotor.bemt.BEMTSettings` spacing).
+    lift_scale : float
+        DIAGNOSTIC ONLY (default 1 = the model): section lift multiplied about the zero-lift angle
+        [-], for the sensitivity studies of the validation note (``coaxrotor.propeller.sections``);
+        not a physical model, never to be tuned into a default.
     """
 
     form: str = _BEST.form
@@ -71,23 +86,56 @@ class PropellerPhysics:
         in_range("lift_scale", self.lift_scale, 0.5, 1.5)
 
     def bemt_settings(self, **overrides) -> BEMTSettings:
-        """The core BEMT settings of these switches; ``overrides`` set further BEMTSettings fields
-        (e.g. :data:`PAIR_OPTIONS` for a contra-rotating pair)."""
+        """The core BEMT settings of these switches.
+
+        Parameters
+        ----------
+        **overrides
+            Further BEMTSettings fields (e.g. :data:`PAIR_OPTIONS` for a contra-rotating pair).
+
+        Returns
+        -------
+        BEMTSettings
+            The settings.
+        """
         base = {b: getattr(self, p) for p, b in _BEMT_FIELDS.items()}
         return BEMTSettings(**(base | overrides))
 
     @classmethod
     def fidelity(cls, name: str) -> "PropellerPhysics":
-        """"best": the defaults (the "propeller" preset); "paper": the paper's BEMT (the
-        "propeller-paper" preset: small-angle form, no swirl, Eq. 10 tip loss, no hub loss) on the
-        same section tables."""
+        """The switches of a named fidelity.
+
+        Parameters
+        ----------
+        name : str
+            "best": the defaults (the "propeller" preset); "paper": the paper's BEMT (the
+            "propeller-paper" preset: small-angle form, no swirl, Eq. 10 tip loss, no hub loss) on
+            the same section tables.
+
+        Returns
+        -------
+        PropellerPhysics
+            The switches.
+        """
         return cls.from_preset(fidelity_preset(name, "propeller"))
 
     @classmethod
     def from_preset(cls, name: str, **changes) -> "PropellerPhysics":
-        """The switches of a single-propeller preset of :data:`coaxrotor.bemt.presets.PRESETS` (one
-        that sets no BEMTSettings field beyond these switches away from its default), ``changes``
-        setting further PropellerPhysics fields."""
+        """The switches of a single-propeller preset of :data:`coaxrotor.bemt.presets.PRESETS`.
+
+        Parameters
+        ----------
+        name : str
+            Preset name; one that sets no BEMTSettings field beyond these switches away from its
+            default (else InputError).
+        **changes
+            Further PropellerPhysics fields.
+
+        Returns
+        -------
+        PropellerPhysics
+            The switches.
+        """
         s = bemt_preset(name)
         if _extra_fields(s):
             fits = [n for n in PRESETS if not _extra_fields(bemt_preset(n))]
@@ -96,9 +144,23 @@ class PropellerPhysics:
         return cls(**({p: getattr(s, b) for p, b in _BEMT_FIELDS.items()} | changes))
 
     def replace(self, **changes) -> "PropellerPhysics":
+        """A copy with ``changes`` (PropellerPhysics fields) applied.
+
+        Returns
+        -------
+        PropellerPhysics
+            The new switches (validated).
+        """
         return replace(self, **changes)
 
     def describe(self) -> str:
+        """One line stating the switches (written into the studies' outputs).
+
+        Returns
+        -------
+        str
+            The description.
+        """
         return (f"{self.form} form, swirl {'on' if self.swirl else 'off'}, tip loss {self.tip_loss}, hub loss "
                 f"{self.hub_loss}, Reynolds {self.reynolds}, Mach {self.mach}, transition {self.transition}, "
                 f"{self.n_stations} stations"
@@ -117,7 +179,27 @@ class PropellerModel:
     """A propeller ready to run: the rotor, the collective added to its twist [rad], provenance.
 
     The blade angle at radius r is theta(r) = collective + twist(r) (chord line);
-    ``blade_angle_reference`` says how the quoted blade angle relates to the chord line."""
+    ``blade_angle_reference`` says how the quoted blade angle relates to the chord line.
+
+    Parameters
+    ----------
+    name : str
+        Name of the propeller ("apc10x7sf", "naca658-25deg").
+    rotor : Rotor
+        The propeller as a rotor (twist = blade angle along the span on the chord line) [rad].
+    collective : float
+        Collective added to the twist [rad].
+    description : str
+        One line of provenance (geometry file, blades, diameter, section).
+    blade_angle_reference : str, optional
+        "chord" or "flat-face": the line the quoted blade angle is measured on.
+    data_file : str or None, optional
+        The measurement file of the validation (None: none).
+    beta075 : float or None, optional
+        Quoted blade angle at 0.75R [rad] (None: not a fixed setting).
+    physics : PropellerPhysics, optional
+        The physics switches the model was built with.
+    """
 
     name: str
     rotor: Rotor
@@ -130,15 +212,28 @@ class PropellerModel:
 
     @property
     def diameter(self) -> float:
+        """Diameter D = 2R [m]."""
         return 2.0 * self.rotor.radius
 
     @property
     def radius(self) -> float:
+        """Tip radius R [m]."""
         return self.rotor.radius
 
     def with_blade_angle(self, beta075: float) -> "PropellerModel":
         """The same propeller with its blades set to the quoted angle ``beta075`` [rad] at 0.75R
-        (valid for models whose collective is the quoted angle, e.g. NACA 658)."""
+        (valid for models whose collective is the quoted angle, e.g. NACA 658).
+
+        Parameters
+        ----------
+        beta075 : float
+            Blade angle at 0.75R [rad].
+
+        Returns
+        -------
+        PropellerModel
+            The re-set propeller, named ``naca658-<deg>deg`` (InputError for another propeller).
+        """
         if not self.name.startswith("naca658"):
             raise InputError("model", self.name, "a propeller with an adjustable blade angle (naca658)")
         deg = math.degrees(beta075)
@@ -148,7 +243,24 @@ class PropellerModel:
 def contra_rotating_pair(front: Rotor, rear: Rotor | None = None, separation: float = 0.0,
                          wake_contraction: float = 1.0) -> CoaxialRotor:
     """A contra-rotating pair from two rotors (the same blade front and rear by default): the front
-    rotor is the coaxial's ``upper``, the rear its ``lower``; the rear turns the other way."""
+    rotor is the coaxial's ``upper``, the rear its ``lower``; the rear turns the other way.
+
+    Parameters
+    ----------
+    front : Rotor
+        The front rotor.
+    rear : Rotor, optional
+        The rear rotor's blade (None: the front's); its rotation is set opposite to the front's.
+    separation : float, optional
+        Axial distance between the rotor planes [m].
+    wake_contraction : float, optional
+        Front slipstream radius at the rear rotor over R [-] (1: no contraction).
+
+    Returns
+    -------
+    CoaxialRotor
+        The pair.
+    """
     rear = rear if rear is not None else front
     other = "clockwise" if front.rotation == "counterclockwise" else "counterclockwise"
     return CoaxialRotor(front, Rotor(rear.blade, other), separation=separation, wake_contraction=wake_contraction)
