@@ -15,6 +15,18 @@ COLORS = {"coaxial": "tab:blue", "upper": "tab:red", "lower": "tab:green", "sing
 
 
 def new_axes(figsize=(6.4, 4.6)):
+    """A new figure with one axes.
+
+    Parameters
+    ----------
+    figsize : tuple of float, optional
+        Figure size (width, height) [in].
+
+    Returns
+    -------
+    tuple
+        (matplotlib.figure.Figure, matplotlib.axes.Axes).
+    """
     fig, ax = plt.subplots(figsize=figsize)
     return fig, ax
 
@@ -26,14 +38,51 @@ def _ax(ax):
 
 
 def measured_points(ax, CT, CP, label, marker="o", color="k"):
+    """Measured points as open markers on the paper's axes (CP horizontal, CT vertical).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes to draw on.
+    CT : array_like
+        Thrust coefficients [-].
+    CP : array_like
+        Power coefficients [-].
+    label : str
+        Legend label.
+    marker : str, optional
+        Matplotlib marker.
+    color : str, optional
+        Marker colour.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax.plot(CP, CT, marker=marker, color=color, label=label, **MEASURED_STYLE)
     return ax
 
 
 def performance_polar(curves, points, ax=None, title=None):
-    """Thrust against power (the paper's axes: CP horizontal, CT vertical).
+    """Thrust against power (the paper's axes: CP horizontal, CT vertical), from the origin.
 
-    curves: list of (CP, CT, label, style dict); points: list of (CT, CP, label, marker, color)."""
+    Parameters
+    ----------
+    curves : list of tuple
+        Computed curves (CP, CT, label, style dict of ``ax.plot`` keywords).
+    points : list of tuple
+        Measured points (CT, CP, label, marker, color) -- note CT first (:func:`measured_points`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    title : str, optional
+        Axes title (None: none).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for cp, ct, label, style in curves:
         ax.plot(cp, ct, label=label, **style)
@@ -52,7 +101,28 @@ def performance_polar(curves, points, ax=None, title=None):
 
 
 def xy_curves(curves, points=(), ax=None, xlabel="", ylabel="", title=None, legend_loc="best"):
-    """Generic line plot: curves (x, y, label, style), points (x, y, label, marker, color)."""
+    """Generic line plot of curves and open-marker points, with a grid and a legend when labelled.
+
+    Parameters
+    ----------
+    curves : list of tuple
+        (x, y, label, style dict of ``ax.plot`` keywords).
+    points : list of tuple, optional
+        (x, y, label, marker, color), drawn as open markers.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    xlabel, ylabel : str, optional
+        Axis labels.
+    title : str, optional
+        Axes title (None: none).
+    legend_loc : str, optional
+        Matplotlib legend location.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for x, y, label, style in curves:
         ax.plot(x, y, label=label, **style)
@@ -69,7 +139,26 @@ def xy_curves(curves, points=(), ax=None, xlabel="", ylabel="", title=None, lege
 
 
 def spanwise(results_by_label, quantity: str, ax=None, ylabel=None, title=None):
-    """Spanwise distribution of one RotorResult attribute, for several labelled results."""
+    """Spanwise distribution of one RotorResult attribute, for several labelled results, over r in [0, 1].
+
+    Parameters
+    ----------
+    results_by_label : dict
+        label -> (RotorResult, style dict of ``ax.plot`` keywords).
+    quantity : str
+        Name of the per-station attribute of the results (e.g. "dCT", "inflow").
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    ylabel : str, optional
+        Vertical-axis label (None: ``quantity``).
+    title : str, optional
+        Axes title (None: none).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for label, (res, style) in results_by_label.items():
         ax.plot(res.r, getattr(res, quantity), label=label, **style)

@@ -23,7 +23,32 @@ def _ax(ax):
 
 
 def spanwise_curves(curves, ylabel, title=None, ax=None, xlim=(0.0, 1.0), ylim=None, vlines=(), legend_loc="best"):
-    """Spanwise distributions: curves are (r, y, label, style)."""
+    """Spanwise distributions with optional vertical marker lines.
+
+    Parameters
+    ----------
+    curves : list of tuple
+        (r, y, label, style dict), r the radial station r/R [-].
+    ylabel : str
+        Vertical-axis label.
+    title : str, optional
+        Axes title (None: none).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    xlim : tuple of float, optional
+        Range of r [-].
+    ylim : tuple of float, optional
+        Vertical range (None: automatic).
+    vlines : sequence of tuple, optional
+        (r, text): a dotted vertical line at r labelled ``text`` (e.g. r_c, the wake boundary).
+    legend_loc : str, optional
+        Matplotlib legend location.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = xy_curves(curves, (), _ax(ax), R_LABEL, ylabel, title, legend_loc=legend_loc)
     ax.set_xlim(*xlim)
     if ylim is not None:
@@ -36,6 +61,18 @@ def spanwise_curves(curves, ylabel, title=None, ax=None, xlim=(0.0, 1.0), ylim=N
 
 
 def collective_colors(n):
+    """``n`` colours from the viridis map (one per collective of a performance map).
+
+    Parameters
+    ----------
+    n : int
+        Number of colours.
+
+    Returns
+    -------
+    list of tuple
+        RGBA colours, at least one.
+    """
     import matplotlib
 
     cmap = matplotlib.colormaps["viridis"]
@@ -44,8 +81,38 @@ def collective_colors(n):
 
 def map_curves(x, values, collectives, ylabel, title=None, ax=None, xlabel=LAMBDA_LABEL, ylim=None,
                label_fmt=r"$\theta_0$ = {:.0f}$^\circ$", style=None, legend_loc="best"):
-    """One curve per collective: values[i, j] against x[j] (NaN gaps are left blank); ``legend_loc``
-    a matplotlib location or "outside" (beside the axes)."""
+    """One curve per collective of a performance map: values[i, j] against x[j] (NaN gaps are left blank).
+
+    Parameters
+    ----------
+    x : array_like
+        Horizontal values, shape (m,) (default label: tip speed ratio lambda_inf [-]).
+    values : array_like
+        Shape (n, m): row i at collective i.
+    collectives : sequence of float
+        Collective pitch of each row [rad] (labelled in degrees).
+    ylabel : str
+        Vertical-axis label.
+    title : str, optional
+        Axes title (None: none).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    xlabel : str, optional
+        Horizontal-axis label.
+    ylim : tuple of float, optional
+        Vertical range (None: automatic).
+    label_fmt : str, optional
+        Format of each curve's label, given the collective in degrees.
+    style : dict, optional
+        ``ax.plot`` keywords overriding the default (colour from viridis, small dots).
+    legend_loc : str, optional
+        A matplotlib location or "outside" (beside the axes, never over the peaks).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     cols = collective_colors(len(collectives))
     for i, th in enumerate(collectives):
@@ -68,7 +135,30 @@ def map_curves(x, values, collectives, ylabel, title=None, ax=None, xlabel=LAMBD
 
 
 def fm_curves(curves, xlabel, title=None, ax=None, ylim=(0.0, 1.0), hlines=(), legend_loc="lower right"):
-    """Figure-of-merit curves: (x, FM, label, style)."""
+    """Figure-of-merit curves with optional horizontal reference lines.
+
+    Parameters
+    ----------
+    curves : list of tuple
+        (x, FM, label, style dict).
+    xlabel : str
+        Horizontal-axis label (e.g. the thrust coefficient).
+    title : str, optional
+        Axes title (None: none).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    ylim : tuple of float, optional
+        FM range [-].
+    hlines : sequence of tuple, optional
+        (FM, text): a dotted horizontal line labelled ``text``.
+    legend_loc : str, optional
+        Matplotlib legend location.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = xy_curves(curves, (), _ax(ax), xlabel, "Figure of merit, FM", title, legend_loc=legend_loc)
     ax.set_ylim(*ylim)
     ax.set_xlim(left=0)
@@ -81,8 +171,28 @@ def fm_curves(curves, xlabel, title=None, ax=None, ylim=(0.0, 1.0), hlines=(), l
 def design_comparison(r, designs, cl_limit=None, title=None, condition="hover"):
     """Three stacked panels for optimiser comparisons: pitch [deg], chord/R, and cl at a condition.
 
-    designs: list of dicts with keys label, style, pitch_upper, pitch_lower, chord_upper,
-    chord_lower (over R) and optionally cl_upper, cl_lower (at the hover condition) and r_cl."""
+    Equal upper and lower chords are drawn as one line labelled "upper = lower".
+
+    Parameters
+    ----------
+    r : array_like
+        Radial stations r/R [-] of the pitch and chord.
+    designs : list of dict
+        Keys ``label``, ``style`` (``ax.plot`` keywords), ``pitch_upper``, ``pitch_lower`` [rad],
+        ``chord_upper``, ``chord_lower`` (c/R [-]) and optionally ``cl_upper``, ``cl_lower`` [-] (at
+        the condition) on the stations ``r_cl`` (default ``r``).
+    cl_limit : sequence of tuple, optional
+        (cl, text): dotted horizontal lines on the cl panel (e.g. Cl_max).
+    title : str, optional
+        Title of the top panel.
+    condition : str, optional
+        Name of the condition in the axis labels ("hover").
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The three-panel figure.
+    """
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(3, 1, figsize=(6.6, 9.6), sharex=True)
@@ -121,7 +231,32 @@ def design_comparison(r, designs, cl_limit=None, title=None, condition="hover"):
 def efficiency_comparison(x, curves, ylabel, title=None, ax=None, ylim=(0.0, 1.0), reference=None, diff_ax=None):
     """Curves (x, y, label, style) of an efficiency against tip speed ratio. With ``reference`` (the
     index of one curve) and ``diff_ax``, the differences to that curve are drawn there as well
-    (curves a few points apart are hard to tell apart on the full scale)."""
+    (curves a few points apart are hard to tell apart on the full scale).
+
+    Parameters
+    ----------
+    x : array_like
+        Unused (each curve carries its own x); kept for the callers.
+    curves : list of tuple
+        (x, efficiency, label, style dict), x the tip speed ratio lambda_inf [-].
+    ylabel : str
+        Vertical-axis label.
+    title : str, optional
+        Axes title (None: none).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    ylim : tuple of float, optional
+        Efficiency range [-].
+    reference : int, optional
+        Index in ``curves`` of the curve the differences are taken to.
+    diff_ax : matplotlib.axes.Axes, optional
+        Axes for the differences (with ``reference``; None: not drawn).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The main axes.
+    """
     ax = xy_curves([(xx, y, lab, st) for xx, y, lab, st in curves], (), _ax(ax), LAMBDA_LABEL, ylabel, title,
                    legend_loc="lower right")
     ax.set_ylim(*ylim)

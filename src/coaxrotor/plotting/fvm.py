@@ -29,7 +29,28 @@ def wake_side_view(wake, ax=None, title=None, free_only=False, show_root=True, a
     """Side view (x-z plane, lengths over R) of the trailed filaments, coloured by rotor, with the
     rotor planes. ``azimuth_window`` (deg): only markers within +-window of the x-z plane (both
     sides), which shows the tip-vortex cross-sections like a flow-visualisation slice; None draws
-    the whole filaments projected."""
+    the whole filaments projected.
+
+    Parameters
+    ----------
+    wake : WakeGeometry
+        A wake snapshot (:class:`~coaxrotor.fvm.results.WakeGeometry`; positions [m], shown over R).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    title : str, optional
+        Axes title (None: none).
+    free_only : bool, optional
+        Only the free part of the wake (ages up to ``wake.free_ages``); False: the far wake too.
+    show_root : bool, optional
+        Draw the inboard (root and intermediate) filaments as well as the tip vortices.
+    azimuth_window : float, optional
+        Half-width of the slice about the x-z plane [deg] (None: whole filaments projected).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     R = wake.radius
     single = len(wake.rotor_planes) == 1
@@ -65,8 +86,28 @@ def wake_side_view(wake, ax=None, title=None, free_only=False, show_root=True, a
 
 
 def wake_3d(wake, ax=None, title=None, free_only=True, elevation=18.0, azimuth=-60.0):
-    """Perspective view of the trailed filaments and blades (lengths over R). ``ax`` must be a 3-D
-    Axes (``projection="3d"``) if given."""
+    """Perspective view of the trailed filaments and blades (lengths over R).
+
+    Parameters
+    ----------
+    wake : WakeGeometry
+        A wake snapshot (:class:`~coaxrotor.fvm.results.WakeGeometry`; positions [m], shown over R).
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        A 3-D axes (``projection="3d"``) to draw on (None: a new figure and 3-D axes).
+    title : str, optional
+        Axes title (None: none).
+    free_only : bool, optional
+        Only the free part of the wake (default True).
+    elevation : float, optional
+        View elevation [deg].
+    azimuth : float, optional
+        View azimuth [deg].
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes drawn on.
+    """
     ax = _ax(ax, projection="3d", figsize=(6.4, 6.4))
     R = wake.radius
     single = len(wake.rotor_planes) == 1
@@ -104,8 +145,28 @@ def tip_vortex_trajectory(wake, ax=None, title=None, revolutions=None, one_blade
     """Radius against axial position of every tip vortex (both over R), coloured by rotor, with the
     rotor planes: the wake contraction. ``revolutions`` limits the wake age shown; ``one_blade``
     draws only the first blade's tip vortex of each rotor (readable for many blades), with a
-    marker at every completed revolution of wake age; ``legend_loc`` a matplotlib location or
-    "below" (outside the axes)."""
+    marker at every completed revolution of wake age.
+
+    Parameters
+    ----------
+    wake : WakeGeometry
+        A wake snapshot (:class:`~coaxrotor.fvm.results.WakeGeometry`; positions [m], shown over R).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    title : str, optional
+        Axes title (None: none).
+    revolutions : float, optional
+        Wake age shown [revolutions] (None: the whole free wake).
+    one_blade : bool, optional
+        Only blade 0's tip vortex of each rotor, with a dot at every revolution of age.
+    legend_loc : str, optional
+        A matplotlib location or "below" (outside the axes).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     R = wake.radius
     single = len(wake.rotor_planes) == 1
@@ -146,7 +207,28 @@ def tip_vortex_trajectory(wake, ax=None, title=None, revolutions=None, one_blade
 
 
 def spanwise_curves(curves, ylabel, ax=None, title=None, xlim=(0.0, 1.0), vlines=()):
-    """Spanwise distributions: ``curves`` is a list of (r, values, label, style dict)."""
+    """Spanwise distributions with optional dotted vertical lines.
+
+    Parameters
+    ----------
+    curves : list of tuple
+        (r, values, label, style dict), r the radial station r/R [-].
+    ylabel : str
+        Vertical-axis label.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    title : str, optional
+        Axes title (None: none).
+    xlim : tuple of float, optional
+        Range of r [-].
+    vlines : sequence of float, optional
+        r of dotted vertical lines (e.g. the wake boundary r_c).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for r, v, label, style in curves:
         ax.plot(r, v, label=label, **style)
@@ -165,8 +247,23 @@ def spanwise_curves(curves, ylabel, ax=None, title=None, xlim=(0.0, 1.0), vlines
 def performance_polar(solutions_by_label, measured=(), ax=None, title=None):
     """Thrust against power (the paper's axes: CP horizontal, CT vertical).
 
-    ``solutions_by_label``: {label: (list of FVMSolution, style dict)} drawn as lines through the
-    solutions' (CP, CT); ``measured``: list of (CT array, CP array, label, marker, color)."""
+    Parameters
+    ----------
+    solutions_by_label : dict
+        label -> (list of FVMSolution, style dict), drawn as lines through the solutions' (CP, CT)
+        [-] (solutions with a non-finite CP left out).
+    measured : list of tuple, optional
+        (CT array, CP array, label, marker, color), drawn as open markers.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    title : str, optional
+        Axes title (None: none).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for label, (sols, style) in solutions_by_label.items():
         ok = [s for s in sols if np.isfinite(s.CP)]
@@ -185,7 +282,22 @@ def performance_polar(solutions_by_label, measured=(), ax=None, title=None):
 
 
 def convergence_history(solution, ax=None, title=None):
-    """Revolution-averaged CT of every rotor during the time march (and the trim target)."""
+    """Revolution-averaged CT of every rotor during the time march (and the system and the trim target).
+
+    Parameters
+    ----------
+    solution : FVMSolution
+        A free-wake solution (its rotors' ``CT_history`` and ``target_CT``).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    title : str, optional
+        Axes title (None: none).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     single = len(solution.rotors) == 1
     for i, r in enumerate(solution.rotors):
@@ -207,7 +319,26 @@ def convergence_history(solution, ax=None, title=None):
 
 
 def refinement(steps_deg, errors_by_label, ax=None, title=None, reference_orders=(1, 2)):
-    """Error against step size on log axes with reference slopes (step-refinement studies)."""
+    """Error against step size on log axes with reference slopes (step-refinement studies).
+
+    Parameters
+    ----------
+    steps_deg : array_like
+        Step sizes Delta psi = Delta zeta [deg].
+    errors_by_label : dict
+        label -> maximum marker-position errors at ``steps_deg`` (in the unit of the study, e.g. over R).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    title : str, optional
+        Axes title (None: none).
+    reference_orders : sequence of int, optional
+        Orders p of the dotted reference lines error ~ step^p (from the largest error at the first step).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     steps = np.asarray(steps_deg, dtype=float)
     for label, err in errors_by_label.items():

@@ -13,10 +13,24 @@ MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
 
 
 def performance_panels(axes, sweeps, measured=(), title=None):
-    """CT_prop, CP_prop and efficiency against J on three axes.
+    """CT_prop, CP_prop and efficiency against J on three axes (propeller conventions, n in rev/s).
 
-    sweeps: [(PropellerSweep, label, color)] predicted curves; measured: [(points, label, color,
-    marker)] with ``points`` a list of MeasuredPropellerPoint."""
+    Parameters
+    ----------
+    axes : sequence of matplotlib.axes.Axes
+        Three axes: CT_prop, CP_prop, efficiency.
+    sweeps : list of tuple
+        Predicted curves (PropellerSweep, label, color); efficiency blank where CT_prop <= 0.
+    measured : list of tuple, optional
+        (points, label, color, marker), ``points`` a list of MeasuredPropellerPoint.
+    title : str, optional
+        Title over the middle panel (None: none).
+
+    Returns
+    -------
+    sequence of matplotlib.axes.Axes
+        ``axes``.
+    """
     ax_ct, ax_cp, ax_eta = axes
     for sw, label, color in sweeps:
         ok = np.isfinite(sw.CT_prop)
@@ -47,7 +61,26 @@ def performance_panels(axes, sweeps, measured=(), title=None):
 
 
 def efficiency_comparison(curves, ax=None, xlabel="Advance ratio J = V/(nD)", title=None, ylim=(0.0, 1.0)):
-    """Efficiency curves: [(x, eta, label, style dict)]."""
+    """Propulsive-efficiency curves.
+
+    Parameters
+    ----------
+    curves : list of tuple
+        (x, eta, label, style dict), eta the efficiency [-].
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    xlabel : str, optional
+        Horizontal-axis label (default the advance ratio J).
+    title : str, optional
+        Axes title (None: none).
+    ylim : tuple of float, optional
+        Efficiency range (None or empty: automatic).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     for x, eta, label, style in curves:
         ax.plot(x, eta, label=label, **style)
@@ -65,7 +98,22 @@ def efficiency_comparison(curves, ax=None, xlabel="Advance ratio J = V/(nD)", ti
 def contra_swirl(result, ax=None, title=None):
     """Swirl along the span of a contra-rotating pair (a CoaxialResult, front = upper): left by the
     front rotor (2 u_t), arriving at the rear rotor, and left behind the rear rotor (all in Omega R
-    units, positive in the front rotor's sense)."""
+    units, positive in the front rotor's sense).
+
+    Parameters
+    ----------
+    result : CoaxialResult
+        The pair's solution (front = upper, rear = lower).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (None: a new figure and axes).
+    title : str, optional
+        Axes title (None: none).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _ax(ax)
     # drawn wide under the arriving swirl: with little contraction the two nearly coincide
     ax.plot(result.upper.r, result.upper_outgoing_swirl, "-", color="tab:red", lw=3.0, alpha=0.5,
@@ -84,7 +132,26 @@ def contra_swirl(result, ax=None, title=None):
 
 
 def curve_family(ax, curves, points=(), xlabel="", ylabel="", title=None):
-    """Generic x-y family: curves [(x, y, label, style)], points [(x, y, label, marker, color)]."""
+    """Generic x-y family of curves and small open-marker points.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes to draw on.
+    curves : list of tuple
+        (x, y, label, style dict).
+    points : list of tuple, optional
+        (x, y, label, marker, color).
+    xlabel, ylabel : str, optional
+        Axis labels.
+    title : str, optional
+        Axes title (None: none).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     for x, y, label, style in curves:
         ax.plot(x, y, label=label, **style)
     for x, y, label, marker, color in points:
@@ -100,7 +167,30 @@ def curve_family(ax, curves, points=(), xlabel="", ylabel="", title=None):
 
 
 def error_bars(ax, names, values, floor=None, ylabel="", title=None, color="tab:blue"):
-    """Bar chart of RMS errors per data set with an optional floor line."""
+    """Bar chart of RMS errors per data set with an optional floor line (non-finite values drawn as 0).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes to draw on.
+    names : sequence of str
+        Data-set names (the bars' labels).
+    values : array_like
+        RMS error of each data set (in the unit of ``ylabel``, e.g. % of the measured value).
+    floor : float, optional
+        Height of the dashed "issue 6 floor" line (None: none).
+    ylabel : str, optional
+        Vertical-axis label.
+    title : str, optional
+        Axes title (None: none).
+    color : str, optional
+        Bar colour.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     x = np.arange(len(names))
     vals = np.asarray(values, dtype=float)
     ax.bar(x, np.where(np.isfinite(vals), vals, 0.0), color=color)

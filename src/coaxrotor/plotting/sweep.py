@@ -13,7 +13,28 @@ def plot_sweep(ds, metric: str, x: str | None, y: str | None = None, path=None):
     Grid sweeps: a colour map over (x, y), the other axes reduced by their best value of the metric
     (the envelope: what the design space can reach at each (x, y)) and said so in the title;
     only ``x``: one line per value of the next axis. Sampled sweeps: the points coloured by the
-    metric. Unconverged points are left out (blank). Returns the figure (written to ``path``)."""
+    metric. Unconverged points are left out (blank).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The sweep's results (:func:`coaxrotor.sweep` output: axes as dimensions or sample
+        coordinates, outputs as variables with a ``units`` attribute, a ``converged`` mask and a
+        ``sampling`` attribute "grid" or sampled).
+    metric : str
+        Output variable to show (KeyError when the sweep has none of that name).
+    x : str
+        Axis along the horizontal.
+    y : str, optional
+        Axis along the vertical (a colour map); None: a line plot of the metric.
+    path : str or path-like, optional
+        Where to write the figure (None: not written).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (closed: written, not shown).
+    """
     if metric not in ds:
         raise KeyError(f"metric {metric!r} is not an output of the sweep (outputs: {', '.join(ds.data_vars)})")
     v = ds[metric].where(ds["converged"])
