@@ -16,7 +16,22 @@ class UserError(Exception):
 
 def output_folder(args_out, case_path, suffix: str = "") -> Path:
     """The output folder (``--out`` or the case file's name without .toml, plus ``suffix``),
-    checked before any computation."""
+    checked before any computation.
+
+    Parameters
+    ----------
+    args_out : str or None
+        The ``--out`` option (None or empty: derived from ``case_path``).
+    case_path : str or path-like
+        The case file.
+    suffix : str, optional
+        Appended to the case file's stem ("_fvm", "_design").
+
+    Returns
+    -------
+    pathlib.Path
+        The folder, checked usable (:func:`coaxrotor.io.writers.check_output_folder`; UserError otherwise).
+    """
     from ..io.writers import check_output_folder
 
     p = Path(case_path)

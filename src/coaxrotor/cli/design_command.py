@@ -26,6 +26,18 @@ from .common import UserError, output_folder
 
 
 def add_parser(subparsers):
+    """Register the ``design`` subcommand.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The subparsers of the ``coaxrotor`` parser.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The subcommand's parser.
+    """
     p = subparsers.add_parser("design", help="multi-point optimisation of twist and chord of a coaxial proprotor")
     p.add_argument("case", nargs="?", help="design case file (TOML); see --init")
     p.add_argument("--out", help="output folder (default: the case file's name without .toml, plus _design)")
@@ -87,6 +99,20 @@ def _figures(case, res, start_design, outputs):
 
 
 def cmd_design(args) -> int:
+    """`coaxrotor design`: optimise a design case and write the designed case files, tables and figures
+    (module docstring); with ``--init``, write the annotated MTR example design case instead.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options: ``case``, ``out``, ``init``, ``force`` and ``no_progress``.
+
+    Returns
+    -------
+    int
+        Exit status: 0, or 1 when no feasible design was found (the least infeasible one is written).
+        Errors the user can fix raise (UserError, CaseError, ...) and :func:`coaxrotor.cli.main.main` turns them into exit status 2.
+    """
     from ..io.design_case import TEMPLATE, designed_case_text, load_design_case
     from ..io.writers import atomic_write_text, provenance_lines
 

@@ -39,7 +39,20 @@ def _user_key(table: dict, name: str) -> str:
 def fvm_settings_from_table(path: str, table: dict):
     """FVMSettings from a case file's [fvm] table (:meth:`FVMSettings.from_mapping`); errors as one
     line naming the file and the key as the user wrote it (angles given in degrees quoted in
-    degrees), and a conflict with a default the user did not write says so."""
+    degrees), and a conflict with a default the user did not write says so.
+
+    Parameters
+    ----------
+    path : str
+        The case file (named in the errors).
+    table : dict
+        The case file's ``[fvm]`` table (keys as the user wrote them; ``quick`` is accepted).
+
+    Returns
+    -------
+    FVMSettings
+        The free-wake settings (CaseError on a bad key or value).
+    """
     from .._validation import InputError
     from ..fvm import FVMSettings
     from ..io.case import CaseError, _err, _field_types, check_setting_types
@@ -87,7 +100,27 @@ def fvm_settings_from_table(path: str, table: dict):
 
 
 def check_fvm_size(path: str, case, settings, table: dict):
-    """Reject a free-wake problem too large to hold (estimated before anything is allocated)."""
+    """Reject a free-wake problem too large to hold (estimated before anything is allocated).
+
+    The wake may hold at most :data:`MAX_WAKE_MARKERS` markers: (blades x (trailed filaments + 1)) x
+    (steps per revolution x wake revolutions + 1).
+
+    Parameters
+    ----------
+    path : str
+        The case file (named in the error).
+    case : Case
+        The loaded case (its rotor(s) give the blade counts).
+    settings : FVMSettings
+        The free-wake settings.
+    table : dict
+        The case file's ``[fvm]`` table (the error names the key the user wrote).
+
+    Raises
+    ------
+    CaseError
+        When the wake would be too large.
+    """
     from ..io.case import CaseError
 
     rotors = [case.rotor.upper, case.rotor.lower] if case.kind == "coaxial" else [case.rotor]
@@ -105,6 +138,22 @@ def check_fvm_size(path: str, case, settings, table: dict):
 
 
 def cmd_fvm(args) -> int:
+    """`coaxrotor fvm`: free-vortex wake run of every point of a case file, with a progress bar per point.
+
+    Trims to each CT (mode "thrust") or runs the fixed collectives; prints one line per point and
+    writes points.csv, spanwise.csv and (unless ``--no-vtk``) wake_<point>.vtp with a run.json manifest.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options: ``case``, ``out`` (default ``<case>_fvm``), ``azimuth_step_deg``
+        (overrides the case's step, 0.5-30 deg), ``no_vtk`` and ``quiet``.
+
+    Returns
+    -------
+    int
+        Exit status 0 (also when a point did not converge: see its message). Errors the user can fix raise (UserError, CaseError, ...) and :func:`coaxrotor.cli.main.main` turns them into exit status 2.
+    """
     from tqdm import tqdm
 
     from ..fvm import solve_fvm, trim_fvm
@@ -177,6 +226,13 @@ def cmd_fvm(args) -> int:
 
 
 def add_parser(sub):
+    """Register the ``fvm`` subcommand.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``coaxrotor`` parser.
+    """
     p = sub.add_parser("fvm", help="free-vortex wake run of a case file (trim or fixed collectives), with VTK wakes")
     p.add_argument("case")
     p.add_argument("--out", help="output folder (default: <case>_fvm)")

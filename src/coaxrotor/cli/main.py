@@ -25,6 +25,18 @@ PROGRESS_MIN_POINTS = 20  # `run` shows a progress bar for sweeps of at least th
 
 # ---------------------------------------------------------------------------------------------
 def cmd_reproduce(args) -> int:
+    """`coaxrotor reproduce`: write the paper's tables and figures, the validation table and an index page.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options: ``out`` (the output folder) and ``full`` (longer, finer runs).
+
+    Returns
+    -------
+    int
+        Exit status 0 (an unusable ``--out``: exit status 2).
+    """
     from ..io.writers import check_output_folder
     from ..reproduce import reproduce
 
@@ -41,6 +53,18 @@ def cmd_reproduce(args) -> int:
 
 
 def cmd_init(args) -> int:
+    """`coaxrotor init`: write the annotated example case file (Harrington rotor 1 coaxial).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options: ``path`` (default case.toml) and ``force`` (overwrite).
+
+    Returns
+    -------
+    int
+        Exit status 0 (an existing file without ``--force``: exit status 2).
+    """
     from ..io.case import TEMPLATE
     from ..io.writers import atomic_write_text
 
@@ -53,7 +77,22 @@ def cmd_init(args) -> int:
 
 
 def progress_bar(total: int, desc: str, disable: bool = False):
-    """The progress bar of the long commands (tqdm on stderr, as `coaxrotor fvm` shows it)."""
+    """The progress bar of the long commands (tqdm on stderr, as `coaxrotor fvm` shows it).
+
+    Parameters
+    ----------
+    total : int
+        Number of points.
+    desc : str
+        Label in front of the bar.
+    disable : bool, optional
+        No bar (a context manager that does nothing visible).
+
+    Returns
+    -------
+    tqdm.tqdm
+        The bar (use as a context manager, ``update(1)`` per point).
+    """
     from tqdm import tqdm
 
     return tqdm(total=total, desc=desc, unit="pt", file=sys.stderr, leave=False, disable=disable)
@@ -216,6 +255,20 @@ def _write_netcdf(path, ds):
 
 
 def cmd_run(args) -> int:
+    """`coaxrotor run`: solve every point of a case file (BEMT), print a table and write points.csv,
+    spanwise.csv (up to ``--spanwise-limit`` points) and sweep.nc with a run.json manifest.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options: ``case``, ``out``, ``preset``, ``spanwise_limit`` and ``quiet``.
+
+    Returns
+    -------
+    int
+        Exit status 0 (points that did not converge are reported on stderr). Errors in the case
+        file or options: exit status 2.
+    """
     import warnings
 
     from ..io.case import CaseWarning, load_case
@@ -338,7 +391,19 @@ def _fmt(x, spec):
 
 
 def cmd_validate_stand(args) -> int:
-    """`validate` for test-stand files (:mod:`coaxrotor.io.stand`)."""
+    """`validate` for test-stand files (:mod:`coaxrotor.io.stand`): per-point errors and RMS per group.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``validate``: ``rotor`` (built-in Harrington rotor or a case file),
+        ``data``, ``fidelity``, ``preset``, ``mode``, ``group_by``, ``rpm`` and ``json``.
+
+    Returns
+    -------
+    int
+        Exit status 0 (errors the user can fix raise: exit status 2).
+    """
     import warnings
 
     from ..io.case import CaseWarning, load_case
@@ -422,6 +487,24 @@ def cmd_validate_stand(args) -> int:
 
 
 def cmd_validate(args) -> int:
+    """`coaxrotor validate`: compare the model with measured points and print errors and RMS.
+
+    Propeller-format files (J, CT, CP) go to :func:`coaxrotor.cli.propeller_command.validate`,
+    test-stand files (or ``--mode``/``--group-by``/``--rpm``, or a single-rotor case) to
+    :func:`cmd_validate_stand`; Harrington-format files (configuration, tip_speed_ft_s, CT, CP) are
+    compared here: CP at the measured CT, RMS per configuration and rotors running.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options: ``rotor``, ``data``, ``fidelity``, ``preset``, ``json`` (and ``mode``,
+        ``group_by``, ``rpm`` for the test-stand path).
+
+    Returns
+    -------
+    int
+        Exit status 0 (a missing or malformed file, a bad ``--rotor``: exit status 2).
+    """
     from ..io.measurements import read_measurements
 
     _check_data_file(args.data)
@@ -498,6 +581,18 @@ def cmd_validate(args) -> int:
 
 
 def cmd_presets(args) -> int:
+    """`coaxrotor presets`: print the named BEMT physics presets.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options (none read).
+
+    Returns
+    -------
+    int
+        Exit status 0.
+    """
     from ..bemt.presets import describe_presets
 
     print(describe_presets())
@@ -506,6 +601,13 @@ def cmd_presets(args) -> int:
 
 # ---------------------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
+    """The ``coaxrotor`` argument parser with every subcommand (each sets ``func`` to its command).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser.
+    """
     p = argparse.ArgumentParser(prog="coaxrotor", description="Coaxial rotor aerodynamics: momentum theory, BEMT, "
                                 "trims and metrics (Leishman & Ananthan 2006).")
     from .. import __version__
@@ -569,6 +671,19 @@ def _one_line(e) -> str:
 
 
 def main(argv=None) -> int:
+    """Run the ``coaxrotor`` command: parse ``argv`` and call the subcommand.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (None: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: the command's (0, or 1 for an infeasible design), 2 for an error the user can
+        fix (one line on stderr), 130 on Ctrl-C.
+    """
     from ..io.case import CaseError
     from ..io.measurements import DataFileError
 
@@ -592,6 +707,7 @@ def _terminate(signum, frame):  # SIGTERM: unwind like Ctrl-C, so temporaries ar
 
 
 def entry_point():  # console script
+    """The console script: :func:`main` with SIGTERM unwinding like Ctrl-C (exit status 143); exits the process."""
     import signal
 
     try:

@@ -122,7 +122,19 @@ def _read_points(args, model):
 
 
 def validate(args) -> int:
-    """Run the comparison and print it (a table, or one JSON object with ``--json``)."""
+    """Run the comparison and print it (a table, or one JSON object with ``--json``).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options of ``validate``: ``rotor`` (a built-in propeller or a single-rotor case
+        file), ``data``, and when present ``fidelity``, ``preset``, ``rpm`` and ``json``.
+
+    Returns
+    -------
+    int
+        Exit status 0 (no comparable points, a bad ``--rotor`` or data file: exit status 2).
+    """
     from ..propeller.reference import read_propeller_measurements
     from ..propeller.validation import compare_propeller
 

@@ -12,6 +12,13 @@ from __future__ import annotations
 
 
 def add_parser(sub):
+    """Register the ``sweep`` subcommand.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``coaxrotor`` parser.
+    """
     p = sub.add_parser("sweep", help="design-space sweep of a case file over axes (grid, LHS, Sobol) on Dask")
     p.add_argument("sweep", help="sweep file (TOML: [sweep] case = ..., [axes], optional [figure])")
     p.add_argument("--out", required=True, help="output folder (sweep.zarr, summary.json, figure); resumed if it "
@@ -25,6 +32,19 @@ def add_parser(sub):
 
 
 def run(args) -> int:
+    """`coaxrotor sweep`: run a sweep file into ``--out`` (resuming finished chunks) and print its summary.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options: ``sweep`` (the sweep file), ``out``, ``scheduler``, ``workers``,
+        ``restart`` and ``no_progress``.
+
+    Returns
+    -------
+    int
+        Exit status 0 (a bad sweep file or option raises SweepError: exit status 2).
+    """
     from pathlib import Path
 
     from ..sweep import load_sweep, run_sweep
