@@ -99,13 +99,39 @@ TOP_KEYS = {"case", "blade", "coaxial", "solver", "design"}
 class DesignCase:
     """A parsed design case file.
 
-    ``template`` is the planform family of both rotors (the design replaces twist and chord),
-    ``settings`` the BEMT options, ``conditions`` the flight conditions in file order and
-    ``parameterisation`` the design variables and their bounds. ``start`` names the starting design
-    ("hybrid", "ideal" or "template") with ``hybrid_weight`` the hover ideal's weight in the hybrid;
-    ``cl_margin`` is the margin below cl_max held on every annulus, ``cl_max`` and ``solidity`` the
-    optional overrides (None: the section's cl_max, the template's solidity). ``raw`` and
-    ``raw_conditions`` are the file's tables as read (for writing the designed case files)."""
+    Parameters
+    ----------
+    path : str
+        The design case file.
+    name : str
+        The case's name (``case.name``).
+    template : CoaxialRotor
+        The planform family of both rotors (the design replaces twist and chord).
+    settings : BEMTSettings
+        The BEMT options.
+    conditions : tuple of DesignCondition
+        The flight conditions, in file order.
+    parameterisation : Parameterisation
+        The design variables and their bounds.
+    start : str
+        The starting design: "hybrid", "ideal" or "template".
+    hybrid_weight : float
+        The hover ideal's weight in the hybrid start [-].
+    cl_margin : float
+        Margin below cl_max held on every annulus [-].
+    cl_max : float or None
+        Override of the section's cl_max [-] (None: the section's).
+    solidity : float or None
+        Thrust-weighted solidity per rotor to hold [-] (None: the template's).
+    require_improvement : bool
+        Also constrain every condition's metric to at least the start design's.
+    max_iterations : int
+        SLSQP iterations.
+    raw : dict
+        The file's tables as read (for writing the designed case files).
+    raw_conditions : tuple of dict
+        The ``[[design.condition]]`` tables as read.
+    """
 
     path: str
     name: str
@@ -126,7 +152,18 @@ class DesignCase:
 
 # ---------------------------------------------------------------------------------------------
 def load_design_case(path) -> DesignCase:
-    """Parse and check the design case file ``path`` (errors: :class:`~coaxrotor.io.case.CaseError`)."""
+    """Parse and check the design case file ``path`` (errors: :class:`~coaxrotor.io.case.CaseError`).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The design case file (TOML; :data:`TEMPLATE` shows every key).
+
+    Returns
+    -------
+    DesignCase
+        The parsed case.
+    """
     path = str(path)
     raw = read_toml(path)
     check_keys(path, raw, TOP_KEYS, "")
@@ -233,7 +270,22 @@ def load_design_case(path) -> DesignCase:
 def designed_case_text(case: DesignCase, result, index: int) -> str:
     """A `coaxrotor run` case file (TOML text) of the optimised blade of ``result`` (an
     :class:`~coaxrotor.design.optimize.OptimisationResult`), flown at condition ``index`` of ``case``
-    (a thrust trim to its CT at torque balance)."""
+    (a thrust trim to its CT at torque balance).
+
+    Parameters
+    ----------
+    case : DesignCase
+        The design case (its raw tables are carried over).
+    result : OptimisationResult
+        The optimiser's result (its ``coaxial``: the designed blades).
+    index : int
+        Index of the condition in ``case.conditions``.
+
+    Returns
+    -------
+    str
+        The case file's TOML text.
+    """
     import tomli_w
 
     raw = case.raw
