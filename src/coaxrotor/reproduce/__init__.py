@@ -47,7 +47,25 @@ def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | Non
     hidden staging folder inside ``out_dir`` (``.reproduce.<pid>-<random>.staging``), and only when
     every study has finished are the files moved into place together, the manifest ``run.json``
     written last. An error or an interrupt (Ctrl-C, SIGTERM) leaves the previous set as it was; the
-    staging folder of a killed run is removed by the next run into the folder."""
+    staging folder of a killed run is removed by the next run into the folder.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The output folder (created if missing; removed again if nothing was committed).
+    quick : bool, optional
+        The shorter grids of the expensive studies (the CLI's default; ``--full``: False).
+    progress : callable, optional
+        Receives one line (str) per finished group (None: silent).
+    include_extras : bool, optional
+        Also the free-wake, design and propeller studies (:data:`STUDIES`); False: only the BEMT
+        studies.
+
+    Returns
+    -------
+    Report
+        The items written (in index order) and the summary notes, ``out`` set to ``out_dir``.
+    """
     out = Path(out_dir)
     created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)

@@ -51,6 +51,15 @@ def _set_color(key):
 
 # ---------------------------------------------------------------------------------------------
 def table_1(rep: Report):
+    """The paper's Table 1: minimum induced power factors of a coaxial from the appendix equations (A1-A25).
+
+    Writes table1.csv and table1.md.
+
+    Parameters
+    ----------
+    rep : Report
+        The report: files are written into ``rep.out`` and the entry added to it.
+    """
     rows = table1()
     header = ["case", "description", "v_l/v_u", "kappa_int (Table 1, appendix ratio)",
               "P_i/(2 P_i iso at W/2)", "P_i/(P_i iso at own thrusts)", "CTu/CTl"]
@@ -67,7 +76,16 @@ def table_1(rep: Report):
 
 
 def figs_4_5(rep: Report):
-    """Momentum theory (Eqs. 21-22) against Harrington, with the paper's and our fitted constants."""
+    """Figs. 4-5: momentum theory (Eqs. 21-22) against Harrington rotors 1 and 2, with the paper's
+    constants (kappa 1.1, kappa_int 1.26, Cd0 0.011) and constants fitted to each rotor's data.
+
+    Writes fig04/fig05 .png and .csv and a note with the fitted constants.
+
+    Parameters
+    ----------
+    rep : Report
+        The report: files are written into ``rep.out`` and the entry added to it.
+    """
     for fig_no, rotor in ((4, 1), (5, 2)):
         sets = _measured(rotor)
         sigma = H.SOLIDITY[rotor]
@@ -133,7 +151,16 @@ def _bemt_curves(rotor_no, fidelity, settings):
 
 
 def figs_6_7_20_21_22(rep: Report, settings: BEMTSettings):
-    """BEMT against Harrington (polars and FM) for both fidelities."""
+    """Figs. 6-7 (CT against CP) and 20-21 (FM, Coleman's Eq. 23) of BEMT against Harrington rotors 1
+    and 2 for both fidelities ("paper" and "best"), and Fig. 22 (FM on the thrust-sharing Eq. 30, rotor 2).
+
+    Parameters
+    ----------
+    rep : Report
+        The report: files are written into ``rep.out`` and the entry added to it.
+    settings : BEMTSettings
+        Only its ``n_stations`` is used (the fidelities' own presets give the rest).
+    """
     for rotor_no, fig_polar, fig_fm in ((1, 6, 20), (2, 7, 21)):
         data = {fid: _bemt_curves(rotor_no, fid, settings) for fid in ("paper", "best")}
         _, sets, _ = data["paper"]
@@ -248,7 +275,16 @@ def _fig22(rep, data, sets):
 
 
 def fig_8(rep: Report, settings: BEMTSettings):
-    """Induced power factors of rotor 1 against CT/sigma, with and without tip loss."""
+    """Fig. 8: induced power factors of Harrington rotor 1 (paper fidelity, 500 ft/s) against CT/sigma,
+    single and coaxial (torque balance), with and without Prandtl tip loss.
+
+    Parameters
+    ----------
+    rep : Report
+        The report: files are written into ``rep.out`` and the entry added to it.
+    settings : BEMTSettings
+        The BEMT settings; the tip loss is set to "prandtl" and "none" in turn.
+    """
     co = H.harrington_rotor(1, "paper")
     op = H.operating_point(500)
     sigma = co.upper.solidity
@@ -295,7 +331,18 @@ def fig_8(rep: Report, settings: BEMTSettings):
 
 
 def stall_sweep(rep: Report, settings: BEMTSettings):
-    """Hover FM of a coaxial through stall: torque balance at each upper collective (issue: stall)."""
+    """Hover FM of a coaxial through stall: torque balance at each upper collective (issue: stall).
+
+    Harrington rotor 2 (paper planform) with NACA 0012 tables, general-form BEMT, 327 ft/s, upper
+    collectives 3-41 deg.
+
+    Parameters
+    ----------
+    rep : Report
+        The report: files are written into ``rep.out`` and the entry added to it.
+    settings : BEMTSettings
+        Only its ``n_stations`` is used (the fidelities' own presets give the rest).
+    """
     import warnings
 
     from ..airfoils import naca0012
@@ -355,6 +402,19 @@ def stall_sweep(rep: Report, settings: BEMTSettings):
 
 
 def validation_table(rep: Report, settings: BEMTSettings):
+    """The validation error table: RMS and largest CP error [%] of each model against each of
+    Harrington's data sets (all points and the certain markers only), both rotors.
+
+    Models: paper settings, best physics (fitted drag level), best physics unfitted, and best
+    physics with NeuralFoil sections. Writes validation_errors.csv and .md.
+
+    Parameters
+    ----------
+    rep : Report
+        The report: files are written into ``rep.out`` and the entry added to it.
+    settings : BEMTSettings
+        Only its ``n_stations`` is used (the fidelities' own presets give the rest).
+    """
     header = ["rotor", "model", "points", "configuration", "rotors_running", "tip_speed_ft_s", "n",
               "rms_error_percent", "max_abs_error_percent"]
     rows = []

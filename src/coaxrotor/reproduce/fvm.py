@@ -86,7 +86,21 @@ WAKE_HEADER = ["rotor", "blade", "release_r", "age_index", "wake_age_deg", "free
 
 # ----------------------------------------------------------------------------------------- Fig. 9, 12-19
 def harrington_ct0004(ctx: _Ctx):
-    """Trimmed FVM (and BEMT) of Harrington rotor 1 at system CT = 0.004 (cached)."""
+    """Trimmed FVM (and BEMT) of Harrington rotor 1 at system CT = 0.004 (cached).
+
+    The "best" rotor at 500 ft/s, torque balanced; the BEMT trim uses the "paper" BEMT settings.
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag, ``progress`` callback, the figure
+        entries collected (``items``) and a cache shared by the studies.
+
+    Returns
+    -------
+    tuple
+        (CoaxialRotor, FVMSolution, CoaxialResult of the BEMT trim), computed once per context.
+    """
     if "h1" not in ctx.cache:
         from ..cases.harrington import bemt_settings, harrington_rotor, operating_point
         from ..trim import trim_coaxial
@@ -100,6 +114,17 @@ def harrington_ct0004(ctx: _Ctx):
 
 
 def fig_9(ctx: _Ctx):
+    """Fig. 9: the free-vortex wake of Harrington coaxial rotor 1 at CT = 0.004, torque balanced.
+
+    A 3-D view, a side view of the tip-vortex cross-sections and the tip-vortex radius against
+    descent; writes PNG, the marker positions as CSV and the wake as VTK.
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag, ``progress`` callback, the figure
+        entries collected (``items``) and a cache shared by the studies.
+    """
     save_figure, write_csv, provenance_lines = _writers()
     plt = _plt()
     from ..plotting import fvm as P
@@ -140,6 +165,15 @@ SPANWISE = (
 
 
 def figs_12_19(ctx: _Ctx):
+    """Figs. 12-19: spanwise inflow, dCT/dr, dCQ/dr and cl of the upper and lower rotor at
+    CT = 0.004, BEMT against FVM (Harrington rotor 1, torque balance).
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag, ``progress`` callback, the figure
+        entries collected (``items``) and a cache shared by the studies.
+    """
     save_figure, write_csv, provenance_lines = _writers()
     plt = _plt()
     from ..plotting import fvm as P
@@ -179,6 +213,15 @@ def figs_12_19(ctx: _Ctx):
 
 # ----------------------------------------------------------------------------------------- Figs. 10-11
 def figs_10_11(ctx: _Ctx):
+    """Figs. 10-11: FVM trimmed to Harrington's measured thrusts against the measured CT-CP,
+    rotors 1 and 2, coaxial (torque balance) and the lower rotor alone, with the RMS CP error.
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag, ``progress`` callback, the figure
+        entries collected (``items``) and a cache shared by the studies.
+    """
     save_figure, write_csv, provenance_lines = _writers()
     plt = _plt()
     from ..cases.harrington import harrington_rotor, load_measurements, operating_point, usable_measurements
@@ -233,6 +276,15 @@ def figs_10_11(ctx: _Ctx):
 
 # ----------------------------------------------------------------------------------------- Figs. 40-41
 def figs_40_41(ctx: _Ctx):
+    """Figs. 40-41: the free-vortex wake of the MTR coaxial proprotor in hover (CT = 0.016)
+    and axial flight (CT = 0.008, lambda_inf = 0.5), at the ideal designs' BEMT collectives.
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag, ``progress`` callback, the figure
+        entries collected (``items``) and a cache shared by the studies.
+    """
     save_figure, write_csv, provenance_lines = _writers()
     plt = _plt()
     from ..cases import mtr
@@ -287,8 +339,25 @@ def figs_40_41(ctx: _Ctx):
 def wake_length_study(rotor, operating, collectives, lengths, settings: FVMSettings):
     """CT and CP against the wake length (total revolutions), with and without a far wake.
 
-    Returns rows (free revolutions, total revolutions, CT, CP, contraction). ``lengths`` are the
-    free-wake lengths; "with far wake" adds as many revolutions again as a prescribed far wake."""
+    Parameters
+    ----------
+    rotor : Rotor or CoaxialRotor
+        The rotor.
+    operating : OperatingPoint
+        Rotor speed and air.
+    collectives : float or tuple of float
+        Collective(s) [rad] (upper, lower for a coaxial), held fixed.
+    lengths : sequence of float
+        Free-wake lengths [revolutions]; each is run without a far wake and with a prescribed far
+        wake of as many revolutions again.
+    settings : FVMSettings
+        The base settings (wake lengths and revolution limits replaced).
+
+    Returns
+    -------
+    list of list
+        Rows (free revolutions, total revolutions, CT, CP, wake contraction r_c, converged 0/1).
+    """
     rows = []
     for n_free in lengths:
         for far in (0.0, float(n_free)):
@@ -301,6 +370,15 @@ def wake_length_study(rotor, operating, collectives, lengths, settings: FVMSetti
 
 
 def fvm_a_wake_length(ctx: _Ctx):
+    """FVM-A: CT and CP of Harrington coaxial rotor 1 (fixed at its CT = 0.004 collectives)
+    against the free-wake length, with and without a prescribed far wake (:func:`wake_length_study`).
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag, ``progress`` callback, the figure
+        entries collected (``items``) and a cache shared by the studies.
+    """
     save_figure, write_csv, provenance_lines = _writers()
     plt = _plt()
     from ..cases.harrington import harrington_rotor, operating_point
@@ -338,7 +416,22 @@ def fvm_a_wake_length(ctx: _Ctx):
 def pc2b_step_refinement(steps_per_rev=(18, 36, 72, 144), schemes=None):
     """Maximum marker error after one revolution on the canonical problem for each scheme.
 
-    Returns (step sizes [deg], {label: errors})."""
+    The problem is :class:`~coaxrotor.fvm.canonical.PrescribedFieldProblem` (markers released at
+    R = 1 m in an analytic field, exact solution known).
+
+    Parameters
+    ----------
+    steps_per_rev : sequence of int, optional
+        Steps per revolution of each run (step 360/n deg).
+    schemes : dict, optional
+        label -> callable returning a fresh integrator (None: Euler and the predictor-correctors
+        PC2B c = 1/8, 1/16, PC2C, inertial and rotating frame).
+
+    Returns
+    -------
+    tuple
+        (step sizes [deg] as numpy.ndarray, {label: maximum marker position errors [m]}).
+    """
     if schemes is None:
         schemes = {"Euler": lambda: make_integrator("euler"),
                    "PC2B c = 1/8 (published), inertial": lambda: PredictorCorrector(1 / 8),
@@ -362,6 +455,15 @@ def pc2b_step_refinement(steps_per_rev=(18, 36, 72, 144), schemes=None):
 
 
 def fvm_b_step_refinement(ctx: _Ctx):
+    """FVM-B: order of accuracy of the time-marching schemes from :func:`pc2b_step_refinement`
+    (error against step on log axes, observed orders in the caption).
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag, ``progress`` callback, the figure
+        entries collected (``items``) and a cache shared by the studies.
+    """
     save_figure, write_csv, provenance_lines = _writers()
     plt = _plt()
     from ..plotting import fvm as P
@@ -389,7 +491,22 @@ def fvm_b_step_refinement(ctx: _Ctx):
 def reproduce_figures(out_dir: Path, quick: bool = True, progress: Callable[[str], None] | None = None) -> list[dict]:
     """Write the FVM figures (PNG + CSV, wake geometry also as VTK) into ``out_dir``; returns one dict
     per figure with keys figure, title, caption, png, csv (and vtk where written). ``quick`` uses
-    ``FVMSettings.quick()`` and fewer sweep points (about two minutes on a 2-core machine)."""
+    ``FVMSettings.quick()`` and fewer sweep points (about two minutes on a 2-core machine).
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The output folder (created if missing).
+    quick : bool, optional
+        Quick settings and fewer sweep points.
+    progress : callable, optional
+        Receives one line (str) per finished study (None: silent).
+
+    Returns
+    -------
+    list of dict
+        One dict per figure: figure, title, caption, png, csv (and vtk where written).
+    """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     ctx = _Ctx(out, bool(quick), progress)

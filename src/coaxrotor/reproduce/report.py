@@ -12,7 +12,23 @@ from ..io.writers import atomic_write_text, provenance_lines
 
 @dataclass
 class Item:
-    """One entry of the index: a figure (png + csv) or a table (csv + markdown text)."""
+    """One entry of the index: a figure (png + csv) or a table (csv + markdown text).
+
+    Parameters
+    ----------
+    key : str
+        The paper's figure or table it reproduces ("Fig. 8", "Table 1") or the study's name.
+    title : str
+        Heading in the index.
+    caption : str
+        What the entry shows and how it was computed.
+    png : str or None, optional
+        The figure's file name, relative to the output folder.
+    csv : str or None, optional
+        The data file's name, relative to the output folder.
+    markdown : str or None, optional
+        A Markdown table shown in the index.
+    """
 
     key: str
     title: str
@@ -24,18 +40,44 @@ class Item:
 
 @dataclass
 class Report:
-    """What a reproduction wrote: the output folder, its index entries in order and the summary notes."""
+    """What a reproduction wrote: the output folder, its index entries in order and the summary notes.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The output folder.
+    items : list of Item, optional
+        The index entries, in order.
+    notes : list of str, optional
+        The summary lines (RMS errors, warnings, studies without input data).
+    """
 
     out: Path
     items: list[Item] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
     def add(self, item: Item):
+        """Append ``item`` (an :class:`Item`) to the index entries."""
         self.items.append(item)
 
 
 def markdown_table(header, rows, fmt="{:.4f}") -> str:
-    """A Markdown table of ``rows`` under ``header``; floats formatted with ``fmt``."""
+    """A Markdown table of ``rows`` under ``header``; floats formatted with ``fmt``.
+
+    Parameters
+    ----------
+    header : sequence of str
+        Column names.
+    rows : iterable of sequence
+        The rows (floats formatted, anything else by ``str``).
+    fmt : str, optional
+        Format of the floats.
+
+    Returns
+    -------
+    str
+        The table's Markdown text.
+    """
 
     def cell(v):
         return fmt.format(v) if isinstance(v, float) else str(v)
@@ -46,7 +88,13 @@ def markdown_table(header, rows, fmt="{:.4f}") -> str:
 
 
 def write_index(rep: Report):
-    """Write the report's index page, index.md and index.html, listing every item and note."""
+    """Write the report's index page, index.md and index.html, listing every item and note.
+
+    Parameters
+    ----------
+    rep : Report
+        The report; the pages are written into ``rep.out``.
+    """
     md = ["# coaxrotor: reproduction of Leishman & Ananthan (2006)", "",
           *(ln.lstrip("# ") for ln in provenance_lines()), "", "## Summary", ""]
     md += [f"- {n}" for n in rep.notes]
@@ -85,7 +133,20 @@ def _md_table_to_html(md):
 
 
 def relative_name(out: Path, p) -> str | None:
-    """``p`` relative to the output folder ``out`` (as given where it lies elsewhere; None stays None)."""
+    """``p`` relative to the output folder ``out`` (as given where it lies elsewhere; None stays None).
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The output folder.
+    p : str or path-like or None
+        A file written by a study.
+
+    Returns
+    -------
+    str or None
+        The relative name.
+    """
     if p is None:
         return None
     p = Path(p)
