@@ -85,6 +85,17 @@ def _kappa_net(res):
 
 
 def harrington_study(ctx: _Ctx):
+    """Figs. 23-30: the ideal coaxial rotor (Eqs. 15, 18-19) for Harrington rotor 2 against the
+    untwisted baseline at CT = 0.008, torque balance, r_c = 0.82 (module docstring): inflow, thrust,
+    twist, torque and lift distributions (Figs. 23-27), performance polar (Fig. 28), figure of merit
+    (Fig. 29) and induced power factor (Fig. 30, also designed and analysed at r_c = 0.707).
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag (coarser grids), the figure entries
+        collected (``items``) and notes shared by the studies.
+    """
     from ..plotting import COLORS, new_axes, performance_polar
     from ..plotting.design import fm_curves, spanwise_curves
 
@@ -344,6 +355,18 @@ def _map_figures(ctx, m: "object", numbers, label, design_text):
 
 
 def mtr_studies(ctx: _Ctx):
+    """The MTR proprotor studies (:mod:`coaxrotor.cases.mtr`, Omega R = 206 m/s): the hover optimum
+    (twist Fig. 31, hover FM Figs. 32-33, axial maps Figs. 34-37, its isolated upper rotor Figs.
+    38-39), the axial-flight optimum (pitch Fig. 42, maps Figs. 43-45, hover FM Fig. 46), the hybrid
+    blade (pitch Fig. 47, hover FM Fig. 48, maps Figs. 49-51, cl with taper Fig. 52) and its
+    composite efficiency (Eq. 35, Fig. 53).
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag (coarser grids), the figure entries
+        collected (``items``) and notes shared by the studies.
+    """
     from ..plotting import COLORS, new_axes
     from ..plotting.design import fm_curves, map_curves, spanwise_curves
 
@@ -590,7 +613,14 @@ def _emit_named(ctx: _Ctx, key, stem, title, caption, fig, header, rows, extra=N
 def optimiser_study(ctx: _Ctx):
     """Two-point optimum (hover FM at CT 0.016 + cruise efficiency at CT 0.008, lambda 0.5) against
     the paper's hybrid blades (1:1 and 2:1 taper), its trade-off front, and the composite efficiency
-    along a thrust schedule."""
+    along a thrust schedule.
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag (coarser grids), the figure entries
+        collected (``items``) and notes shared by the studies.
+    """
     from ..plotting import COLORS, new_axes
     from ..plotting.design import design_comparison, efficiency_comparison
     from ..design.optimize import DesignCondition, Parameterisation, condition_performance, optimise, optimise_multistart
@@ -739,7 +769,14 @@ def optimiser_study(ctx: _Ctx):
 def mtr_tip_speed_study(ctx: _Ctx):
     """The MTR's unstated tip speed: the hover and axial optima designed and mapped at 206 m/s (this
     project's choice) and 240 m/s; the best torque-balanced system efficiency at each tip speed ratio
-    (the envelope over the mean collective) for each design and tip speed."""
+    (the envelope over the mean collective) for each design and tip speed.
+
+    Parameters
+    ----------
+    ctx : _Ctx
+        The study context: output folder ``out``, ``quick`` flag (coarser grids), the figure entries
+        collected (``items``) and notes shared by the studies.
+    """
     from ..plotting import new_axes
 
     st = mtr.mtr_settings()
@@ -805,8 +842,20 @@ def _jump(design) -> float:
 
 def reproduce_figures(out_dir: Path, quick: bool = True) -> list[dict]:
     """Write Figs. 23-39 and 42-53 (PNG + CSV) and the optimiser comparison (Opt. 1-4) into
-    ``out_dir``; returns one dict per figure with keys figure, title, caption, png, csv. ``quick``
-    uses coarser sweep grids and a shorter trade-off front (well under a minute)."""
+    ``out_dir``, with the MTR tip-speed comparison.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The output folder (created if missing).
+    quick : bool, optional
+        Coarser sweep grids and a shorter trade-off front (well under a minute).
+
+    Returns
+    -------
+    list of dict
+        One dict per figure with keys figure, title, caption, png, csv.
+    """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     ctx = _Ctx(out, bool(quick))
