@@ -38,11 +38,31 @@ CONTRA_SEPARATION = 0.2  # z/R of the contra-rotating pair (an assumption; Repor
 
 
 def data_available() -> bool:
+    """Whether the shared measurement files of :data:`VALIDATION_SETS` are present.
+
+    Returns
+    -------
+    bool
+        True when every file is found (``shared/validation/reference``).
+    """
     return all(ref.reference_file(f, required=False) for _, f in VALIDATION_SETS)
 
 
 def validation_comparisons(physics: PropellerPhysics = PropellerPhysics(), names=None) -> dict[str, PropellerComparison]:
-    """{name: comparison} for the built-in propellers with shared measurements."""
+    """{name: comparison} for the built-in propellers with shared measurements.
+
+    Parameters
+    ----------
+    physics : PropellerPhysics, optional
+        Physics switches of the propeller models (default: the best model).
+    names : iterable of str, optional
+        Only these of "apc10x7sf", "naca658" (None: both).
+
+    Returns
+    -------
+    dict of str to PropellerComparison
+        The comparison of each propeller with its measurement file.
+    """
     out = {}
     for name, fname in VALIDATION_SETS:
         if names is not None and name not in names:
@@ -74,7 +94,20 @@ SENSITIVITY_CASES = (
 def sensitivity_study(cases=SENSITIVITY_CASES) -> list[dict]:
     """RMS errors of the validation data sets under the diagnostic perturbations ``cases`` (label,
     propeller, PropellerPhysics changes, uniform blade-angle offset [deg]): one row per case and
-    data set (NACA 658: the floored 15, 25, 35 deg). Evidence for the validation note, not a model."""
+    data set (NACA 658: the floored 15, 25, 35 deg). Evidence for the validation note, not a model.
+
+    Parameters
+    ----------
+    cases : sequence of tuple, optional
+        (label, propeller name, PropellerPhysics changes, blade-angle offset [deg]); default
+        :data:`SENSITIVITY_CASES`.
+
+    Returns
+    -------
+    list of dict
+        Rows with keys case, propeller, data_set, n_used, rms_CT, rms_CP (relative [-]),
+        rms_efficiency (absolute [-]), bias_CT, bias_CP and floors_met.
+    """
     from dataclasses import replace
 
     rows = []
@@ -99,7 +132,18 @@ def sensitivity_study(cases=SENSITIVITY_CASES) -> list[dict]:
 
 
 def sensitivity_table(rows=None) -> str:
-    """Plain-text table of :func:`sensitivity_study` (and the NACA 658 reading resolution)."""
+    """Plain-text table of :func:`sensitivity_study` (and the NACA 658 reading resolution).
+
+    Parameters
+    ----------
+    rows : list of dict, optional
+        Rows of :func:`sensitivity_study` (None: computed).
+
+    Returns
+    -------
+    str
+        The table, RMS errors of CT and CP in %.
+    """
     rows = sensitivity_study() if rows is None else rows
     lines = [f"{'case':>32s} {'data set':>36s} {'n':>3s} {'CT rms%':>8s} {'CP rms%':>8s} {'eta rms':>8s} floors"]
     for r in rows:
@@ -120,7 +164,22 @@ def reading_resolution(points, resolution: float = 0.001,
     each may be off by d = resolution/2: relative d/CT and d/CP, and efficiency J CT/CP by
     eta (d/CT + d/CP) to first order. These are bounds (for uniformly distributed reading errors
     the RMS is 1/sqrt(3) of them): a model reproducing the true curve exactly would still show
-    errors of this order against the readings."""
+    errors of this order against the readings.
+
+    Parameters
+    ----------
+    points : iterable of MeasuredPropellerPoint
+        The measured points.
+    resolution : float, optional
+        Resolution of the tabulated CT and CP [-].
+    efficiency_threshold : float, optional
+        Only points with measured efficiency above this [-] (the floor points).
+
+    Returns
+    -------
+    dict of str to tuple of float
+        Per data set: (RMS relative CT, RMS relative CP, RMS absolute efficiency) bounds [-].
+    """
     d = 0.5 * float(resolution)
     groups: dict[str, list] = {}
     for p in points:
@@ -136,7 +195,20 @@ def reading_resolution(points, resolution: float = 0.001,
 
 
 def floor_rows(comparisons: dict[str, PropellerComparison]) -> list[dict]:
-    """One row per data set with the floors of issue 6 (APC 10x7 SF every run; NACA 658 15/25/35 deg)."""
+    """One row per data set with the floors of issue 6 (APC 10x7 SF every run; NACA 658 15/25/35 deg).
+
+    Parameters
+    ----------
+    comparisons : dict of str to PropellerComparison
+        The comparisons of :func:`validation_comparisons`.
+
+    Returns
+    -------
+    list of dict
+        Rows with the data set, rpm, blade angle [deg], points used, RMS and bias of CT, CP
+        (relative) and efficiency (absolute), full-scale RMS, whether a floor applies and whether
+        it is met (None where none applies).
+    """
     rows = []
     for name, cmp in comparisons.items():
         for s in cmp.summary:
@@ -272,8 +344,23 @@ SWITCH_CASES = (
 
 
 def switch_study(beta075_deg: float = 35.0, physics: PropellerPhysics = PropellerPhysics(), quick: bool = True):
-    """NACA 658 at one blade angle with each physics switch of :data:`SWITCH_CASES` flipped:
-    [(label, PropellerSweep, GroupSummary)]."""
+    """NACA 658 at one blade angle with each physics switch of :data:`SWITCH_CASES` flipped (and the
+    blade angle taken on the chord line instead of the flat face).
+
+    Parameters
+    ----------
+    beta075_deg : float, optional
+        Blade angle at 0.75R [deg] (one of the measured settings).
+    physics : PropellerPhysics, optional
+        The base switches.
+    quick : bool, optional
+        26 advance ratios instead of 60.
+
+    Returns
+    -------
+    tuple
+        ([(label, PropellerSweep, GroupSummary)], the measured points at that blade angle).
+    """
     pts = [p for p in ref.read_propeller_measurements(ref.reference_file(ref.NACA658_DATA))
            if abs(math.degrees(p.beta075) - beta075_deg) < 1e-6]
     rpm = float(np.median([p.rpm for p in pts]))
@@ -331,7 +418,28 @@ def contra_study(beta075_deg: float, advance_ratios, rpm: float = 800.0, separat
                  physics: PropellerPhysics = PropellerPhysics()) -> list[dict]:
     """Single NACA 658 propeller at ``beta075_deg`` against the contra-rotating pair of the same
     blades (equal rpm, torque balance by differential pitch) at the same total thrust, with and
-    without the front rotor's swirl at the rear rotor. One dict per J (NaN where a trim fails)."""
+    without the front rotor's swirl at the rear rotor.
+
+    Parameters
+    ----------
+    beta075_deg : float
+        Blade angle of the single propeller at 0.75R [deg].
+    advance_ratios : iterable of float
+        Advance ratios J = V/(nD) [-].
+    rpm : float, optional
+        Rotor speed of both propellers [rpm].
+    separation_over_radius : float, optional
+        Axial spacing of the pair over R [-].
+    physics : PropellerPhysics, optional
+        Physics switches of the propeller models (default: the best model).
+
+    Returns
+    -------
+    list of dict
+        One dict per J (NaN where a trim fails): the single propeller's CT, CT_prop, CP and
+        efficiency, and for the pair with and without swirl (``_swirl``, ``_noswirl``) its
+        efficiency, front and rear collectives [deg], swirl power CP_swirl and convergence.
+    """
     rot = naca658_blade(physics)
     cs_on = physics.bemt_settings(**PAIR_OPTIONS)
     cs_off = physics.bemt_settings(**(PAIR_OPTIONS | {"lower_swirl": "none"}))
@@ -439,7 +547,18 @@ def _zero_crossing_blade_angle(f, lam0, lo=5.0, hi=75.0) -> float:
 
 def naca747_curve_ends(curves) -> dict:
     """{(configuration, quantity, curve): (x_max, points)} of the second-hand Report 747 curves
-    (x_max is where the curve reaches zero: the zero-thrust or zero-power tip speed ratio)."""
+    (x_max is where the curve reaches zero: the zero-thrust or zero-power tip speed ratio).
+
+    Parameters
+    ----------
+    curves : iterable of CurvePoint
+        The digitized curve points (``coaxrotor.propeller.reference``; curve index < 0 skipped).
+
+    Returns
+    -------
+    dict
+        (configuration, quantity, curve) -> (largest tip speed ratio x [-], the points sorted by x).
+    """
     out = {}
     for c in curves:
         if c.curve < 0:
@@ -453,8 +572,25 @@ def naca747_shape(curves, physics: PropellerPhysics = PropellerPhysics(), n: int
     """The NACA 658 blades at the blade angles that reproduce the end points of the second-hand
     Report 747 curves (single: zero-thrust tip speed ratio of each CT curve; dual: zero-power tip
     speed ratio of each CP curve, both rotors at the same blade angle), and the predicted CT/sigma,
-    CP/sigma (rotor form, sigma of ONE propeller) and efficiency along lambda = V/(Omega R):
-    [(config, curve, beta, lam, CT/sigma, CP/sigma, eta)], sigma."""
+    CP/sigma (rotor form, sigma of ONE propeller) and efficiency along lambda = V/(Omega R).
+
+    Parameters
+    ----------
+    curves : iterable of CurvePoint
+        The second-hand Report 747 curve points.
+    physics : PropellerPhysics, optional
+        Physics switches of the propeller models (default: the best model).
+    n : int, optional
+        Tip speed ratios per curve.
+    separation_over_radius : float, optional
+        Axial spacing of the contra-rotating pair over R [-].
+
+    Returns
+    -------
+    tuple
+        ([(config, curve, beta [deg], lambda, CT/sigma, CP/sigma, eta)], sigma), config "single"
+        or "contra".
+    """
     blade = naca658_blade(physics)
     sigma = blade.solidity
     cs = physics.bemt_settings(**PAIR_OPTIONS)
@@ -496,7 +632,18 @@ def naca747_shape(curves, physics: PropellerPhysics = PropellerPhysics(), n: int
 
 def naca747_single_efficiency(curves) -> list[tuple]:
     """Efficiency of the second-hand single-rotating curves, lambda CT/CP with CP interpolated to
-    the CT points of the same curve: [(curve, lam, eta)] (CT and CP curves pair by index)."""
+    the CT points of the same curve (CT and CP curves pair by index).
+
+    Parameters
+    ----------
+    curves : iterable of CurvePoint
+        The second-hand Report 747 curve points.
+
+    Returns
+    -------
+    list of tuple
+        (curve, lambda, eta) [-].
+    """
     ends = naca747_curve_ends(curves)
     out = []
     for (conf, qty, k), (_, pts) in sorted(ends.items()):
@@ -578,7 +725,20 @@ def _fig_747(out: Path, physics, quick) -> dict | None:
 
 def reproduce_figures(out_dir: Path, quick: bool = True) -> list[dict]:
     """Write the propeller figures and tables into ``out_dir`` (see the module docstring); empty
-    list when the shared reference data are absent."""
+    list when the shared reference data are absent.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The output folder (created if missing).
+    quick : bool, optional
+        Fewer advance ratios per curve.
+
+    Returns
+    -------
+    list of dict
+        One dict per figure or table with keys figure, title, caption, png, csv.
+    """
     if not data_available():
         return []
     out = Path(out_dir)
