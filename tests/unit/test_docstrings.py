@@ -31,34 +31,10 @@ PACKAGE = SRC / "coaxrotor"
 
 NOT_YET_COVERED = (
     "coaxrotor.sweeps",
-    "coaxrotor.reproduce",
-    "coaxrotor.reproduce.",
-    "coaxrotor.cases.",
     "coaxrotor.bemt.kernels",
     "coaxrotor.airfoils.kernels",
-    "coaxrotor.design",  # the package __init__
     "coaxrotor.design.kernels",
-    "coaxrotor.design.studies",
-    "coaxrotor.design.mtr",
-    "coaxrotor.fvm",  # the package __init__
     "coaxrotor.fvm.kernels",
-    "coaxrotor.fvm.solver",
-    "coaxrotor.fvm.integrators",
-    # new modules of the free-wake solver split (issue 15 item 2), documented by their authors
-    "coaxrotor.fvm.induction",
-    "coaxrotor.fvm.lifting_line",
-    "coaxrotor.fvm.state",
-    "coaxrotor.fvm.topology",
-    "coaxrotor.fvm.wake",
-    "coaxrotor.fvm.studies",
-    "coaxrotor.propeller",  # the package __init__
-    "coaxrotor.propeller.studies",
-    "coaxrotor.propeller.models",
-    "coaxrotor.data.",
-    "coaxrotor.io.design_case",
-    "coaxrotor.cli.",
-    "coaxrotor.plotting",
-    "coaxrotor.plotting.",
 )
 
 _RETURNS = re.compile(r"(?:^|\n)\s*Returns\s*\n\s*-{3,}|(?:^|[.!?:]\s+|\n\s*)Returns?\b")
