@@ -114,7 +114,7 @@ def test_user_errors(case_and_data, tmp_path):
 
 @pytest.mark.skipif(not S.data_available(), reason="shared/validation/reference is not present")
 def test_validate_builtin_naca658_angle(capsys):
-    from coaxrotor.propeller.reference import NACA658_DATA, reference_file
+    from coaxrotor.io.propeller_data import NACA658_DATA, reference_file
 
     f = reference_file(NACA658_DATA)
     assert propeller_command.validate(args("naca658-25deg", f, json_=True)) == 0

@@ -13,7 +13,7 @@ shared ``_validation``). Not physics: the four layers above (they sit on top of 
 ``cases`` (named rotors built from the physics, whose data files are read through ``io``); ``data``
 (files only); ``sweep`` (the sweep-file runner: it parses sweep files with ``io.case``, writes zarr
 stores and figures, an application layer beside ``cli``); and the top-level ``coaxrotor`` (re-exports).
-``IO_MODULES_IN_PHYSICS`` names the one I/O module still inside a physics package, with the reason.
+No physics module is exempt (the propeller measurement readers live in ``io.propeller_data``).
 
 An edge is every ``import coaxrotor...`` / ``from ... import ...`` that names a module of the
 package (``from pkg import name`` counts as an import of ``pkg.name`` where that is a module, else of
@@ -33,14 +33,6 @@ PACKAGE = "coaxrotor"
 PHYSICS = ("airfoils", "bemt", "design", "fvm", "propeller", "geometry", "operating", "momentum", "trim", "metrics",
            "results", "controls", "analysis", "sweeps", "_validation")
 FORBIDDEN = ("reproduce", "plotting", "io", "cli")
-IO_MODULES_IN_PHYSICS = {
-    # reads the measurement and geometry files of shared/validation/reference (through io.measurements'
-    # one user-text reader); its record types (MeasuredPropellerPoint) are used by propeller.validation,
-    # so moving it into io/ needs those types split out first
-    "coaxrotor.propeller.reference",
-}
-
-
 def module_name(path: Path, src: Path) -> str:
     parts = list(path.relative_to(src).with_suffix("").parts)
     if parts[-1] == "__init__":
@@ -100,12 +92,12 @@ def _in(module: str, roots) -> bool:
     return any(module == r or module.startswith(r + ".") for r in roots)
 
 
-def layer_violations(graph: dict[str, set[str]], package: str = PACKAGE, physics=PHYSICS, forbidden=FORBIDDEN,
-                     exempt=IO_MODULES_IN_PHYSICS) -> list[tuple[str, str]]:
+def layer_violations(graph: dict[str, set[str]], package: str = PACKAGE, physics=PHYSICS,
+                     forbidden=FORBIDDEN) -> list[tuple[str, str]]:
     """(physics module, forbidden module it imports) pairs, sorted."""
     phys = [f"{package}.{p}" for p in physics]
     bad = [f"{package}.{f}" for f in forbidden]
-    return sorted((m, d) for m, deps in graph.items() if _in(m, phys) and m not in exempt
+    return sorted((m, d) for m, deps in graph.items() if _in(m, phys)
                   for d in deps if _in(d, bad))
 
 
@@ -172,12 +164,6 @@ def test_no_import_cycles():
     assert cycles(import_graph()) == []
 
 
-def test_the_exemptions_are_still_needed():
-    """An exempt module that no longer imports a forbidden layer leaves the list."""
-    unexempted = {m for m, _ in layer_violations(import_graph(), exempt=())}
-    assert IO_MODULES_IN_PHYSICS <= unexempted
-
-
 # ---- the checks can fail -------------------------------------------------------------------------
 def _write(root: Path, files: dict[str, str]) -> Path:
     for rel, text in files.items():
@@ -212,8 +198,7 @@ def test_a_bad_package_is_caught(tmp_path):
     graph = import_graph(_write(tmp_path, BAD_PACKAGE), "pkg")
     assert graph["pkg.bemt.solver"] == {"pkg.geometry", "pkg.plotting"}
     assert graph["pkg.results"] == set()  # TYPE_CHECKING imports never run
-    assert layer_violations(graph, "pkg", exempt=()) == [("pkg.bemt.solver", "pkg.plotting")]
-    assert layer_violations(graph, "pkg", exempt={"pkg.bemt.solver"}) == []
+    assert layer_violations(graph, "pkg") == [("pkg.bemt.solver", "pkg.plotting")]
     assert cycles(graph) == [["pkg.a", "pkg.b", "pkg.c"], ["pkg.metrics", "pkg.trim"]]
 
 

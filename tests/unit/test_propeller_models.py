@@ -8,7 +8,7 @@ import pytest
 from coaxrotor import InputError
 from coaxrotor.cases.propellers import builtin_propeller
 from coaxrotor.io.measurements import DataFileError
-from coaxrotor.propeller import reference as ref
+from coaxrotor.io import propeller_data as ref
 from coaxrotor.propeller.models import PropellerPhysics
 from coaxrotor.propeller.polars import AIRFOILS, cache_path
 from coaxrotor.propeller.sections import (
@@ -146,7 +146,7 @@ def test_lift_scale_scales_about_the_zero_lift_angle():
 def test_measured_propeller_data_are_packaged_with_their_sources(tmp_path, monkeypatch):
     """An installed wheel has the measured data (UIUC, NACA Report 658) without the shared folder;
     model predictions of others are not packaged."""
-    from coaxrotor.propeller import reference as ref
+    from coaxrotor.io import propeller_data as ref
 
     monkeypatch.setenv(ref.ENV_VAR, str(tmp_path / "absent"))
     for name in sorted(ref.PACKAGED):

@@ -4,7 +4,7 @@ thrust (issue 6, item 4), and the loose shape check against the second-hand NACA
 import numpy as np
 import pytest
 
-from coaxrotor.propeller.reference import NACA747_CURVES, read_naca747_curves, reference_file
+from coaxrotor.io.propeller_data import NACA747_CURVES, read_naca747_curves, reference_file
 from coaxrotor.reproduce import propeller as S
 
 pytestmark = pytest.mark.skipif(not S.data_available(), reason="shared/validation/reference is not present")

@@ -13,7 +13,7 @@ import pytest
 
 from coaxrotor.cases.propellers import builtin_propeller
 from coaxrotor.propeller.models import PropellerPhysics
-from coaxrotor.propeller.reference import NACA658_DATA, UIUC_APC10X7SF_AXIAL, read_propeller_measurements, reference_file
+from coaxrotor.io.propeller_data import NACA658_DATA, UIUC_APC10X7SF_AXIAL, read_propeller_measurements, reference_file
 from coaxrotor.propeller.solver import sweep_advance_ratio
 from coaxrotor.reproduce import propeller as S
 

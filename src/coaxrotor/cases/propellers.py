@@ -1,5 +1,5 @@
 """The built-in propellers of the validation (issue 6), built from the geometry files in
-``shared/validation/reference`` (read there, never copied; see :mod:`coaxrotor.propeller.reference`)
+``shared/validation/reference`` (read there, never copied; see :mod:`coaxrotor.io.propeller_data`)
 on the physics of :mod:`coaxrotor.propeller.models`:
 
 ``apc10x7sf``      UIUC APC 10x7 Slow Flyer: D = 10 in, 2 blades, UIUC-measured chord and blade
@@ -29,7 +29,7 @@ import numpy as np
 from .._validation import InputError, choice, in_range
 from ..airfoils.spanwise import ThicknessFamily
 from ..geometry import Blade, Rotor
-from ..propeller import reference as ref
+from ..io import propeller_data as ref
 from ..propeller.models import PropellerModel, PropellerPhysics
 from ..propeller.sections import clark_y_flat_face_angle, family_thickness_range, section_model
 

@@ -78,7 +78,7 @@ def _read_points(args, model):
     (the rpm from --rpm or the case's [operating] speed), is read as the comma-separated layout with
     the same line numbers (errors name the user's file)."""
     from ..io.measurements import DataFileError, detect_delimiter, read_text_lines, split_fields
-    from ..propeller.reference import RPM_COLUMNS, read_propeller_measurements
+    from ..io.propeller_data import RPM_COLUMNS, read_propeller_measurements
 
     path = str(args.data)
     lines = read_text_lines(path)
@@ -135,7 +135,7 @@ def validate(args) -> int:
     int
         Exit status 0 (no comparable points, a bad ``--rotor`` or data file: exit status 2).
     """
-    from ..propeller.reference import read_propeller_measurements
+    from ..io.propeller_data import read_propeller_measurements
     from ..propeller.validation import compare_propeller
 
     model = _model(args)

@@ -22,13 +22,57 @@ from ..bemt import solve_rotor
 from ..operating import Atmosphere
 from .conventions import operating_point
 from .models import PropellerModel, PropellerPhysics
-from .reference import MeasuredPropellerPoint
 from .solver import SEA_LEVEL, point_from_result
 
 EFFICIENCY_THRESHOLD = 0.3
 FLOOR_CT = 0.10
 FLOOR_CP = 0.10
 FLOOR_ETA = 0.05
+
+
+@dataclass(frozen=True)
+class MeasuredPropellerPoint:
+    """One measured point in the propeller convention (:mod:`coaxrotor.propeller.conventions`).
+
+    Parameters
+    ----------
+    J : float
+        Advance ratio V / (n D) [-].
+    CT_prop : float
+        T / (rho n^2 D^4) [-].
+    CP_prop : float
+        P / (rho n^3 D^5) [-].
+    rpm : float
+        Rotational speed [rev/min].
+    group : str
+        The data set it belongs to (a run name, or "beta=25deg", or "rpm=5000").
+    beta075 : float, optional
+        Blade angle at 0.75R [rad] when the file gives it (NaN otherwise).
+    efficiency : float, optional
+        As given in the file (NaN if absent).
+    line : int, optional
+        Line number in the file.
+    """
+
+    J: float
+    CT_prop: float
+    CP_prop: float
+    rpm: float
+    group: str
+    beta075: float = math.nan
+    efficiency: float = math.nan
+    line: int = 0
+
+    @property
+    def efficiency_from_coefficients(self) -> float:
+        """Efficiency J CT_prop / CP_prop [-] (NaN where CP_prop = 0)."""
+        return self.J * self.CT_prop / self.CP_prop if self.CP_prop != 0 else math.nan
+
+    @property
+    def measured_efficiency(self) -> float:
+        """The file's efficiency column if present, else J CT/CP."""
+        return self.efficiency if math.isfinite(self.efficiency) else self.efficiency_from_coefficients
+
 
 
 @dataclass(frozen=True)

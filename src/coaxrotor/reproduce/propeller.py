@@ -24,7 +24,7 @@ from ..bemt import solve_coaxial, solve_rotor
 from ..bemt.solver import prepare_coaxial, prepare_rotor
 from ..cases.propellers import builtin_propeller, naca658_blade
 from ..io.writers import provenance_lines, save_figure, write_csv
-from ..propeller import reference as ref
+from ..io import propeller_data as ref
 from ..propeller.conventions import CT_PROP_PER_CT, operating_point
 from ..propeller.models import PAIR_OPTIONS, PropellerPhysics, contra_rotating_pair
 from ..propeller.solver import sweep_advance_ratio
@@ -552,7 +552,7 @@ def naca747_curve_ends(curves) -> dict:
     Parameters
     ----------
     curves : iterable of CurvePoint
-        The digitized curve points (``coaxrotor.propeller.reference``; curve index < 0 skipped).
+        The digitized curve points (``coaxrotor.io.propeller_data``; curve index < 0 skipped).
 
     Returns
     -------

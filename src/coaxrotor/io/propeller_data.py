@@ -26,7 +26,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..io.measurements import DataFileError, read_text_lines
+from ..propeller.validation import MeasuredPropellerPoint
+from .measurements import DataFileError, read_text_lines
 
 ENV_VAR = "COAXROTOR_REFERENCE_DIR"
 
@@ -67,7 +68,7 @@ def packaged_file(name: str) -> Path | None:
 
 
 def _repo_root() -> Path:
-    # src/coaxrotor/propeller/reference.py -> parents[3] is the repository root
+    # src/coaxrotor/io/propeller_data.py -> parents[3] is the repository root
     return Path(__file__).resolve().parents[3]
 
 
@@ -163,50 +164,6 @@ def _num(path, lineno, row, col) -> float:
     if not math.isfinite(v):
         raise DataFileError(f"{path}, line {lineno}: column {col} = {row[col]!r} is not finite")
     return v
-
-
-@dataclass(frozen=True)
-class MeasuredPropellerPoint:
-    """One measured point in the propeller convention (:mod:`coaxrotor.propeller.conventions`).
-
-    Parameters
-    ----------
-    J : float
-        Advance ratio V / (n D) [-].
-    CT_prop : float
-        T / (rho n^2 D^4) [-].
-    CP_prop : float
-        P / (rho n^3 D^5) [-].
-    rpm : float
-        Rotational speed [rev/min].
-    group : str
-        The data set it belongs to (a run name, or "beta=25deg", or "rpm=5000").
-    beta075 : float, optional
-        Blade angle at 0.75R [rad] when the file gives it (NaN otherwise).
-    efficiency : float, optional
-        As given in the file (NaN if absent).
-    line : int, optional
-        Line number in the file.
-    """
-
-    J: float
-    CT_prop: float
-    CP_prop: float
-    rpm: float
-    group: str
-    beta075: float = math.nan
-    efficiency: float = math.nan
-    line: int = 0
-
-    @property
-    def efficiency_from_coefficients(self) -> float:
-        """Efficiency J CT_prop / CP_prop [-] (NaN where CP_prop = 0)."""
-        return self.J * self.CT_prop / self.CP_prop if self.CP_prop != 0 else math.nan
-
-    @property
-    def measured_efficiency(self) -> float:
-        """The file's efficiency column if present, else J CT/CP."""
-        return self.efficiency if math.isfinite(self.efficiency) else self.efficiency_from_coefficients
 
 
 def is_propeller_header(columns) -> bool:
