@@ -35,6 +35,8 @@ API_MODULES = (
     "coaxrotor.sweep.spec", "coaxrotor.sweep.engine", "coaxrotor.sweep.runner", "coaxrotor.airfoils.formats",
     "coaxrotor.design.ideal", "coaxrotor.design.optimize", "coaxrotor.fvm.solver", "coaxrotor.fvm.settings",
     "coaxrotor.fvm.convergence", "coaxrotor.io.case", "coaxrotor.io.stand", "coaxrotor.io.measurements",
+    "coaxrotor.io.propeller_data", "coaxrotor.io.design_case", "coaxrotor.cases.harrington", "coaxrotor.cases.mtr",
+    "coaxrotor.cases.propellers",
 )
 STATS = {"executed_blocks": 0}
 
