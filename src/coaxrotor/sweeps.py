@@ -122,6 +122,10 @@ def _shared_sections(prep):
         blob = np.concatenate([up.blob, lo.blob])
         parl = lo.params.copy()
         parl[lo.kinds == KIND_TABLE, P_TAB_OFFSET] += up.blob.size
+        # read-only like the prepared rotors' arrays: the station kernels are specialised on the
+        # arrays' flags, and writable ones here would compile a second copy of every station kernel
+        blob.setflags(write=False)
+        parl.setflags(write=False)
         cached = (blob, parl)
         object.__setattr__(prep, "_batch_sections", cached)
     return cached

@@ -22,6 +22,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .._compile import entry_point
+
 from .base import (
     KIND_ANALYTIC,
     P_ALPHA0,
@@ -724,3 +726,12 @@ def post_stall_moment_many(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn, cm)
     """Vectorised :func:`post_stall_moment` (used by the table builder)."""
     for i in range(a.size):
         cm[i] = post_stall_moment(a[i], cl[i], cd[i], ap, cmp_, clp, cdp, an, cmn, cln, cdn)
+
+
+# The called (not inlined) face of section_eval for the general form of the BEMT station kernel
+# (phi_state, _solve_general; see coaxrotor._compile): one compiled copy instead of one per call
+# site. Compiled without fastmath, as those kernels are, so their results are bit-identical to
+# the inlined evaluation. The small-angle form (fastmath kernels) keeps section_eval_blended
+# inlined: a separately compiled fastmath copy changes the last bits of its results (LLVM
+# contracts multiply-adds across the inlined code differently).
+section_eval_call = entry_point(section_eval, "section_eval_call")

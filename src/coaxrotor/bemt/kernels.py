@@ -1,4 +1,4 @@
-"""Compiled per-station BEMT kernel (Leishman & Ananthan 2006, Eqs. 4-19; THEORY.md): the one
+"""Compiled per-station BEMT kernel (Leishman & Ananthan 2006, Eqs. 4-19; docs/theory.md): the one
 station solve behind every door (single rotor, both rotors of a coaxial, propellers and
 contra-rotating pairs, the design kernels, the batched sweeps, the free-wake coupling).
 
@@ -6,7 +6,7 @@ Per annulus the kernel takes the velocity ARRIVING at it, in Omega R units:
 
 ``lam_in``  axial: lambda_inf for the upper rotor and the lower rotor outside the slipstream
             (Eqs. 15, 19); lambda_inf + the upper rotor's developed induced velocity inside it
-            (Eq. 18 as THEORY.md fixes it, or a mass-conserving developed slipstream)
+            (Eq. 18 as docs/theory.md fixes it, or a mass-conserving developed slipstream)
 ``vt_in``   tangential, positive against the blade's motion: 0 for an isolated rotor, the upper
             rotor's swirl for the lower rotor of a contra-rotating pair; the air's velocity
             relative to the blade is then vy = r + vt_in
@@ -74,7 +74,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..airfoils.kernels import NO_BLEND, NO_BRACKET, section_bracket, section_eval, section_eval_blended
+from ..airfoils.kernels import NO_BLEND, NO_BRACKET, section_bracket, section_eval_blended, section_eval_call
 
 # forms and options (strings at the API, small ints only inside the kernels)
 FORM_SMALL_ANGLE = 0
@@ -130,10 +130,25 @@ HALF_PI = 0.5 * math.pi
 
 @njit(cache=True, inline="always", fastmath=True)
 def loss_factor(k, phi, form):
-    """One Prandtl loss factor (Eqs. 9-10): F = (2/pi) arccos(exp(-f)), f = k / |d(phi)| with
-    d = phi (the paper's LOSS_PRANDTL), sin(phi) (LOSS_PRANDTL_SINE) or tan(phi)
-    (LOSS_PRANDTL_TAN) and k = (Nb/2)(1 - r)/r (tip) or (Nb/2)(r - r_0)/r_0 (root); a huge k gives
-    F = 1. Returns (F, dF/dphi)."""
+    """One Prandtl loss factor (Eqs. 9-10), with its derivative in phi.
+
+    F = (2/pi) arccos(exp(-f)), f = k / |d(phi)|, d = phi (the paper's Eq. 10, LOSS_PRANDTL),
+    sin(phi) (LOSS_PRANDTL_SINE) or tan(phi) (LOSS_PRANDTL_TAN).
+
+    Parameters
+    ----------
+    k : float
+        (Nb/2)(1 - r)/r for the tip, (Nb/2)(r - r_0)/r_0 for the root [-]; k >= 1e299 gives F = 1.
+    phi : float
+        Inflow angle [rad].
+    form : int
+        LOSS_NONE, LOSS_PRANDTL, LOSS_PRANDTL_SINE or LOSS_PRANDTL_TAN.
+
+    Returns
+    -------
+    (F, dF/dphi) : tuple of float
+        The factor [-] and its derivative [1/rad].
+    """
     if form == LOSS_NONE or k >= 1e299:
         return 1.0, 0.0
     if k <= 0.0:
@@ -176,9 +191,31 @@ def _losses(k_tip, k_root, phi, tip_form, root_form):
 
 @njit(cache=True)
 def eq15_inflow(sigma, lift_slope, theta, r, climb_ratio, F):
-    """Closed-form inflow of Eq. 15 (Eq. 18/19 with climb_ratio = the incoming inflow):
+    """Closed-form inflow of Eq. 15 (Eqs. 18-19 with ``climb_ratio`` the incoming inflow).
+
     lam = sqrt((s - lam_in/2)^2 + sigma Cla theta r / (8F)) - (s - lam_in/2), s = sigma Cla/(16F),
-    for a linear lift curve through zero (theta measured from zero lift)."""
+    for a linear lift curve through zero (theta measured from zero lift).
+
+    Parameters
+    ----------
+    sigma : float
+        Local solidity [-].
+    lift_slope : float
+        Lift-curve slope Cl_alpha [1/rad].
+    theta : float
+        Blade pitch from zero lift [rad].
+    r : float
+        Radial station r/R [-].
+    climb_ratio : float
+        Incoming axial inflow lambda_inf (or lambda_inf + (A/A_c) lambda_u, Eq. 18) [-].
+    F : float
+        Prandtl loss factor (Eq. 9) [-].
+
+    Returns
+    -------
+    float
+        Inflow ratio lambda [-].
+    """
     s = sigma * lift_slope / (16.0 * F) - 0.5 * climb_ratio
     return math.sqrt(s * s + sigma * lift_slope * theta * r / (8.0 * F)) - s
 
@@ -464,7 +501,7 @@ def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root
     W_re = abs(vy / ((1.0 + kp_re) * max(c, 1e-12)))
     Re = density * W_re * tip_speed * chord / viscosity
     M = W_re * tip_speed / sound
-    cl, cd, dcl, dcd = section_eval(kind, params, blob, alpha, Re, M)
+    cl, cd, dcl, dcd = section_eval_call(kind, params, blob, alpha, Re, M)
     F, dF = _losses(k_tip, k_root, phi, tip_form, root_form)
     if F < 1e-12:
         F = 1e-12
@@ -541,8 +578,8 @@ def _solve_general(
     W0 = vy / max(c0, 1e-6)
     re0 = density * W0 * tip_speed * chord / viscosity
     m0 = W0 * tip_speed / sound
-    cl1, cd1, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0, m0)
-    cl2, cd2, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0 * 1.0001, m0 * 1.0001)
+    cl1, cd1, _d1, _d2 = section_eval_call(kind, params, blob, theta - phi, re0, m0)
+    cl2, cd2, _d1, _d2 = section_eval_call(kind, params, blob, theta - phi, re0 * 1.0001, m0 * 1.0001)
     cl_lnw = (cl2 - cl1) / math.log(1.0001)
     cd_lnw = (cd2 - cd1) / math.log(1.0001)
     speed_dependent = swirl and (cl_lnw != 0.0 or cd_lnw != 0.0)
@@ -731,12 +768,38 @@ def solve_station(
     r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
 ):
-    """Solve one annulus at blade pitch ``theta`` [rad] with the axial ``lam_in`` and tangential
-    ``vt_in`` velocities arriving at it; writes the O_* rows of column j of ``out``.
+    """Solve one annulus (Eqs. 9-15, or Eqs. 18-19 with the incoming flow) and write its rows.
 
-    ``lam_guess``: a previous solution (e.g. inside a trim) or NO_GUESS (then Eq. 15 with the
-    section's linear lift). ``form``: FORM_SMALL_ANGLE (the paper's Eqs. 12-19) or FORM_GENERAL
-    (phi residual, module docstring); ``swirl`` and ``high_thrust`` act in the general form."""
+    Writes the O_* rows of column ``j`` of ``out`` (inflow, angles, section coefficients, loss
+    factor, swirl, Reynolds and Mach numbers, dCT/dr and dCQ/dr of Eqs. 16-17, their
+    implicit-differentiation derivatives, state, iterations and residual).
+
+    Parameters
+    ----------
+    r, sigma, chord : float
+        Station r/R [-], local solidity [-] and chord [m].
+    theta : float
+        Blade pitch [rad].
+    lam_in, vt_in : float
+        Axial and tangential (positive against the blade) velocity arriving at the annulus, in
+        Omega R units [-].
+    n_blades, r_root : float
+        Number of blades and root cutout r_0/R [-] (for the loss factors, Eq. 10).
+    tip_loss, root_loss, form, swirl, high_thrust : int
+        LOSS_*, FORM_SMALL_ANGLE (the paper's Eqs. 12-19) or FORM_GENERAL, swirl on (1) or off (0),
+        HT_NONE or HT_BUHL; swirl and high_thrust act in the general form.
+    kind, params, blob :
+        The station's packed section (``coaxrotor.airfoils.base``).
+    tip_speed, density, viscosity, sound : float
+        Omega R [m/s], air density [kg/m^3], dynamic viscosity [Pa s], speed of sound [m/s].
+    lam_guess : float
+        A previous solution (e.g. inside a trim) or NO_GUESS (then Eq. 15 with the section's
+        linear lift).
+    tol, max_iter : float, int
+        Relative tolerance of the root and iteration limit.
+    out : numpy.ndarray
+        (N_OUT, n) station rows, written in place; ``j`` its column.
+    """
     # k = (Nb/2)(1 - r)/r of Eq. 10; a huge k gives F = 1 (no tip loss)
     k_tip = 0.5 * n_blades * (1.0 - r) / r if tip_loss != LOSS_NONE else 1e300
     k_root = 0.0
@@ -756,7 +819,20 @@ def solve_rotor_stations(
     r, dr, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust,
     kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out,
 ):
-    """Solve every annulus of one rotor (stations are independent, Eq. 13)."""
+    """Solve every annulus of one rotor (stations are independent, Eq. 13).
+
+    Parameters
+    ----------
+    r, dr, sigma, theta, lam_in, vt_in, chord : numpy.ndarray
+        Per station: r/R [-], width [-], solidity [-], pitch [rad], incoming axial and tangential
+        velocities [Omega R units] and chord [m].
+    kinds, params : numpy.ndarray
+        Per station: the packed section's kind and parameter row; ``blob`` the section tables.
+    lam_guess : numpy.ndarray
+        Per-station warm starts (NO_GUESS where none).
+    out : numpy.ndarray
+        (N_OUT, n) rows written in place; the scalars as in :func:`solve_station`.
+    """
     for j in range(r.size):
         solve_station(
             r[j], sigma[j], theta[j], lam_in[j], vt_in[j], chord[j], n_blades, r_root, tip_loss, root_loss, form,
@@ -767,7 +843,13 @@ def solve_rotor_stations(
 
 @njit(cache=True)
 def station_ranges(reynolds, mach):
-    """(min Re, max Re, min M, max M) of the stations (for the table range check)."""
+    """(min Re, max Re, min M, max M) of the stations (for the table range check).
+
+    Parameters
+    ----------
+    reynolds, mach : numpy.ndarray
+        Per-station Reynolds and Mach numbers [-].
+    """
     re_lo = re_hi = reynolds[0]
     m_lo = m_hi = mach[0]
     for j in range(1, reynolds.size):
@@ -780,9 +862,21 @@ def station_ranges(reynolds, mach):
 
 @njit(cache=True)
 def summarize_rotor(out, dr):
-    """Totals of one rotor from the station rows (midpoint rule, Eqs. 16-17) and station counts:
-    (CT, CQ, CP_profile, max iterations, max |residual|, n windmill, n brake, n not converged,
-    n reverse)."""
+    """Totals of one rotor from its station rows (midpoint rule on Eqs. 16-17) and station counts.
+
+    Parameters
+    ----------
+    out : numpy.ndarray
+        (N_OUT, n) station rows of :func:`solve_rotor_stations`.
+    dr : numpy.ndarray
+        Annulus widths [-].
+
+    Returns
+    -------
+    tuple
+        (CT, CQ, CP_profile [-], max iterations, max |residual|, number of stations in the
+        windmill, brake, not-converged and reverse states).
+    """
     ct = 0.0
     cq = 0.0
     cp0 = 0.0
@@ -808,9 +902,22 @@ SLIP_DEVELOPED = 3
 
 @njit(cache=True)
 def development_factor(z):
-    """kappa(z) = 1 + z / sqrt(z^2 + 1): the induced axial velocity a distance z (in R) behind a
-    uniformly loaded actuator disk, on its axis, relative to its value at the disk (1 at the disk,
-    2 far downstream)."""
+    """Development of an actuator disk's induced velocity behind it.
+
+    kappa(z) = 1 + z / sqrt(z^2 + 1): the induced axial velocity a distance z behind a uniformly
+    loaded actuator disk, on its axis, over its value at the disk (1 at the disk, 2 far
+    downstream; the limit A/A_c = 2 of Eq. 18).
+
+    Parameters
+    ----------
+    z : float
+        Distance behind the disk over the radius [-] (negative values count as 0).
+
+    Returns
+    -------
+    float
+        kappa [-].
+    """
     z = max(z, 0.0)
     return 1.0 + z / math.sqrt(z * z + 1.0)
 
@@ -838,7 +945,7 @@ def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r
                    variant, separation, carry_swirl):
     """Axial and tangential velocity arriving at the lower rotor's annuli from the upper slipstream.
 
-    Axial (THEORY.md; Eqs. 18-19), by ``variant``:
+    Axial (docs/theory.md; Eqs. 18-19), by ``variant``:
     0 'streamtube' (default): lam_inf + lam_iu(r / r_c) / r_c^2 inside r_c (the upper annulus at r_u
       reaches the lower rotor at r_c r_u; the induced flow of each streamtube conserved);
     1 'same-radius': lam_inf + lam_iu(r) / r_c^2 inside r_c (Eq. 18 read literally);
@@ -928,9 +1035,23 @@ def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r
 
 @njit(cache=True)
 def rotor_totals_with_derivatives(out, dr):
-    """CT, CQ and their derivatives w.r.t. a uniform change of pitch (the collective), from the
-    implicit-differentiation rows: dX/dtheta = sum dX_j/dtheta dr_j (total derivatives), and the
-    number of stations that did not converge."""
+    """CT, CQ (Eqs. 16-17) and their derivatives with respect to the collective.
+
+    dX/dtheta = sum_j dX_j/dtheta dr_j from the implicit-differentiation rows (a uniform change of
+    pitch).
+
+    Parameters
+    ----------
+    out : numpy.ndarray
+        (N_OUT, n) station rows.
+    dr : numpy.ndarray
+        Annulus widths [-].
+
+    Returns
+    -------
+    tuple
+        (CT, CQ [-], dCT/dtheta, dCQ/dtheta [1/rad], number of stations not converged).
+    """
     ct = 0.0
     cq = 0.0
     dct = 0.0
@@ -949,9 +1070,29 @@ def rotor_totals_with_derivatives(out, dr):
 @njit(cache=True)
 def lower_wrt_upper_collective(out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, wake_contraction, variant,
                                separation, carry_swirl):
-    """d(CTl, CQl)/d(collective_upper) through the slipstream (chain rule over lower_incoming,
-    axial and swirl parts). For the developed slipstream the contraction's own dependence on the
-    loading is left out (its effect on the lower rotor's totals is second order)."""
+    """d(CT_l, CQ_l)/d(collective_upper) through the slipstream (Eqs. 18-19).
+
+    The chain rule over :func:`lower_incoming`, axial and swirl parts. For the developed
+    slipstream the contraction's own dependence on the loading is left out (its effect on the
+    lower rotor's totals is second order).
+
+    Parameters
+    ----------
+    out_u, r_u, dr_u : numpy.ndarray
+        The upper rotor's station rows, stations r/R and widths [-].
+    out_l, r_l, dr_l : numpy.ndarray
+        The same for the lower rotor.
+    idx, w, inside : numpy.ndarray
+        The interpolation data of :func:`lower_incoming`.
+    wake_contraction : float
+        r_c [-]; ``variant`` the SLIP_* model, ``separation`` the rotor spacing over R [-],
+        ``carry_swirl`` whether the upper swirl reaches the lower rotor.
+
+    Returns
+    -------
+    (dCT_l/dtheta_u, dCQ_l/dtheta_u) : tuple of float
+        [1/rad].
+    """
     rc2 = wake_contraction * wake_contraction
     dmean = 0.0
     if variant == SLIP_DISK_AVERAGE:
