@@ -20,9 +20,22 @@ from numba import njit
 def entry_point(kernel, name: str, **options):
     """A cached, non-inlined numba dispatcher of ``kernel``'s Python function named ``name``.
 
-    ``kernel`` is a numba dispatcher (or a plain function); ``options`` are passed to
-    :func:`numba.njit` (e.g. ``fastmath=True``). The function's globals are shared, so the kernels
-    it calls are the same dispatchers (inlined into the entry where they are ``inline="always"``).
+    The function's globals are shared, so the kernels it calls are the same dispatchers (inlined
+    into the entry where they are ``inline="always"``).
+
+    Parameters
+    ----------
+    kernel : numba dispatcher or function
+        The kernel whose Python function is compiled again.
+    name : str
+        The entry's name (its ``__qualname__``, hence its numba cache file).
+    **options
+        Passed to :func:`numba.njit` (e.g. ``fastmath=True``); ``cache=True`` always.
+
+    Returns
+    -------
+    numba dispatcher
+        Compiled lazily, on its first call, for the argument types of that call.
     """
     py_func = getattr(kernel, "py_func", kernel)
     func = types.FunctionType(py_func.__code__, py_func.__globals__, name, py_func.__defaults__,
