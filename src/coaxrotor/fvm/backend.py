@@ -95,11 +95,15 @@ def _as_points(name, value):
     return arr
 
 
-def _degenerate(seg_start, seg_end, l2):
-    """Segments shorter than 1e-9 of their distance from the origin (or of zero length) induce
-    nothing: their length is lost in the round-off of the cross product, and the kernel would return
-    round-off amplified by the singular factor."""
+def _degenerate(seg_start, seg_end, l2, points):
+    """Segments shorter than 1e-9 of the coordinates involved (their own ends' and the target
+    points', (3, m) and (3, n) arrays), or of zero length, induce nothing: their length is lost in
+    the round-off of the cross product and of L1 L2 - r1.r2, and the kernel would return round-off
+    amplified by the singular factor (a 1e-58 m segment near the origin seen from 1 m away gave
+    70 m/s)."""
     scale = np.maximum(np.max(np.abs(seg_start), axis=0), np.max(np.abs(seg_end), axis=0))
+    if points.size:
+        scale = np.maximum(scale, np.max(np.abs(points)))
     return l2 <= (1e-9 * scale) ** 2 + 1e-300
 
 
@@ -180,7 +184,7 @@ class CPUBackend:
         l2 = np.sum((seg_end - seg_start) ** 2, axis=0)
         p = kernels.core_parameter(core_model, l2, core_radius)
         g = np.asarray(gamma, dtype=np.float64) / (4.0 * math.pi)
-        g = np.ascontiguousarray(np.where(_degenerate(seg_start, seg_end, l2), 0.0, g))
+        g = np.ascontiguousarray(np.where(_degenerate(seg_start, seg_end, l2, points), 0.0, g))
         table = kernels.SUM_KERNELS if n * seg_start.shape[1] >= kernels.PARALLEL_THRESHOLD else kernels.SERIAL_SUM_KERNELS
         table[core_model](
             points[0], points[1], points[2],
@@ -226,7 +230,7 @@ class CPUBackend:
             kernels.CORE_MODELS.index(core_model), p[0], p[1], p[2], a[0], a[1], a[2], b[0], b[1], b[2], par, out
         )
         out *= 1.0 / (4.0 * math.pi)
-        out[:, _degenerate(a, b, l2), :] = 0.0
+        out[:, _degenerate(a, b, l2, p), :] = 0.0
         return out
 
 
