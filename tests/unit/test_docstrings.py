@@ -34,7 +34,6 @@ NOT_YET_COVERED = (
     "coaxrotor.bemt.kernels",
     "coaxrotor.airfoils.kernels",
     "coaxrotor.design.kernels",
-    "coaxrotor.fvm.kernels",
 )
 
 _RETURNS = re.compile(r"(?:^|\n)\s*Returns\s*\n\s*-{3,}|(?:^|[.!?:]\s+|\n\s*)Returns?\b")

@@ -65,6 +65,7 @@ _TINY = 1e-300
 # --- bit casts (LLVM bitcast, vectorisable) -------------------------------------------------
 @intrinsic
 def _f64_bits(typingctx, x):
+    """Reinterpret a float64 as its int64 bit pattern (an LLVM bitcast); helper of :func:`rsqrt`."""
     sig = types.int64(types.float64)
 
     def codegen(context, builder, signature, args):
@@ -75,6 +76,7 @@ def _f64_bits(typingctx, x):
 
 @intrinsic
 def _bits_f64(typingctx, x):
+    """Reinterpret an int64 bit pattern as a float64 (an LLVM bitcast); helper of :func:`rsqrt`."""
     sig = types.float64(types.int64)
 
     def codegen(context, builder, signature, args):
@@ -85,7 +87,10 @@ def _bits_f64(typingctx, x):
 
 @intrinsic
 def _prefer_wide_vectors_intrinsic(typingctx):
-    """Mark the enclosing compiled function with LLVM's "prefer-vector-width"="512"."""
+    """Mark the enclosing compiled function with LLVM's "prefer-vector-width"="512".
+
+    Serves the ``_sum_*`` kernels (as ``_prefer_wide_vectors`` where :data:`WIDE_VECTORS`).
+    """
     sig = types.none()
 
     def codegen(context, builder, signature, args):
@@ -98,10 +103,18 @@ def _prefer_wide_vectors_intrinsic(typingctx):
 
 @njit
 def _noop():
+    """Do nothing: stands in for ``_prefer_wide_vectors`` where the LLVM attribute is not available;
+    serves the ``_sum_*`` kernels.
+    """
     return None
 
 
 def _probe_wide_vectors():
+    """True if a compiled function using ``_prefer_wide_vectors_intrinsic`` compiles and runs.
+
+    Helper of the ``_sum_*`` kernels: sets :data:`WIDE_VECTORS` at import (False with an llvmlite
+    that rejects the attribute).
+    """
     @njit
     def probe(x):
         _prefer_wide_vectors_intrinsic()
@@ -121,7 +134,22 @@ _RSQRT_MAGIC = np.int64(0x5FE6EB50C7B537A9)
 
 @njit(inline="always", fastmath=True)
 def rsqrt(x):
-    """1/sqrt(x) for x > 0 in double precision without a hardware square root or division."""
+    """1/sqrt(x) for x > 0 in double precision without a hardware square root or division.
+
+    Serves every Biot-Savart kernel here (see the module docstring): bit-shift first guess with the
+    magic constant 0x5FE6EB50C7B537A9 (Lomont 2003), then one 4th-order and one 3rd-order Householder
+    step, a relative error of a few ulp.
+
+    Parameters
+    ----------
+    x : float
+        Positive, finite argument.
+
+    Returns
+    -------
+    float
+        1/sqrt(x).
+    """
     y = _bits_f64(_RSQRT_MAGIC - (_f64_bits(x) >> 1))  # relative error < 3.5e-2
     e = 1.0 - x * y * y
     y = y + y * (e * (0.5 + e * (0.375 + e * 0.3125)))  # 4th order: error ~ 0.27 e^4 < 4e-7
@@ -133,17 +161,29 @@ def rsqrt(x):
 # --- core factors: K as a function of c2 = |r1 x r2|^2 and the per-segment parameter p ------
 @njit(inline="always", fastmath=True)
 def _core_vatistas(c2, p):
+    """Core factor K of the Vatistas n = 2 core from c2 = |r1 x r2|^2 and the per-segment parameter p
+    of :func:`core_parameter` (formula in the module docstring); helper of ``_sum_vatistas``,
+    ``_sum_vatistas_serial`` and :func:`pair_influence`.
+    """
     return rsqrt(c2 * c2 + p + _TINY)
 
 
 @njit(inline="always", fastmath=True)
 def _core_scully(c2, p):
+    """Core factor K of the Scully (Vatistas n = 1) core from c2 = |r1 x r2|^2 and the per-segment parameter p
+    of :func:`core_parameter` (formula in the module docstring); helper of ``_sum_scully``,
+    ``_sum_scully_serial`` and :func:`pair_influence`.
+    """
     q = rsqrt(c2 + p + _TINY)
     return q * q
 
 
 @njit(inline="always", fastmath=True)
 def _core_rankine(c2, p):
+    """Core factor K of the Rankine core from c2 = |r1 x r2|^2 and the per-segment parameter p
+    of :func:`core_parameter` (formula in the module docstring); helper of ``_sum_rankine``,
+    ``_sum_rankine_serial`` and :func:`pair_influence`.
+    """
     q = rsqrt(max(c2, p) + _TINY)
     return q * q
 
@@ -151,15 +191,40 @@ def _core_rankine(c2, p):
 @njit(inline="always", fastmath=True)
 def _core_lamb_oseen(c2, p):
     # p = alpha_L / (|r0|^2 rc^2)
+    """Core factor K of the Lamb-Oseen core from c2 = |r1 x r2|^2 and the per-segment parameter p
+    of :func:`core_parameter` (formula in the module docstring); helper of ``_sum_lamb_oseen``,
+    ``_sum_lamb_oseen_serial`` and :func:`pair_influence`.
+    """
     q = rsqrt(c2 + _TINY)
     return -math.expm1(-p * c2) * q * q
 
 
 def core_parameter(model: str, seg_length_sq: np.ndarray, core_radius: np.ndarray) -> np.ndarray:
-    """Per-segment parameter of the core factor K (see module docstring).
+    """Per-segment parameter p of the core factor K (see the module docstring).
 
-    ``seg_length_sq`` = |B - A|^2 [m^2], ``core_radius`` rc [m] (broadcast). The core radius is
-    floored at ``MIN_CORE_FRACTION`` of the segment length."""
+    Plain Python (not compiled); serves the ``_sum_*`` kernels and :func:`pair_influence`, which take p.
+
+    Parameters
+    ----------
+    model : str
+        Core model, one of :data:`CORE_MODELS`.
+    seg_length_sq : numpy.ndarray
+        Squared segment length |B - A|^2 [m^2].
+    core_radius : numpy.ndarray
+        Core radius rc [m] (broadcast against ``seg_length_sq``); floored at ``MIN_CORE_FRACTION``
+        of the segment length.
+
+    Returns
+    -------
+    numpy.ndarray
+        p: (|r0|^2 rc^2)^2 [m^8] for Vatistas, |r0|^2 rc^2 [m^4] for Scully and Rankine,
+        alpha_L / (|r0|^2 rc^2) [1/m^4] for Lamb-Oseen.
+
+    Raises
+    ------
+    ValueError
+        For a model not in :data:`CORE_MODELS`.
+    """
     l2 = np.asarray(seg_length_sq, dtype=np.float64)
     rc = np.maximum(np.asarray(core_radius, dtype=np.float64), MIN_CORE_FRACTION * np.sqrt(l2))
     rc2 = rc * rc
@@ -174,7 +239,27 @@ def core_parameter(model: str, seg_length_sq: np.ndarray, core_radius: np.ndarra
 
 @njit(parallel=True, fastmath=True, error_model="numpy", cache=True)
 def _sum_vatistas(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
-    """Velocity sum at n points from m segments, Vatistas n = 2 core, parallel over the points (see module docstring)."""
+    """Velocity sum at n points from m segments, Vatistas n = 2 core, parallel over the points (see the module docstring).
+
+    Serves ``CPUBackend.velocity`` of :mod:`coaxrotor.fvm.backend` (through ``SUM_KERNELS``): the
+    reduced straight-segment law (Katz & Plotkin) with the core factor of ``_core_vatistas``. Writes
+    into ``ux, uy, uz``.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    g : numpy.ndarray, shape (m,)
+        Gamma / (4 pi) [m^2/s].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    ux, uy, uz : numpy.ndarray, shape (n,)
+        Output: induced velocity [m/s].
+    """
     n = px.size
     m = ax.size
     for i in prange(n):
@@ -212,7 +297,27 @@ def _sum_vatistas(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
 
 @njit(fastmath=True, error_model="numpy", cache=True)
 def _sum_vatistas_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
-    """Velocity sum at n points from m segments, Vatistas n = 2 core, one thread (small sums) (see module docstring)."""
+    """Velocity sum at n points from m segments, Vatistas n = 2 core, one thread (small sums) (see the module docstring).
+
+    Serves ``CPUBackend.velocity`` of :mod:`coaxrotor.fvm.backend` (through ``SERIAL_SUM_KERNELS``): the
+    reduced straight-segment law (Katz & Plotkin) with the core factor of ``_core_vatistas``. Writes
+    into ``ux, uy, uz``.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    g : numpy.ndarray, shape (m,)
+        Gamma / (4 pi) [m^2/s].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    ux, uy, uz : numpy.ndarray, shape (n,)
+        Output: induced velocity [m/s].
+    """
     n = px.size
     m = ax.size
     for i in range(n):
@@ -250,7 +355,27 @@ def _sum_vatistas_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
 
 @njit(parallel=True, fastmath=True, error_model="numpy", cache=True)
 def _sum_scully(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
-    """Velocity sum at n points from m segments, Scully core, parallel over the points (see module docstring)."""
+    """Velocity sum at n points from m segments, Scully core, parallel over the points (see the module docstring).
+
+    Serves ``CPUBackend.velocity`` of :mod:`coaxrotor.fvm.backend` (through ``SUM_KERNELS``): the
+    reduced straight-segment law (Katz & Plotkin) with the core factor of ``_core_scully``. Writes
+    into ``ux, uy, uz``.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    g : numpy.ndarray, shape (m,)
+        Gamma / (4 pi) [m^2/s].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    ux, uy, uz : numpy.ndarray, shape (n,)
+        Output: induced velocity [m/s].
+    """
     n = px.size
     m = ax.size
     for i in prange(n):
@@ -288,7 +413,27 @@ def _sum_scully(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
 
 @njit(fastmath=True, error_model="numpy", cache=True)
 def _sum_scully_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
-    """Velocity sum at n points from m segments, Scully core, one thread (small sums) (see module docstring)."""
+    """Velocity sum at n points from m segments, Scully core, one thread (small sums) (see the module docstring).
+
+    Serves ``CPUBackend.velocity`` of :mod:`coaxrotor.fvm.backend` (through ``SERIAL_SUM_KERNELS``): the
+    reduced straight-segment law (Katz & Plotkin) with the core factor of ``_core_scully``. Writes
+    into ``ux, uy, uz``.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    g : numpy.ndarray, shape (m,)
+        Gamma / (4 pi) [m^2/s].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    ux, uy, uz : numpy.ndarray, shape (n,)
+        Output: induced velocity [m/s].
+    """
     n = px.size
     m = ax.size
     for i in range(n):
@@ -326,7 +471,27 @@ def _sum_scully_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
 
 @njit(parallel=True, fastmath=True, error_model="numpy", cache=True)
 def _sum_rankine(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
-    """Velocity sum at n points from m segments, Rankine core, parallel over the points (see module docstring)."""
+    """Velocity sum at n points from m segments, Rankine core, parallel over the points (see the module docstring).
+
+    Serves ``CPUBackend.velocity`` of :mod:`coaxrotor.fvm.backend` (through ``SUM_KERNELS``): the
+    reduced straight-segment law (Katz & Plotkin) with the core factor of ``_core_rankine``. Writes
+    into ``ux, uy, uz``.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    g : numpy.ndarray, shape (m,)
+        Gamma / (4 pi) [m^2/s].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    ux, uy, uz : numpy.ndarray, shape (n,)
+        Output: induced velocity [m/s].
+    """
     n = px.size
     m = ax.size
     for i in prange(n):
@@ -364,7 +529,27 @@ def _sum_rankine(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
 
 @njit(fastmath=True, error_model="numpy", cache=True)
 def _sum_rankine_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
-    """Velocity sum at n points from m segments, Rankine core, one thread (small sums) (see module docstring)."""
+    """Velocity sum at n points from m segments, Rankine core, one thread (small sums) (see the module docstring).
+
+    Serves ``CPUBackend.velocity`` of :mod:`coaxrotor.fvm.backend` (through ``SERIAL_SUM_KERNELS``): the
+    reduced straight-segment law (Katz & Plotkin) with the core factor of ``_core_rankine``. Writes
+    into ``ux, uy, uz``.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    g : numpy.ndarray, shape (m,)
+        Gamma / (4 pi) [m^2/s].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    ux, uy, uz : numpy.ndarray, shape (n,)
+        Output: induced velocity [m/s].
+    """
     n = px.size
     m = ax.size
     for i in range(n):
@@ -402,7 +587,27 @@ def _sum_rankine_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
 
 @njit(parallel=True, fastmath=True, error_model="numpy", cache=True)
 def _sum_lamb_oseen(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
-    """Velocity sum at n points from m segments, Lamb-Oseen core, parallel over the points (see module docstring)."""
+    """Velocity sum at n points from m segments, Lamb-Oseen core, parallel over the points (see the module docstring).
+
+    Serves ``CPUBackend.velocity`` of :mod:`coaxrotor.fvm.backend` (through ``SUM_KERNELS``): the
+    reduced straight-segment law (Katz & Plotkin) with the core factor of ``_core_lamb_oseen``. Writes
+    into ``ux, uy, uz``.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    g : numpy.ndarray, shape (m,)
+        Gamma / (4 pi) [m^2/s].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    ux, uy, uz : numpy.ndarray, shape (n,)
+        Output: induced velocity [m/s].
+    """
     n = px.size
     m = ax.size
     for i in prange(n):
@@ -440,7 +645,27 @@ def _sum_lamb_oseen(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
 
 @njit(fastmath=True, error_model="numpy", cache=True)
 def _sum_lamb_oseen_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
-    """Velocity sum at n points from m segments, Lamb-Oseen core, one thread (small sums) (see module docstring)."""
+    """Velocity sum at n points from m segments, Lamb-Oseen core, one thread (small sums) (see the module docstring).
+
+    Serves ``CPUBackend.velocity`` of :mod:`coaxrotor.fvm.backend` (through ``SERIAL_SUM_KERNELS``): the
+    reduced straight-segment law (Katz & Plotkin) with the core factor of ``_core_lamb_oseen``. Writes
+    into ``ux, uy, uz``.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    g : numpy.ndarray, shape (m,)
+        Gamma / (4 pi) [m^2/s].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    ux, uy, uz : numpy.ndarray, shape (n,)
+        Output: induced velocity [m/s].
+    """
     n = px.size
     m = ax.size
     for i in range(n):
@@ -478,6 +703,9 @@ def _sum_lamb_oseen_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz)
 
 @njit(inline="always", fastmath=True)
 def _core_by_code(code, c2, p):
+    """Core factor K of the model with index ``code`` in :data:`CORE_MODELS`; helper of
+    :func:`pair_influence`.
+    """
     if code == 0:
         return _core_vatistas(c2, p)
     if code == 1:
@@ -489,11 +717,29 @@ def _core_by_code(code, c2, p):
 
 @njit(fastmath=True, error_model="numpy", cache=True)
 def pair_influence(code, px, py, pz, ax, ay, az, bx, by, bz, p, out):
-    """out[i, j, :] = velocity at point i of segment j with Gamma/(4 pi) = 1 (no summation).
+    """Velocity at each point of each segment with Gamma/(4 pi) = 1 (no summation).
 
-    ``code`` is the index of the core model in CORE_MODELS. For the small blade influence
-    matrices (hundreds of points and segments), so the branch on the model is acceptable; serial,
-    because a parallel region's start-up costs more than such a small loop."""
+    Serves ``CPUBackend.influence`` of :mod:`coaxrotor.fvm.backend` (the blade influence matrices):
+    the reduced straight-segment law of the module docstring (Katz & Plotkin). For small matrices
+    (hundreds of points and segments), so the branch on the model is acceptable; serial, because a
+    parallel region's start-up costs more than such a small loop.
+
+    Parameters
+    ----------
+    code : int
+        Index of the core model in :data:`CORE_MODELS`.
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    out : numpy.ndarray, shape (n, m, 3)
+        Output: ``out[i, j, :]`` is the velocity at point i of segment j [1/m] (times
+        Gamma/(4 pi) [m^2/s] gives m/s).
+    """
     n = px.size
     m = ax.size
     for i in range(n):
@@ -541,10 +787,32 @@ PARALLEL_THRESHOLD = 2_000_000
 
 @njit(fastmath=False, cache=True)
 def reference_velocity(px, py, pz, ax, ay, az, bx, by, bz, gamma, rc, model_code):
-    """Textbook (unreduced) segment formula with the same core models, serial, IEEE arithmetic.
+    """Textbook (unreduced) straight-segment formula with the same core models, serial, IEEE arithmetic.
 
-    Used by the tests to check the reduced kernels. ``model_code``: index in CORE_MODELS.
-    Velocities in the units of gamma / length (gamma is the circulation, not Gamma/(4 pi))."""
+    Used by the tests to check the reduced kernels (the law and the core models of the module
+    docstring: Katz & Plotkin; Leishman ch. 10). Pairs with a zero length, end-node distance or
+    distance from the line contribute nothing.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    ax, ay, az : numpy.ndarray, shape (m,)
+        Segment start points A [m].
+    bx, by, bz : numpy.ndarray, shape (m,)
+        Segment end points B [m].
+    gamma : numpy.ndarray, shape (m,)
+        Circulation Gamma [m^2/s] (not Gamma/(4 pi)).
+    rc : numpy.ndarray, shape (m,)
+        Core radius [m] (floored at ``MIN_CORE_FRACTION`` of the segment length).
+    model_code : int
+        Index of the core model in :data:`CORE_MODELS`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 3)
+        Induced velocity [m/s] (in the units of gamma / length).
+    """
     n = px.size
     out = np.zeros((n, 3))
     for i in range(n):
