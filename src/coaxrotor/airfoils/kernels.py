@@ -72,7 +72,9 @@ KT_Q_CAP = 0.5  # Karman-Tsien loading term q is limited to KT_Q_CAP * beta (the
 
 @njit(cache=True, inline="always")
 def _wrap_angle(alpha):
-    """Angle folded into [-pi, pi)."""
+    """Angle ``alpha`` [rad] folded into [-pi, pi); helper of :func:`analytic_full` and
+    :func:`_table_interval` (serves every section kernel).
+    """
     if -PI <= alpha < PI:
         return alpha
     return (alpha + PI) % (2.0 * PI) - PI
@@ -86,7 +88,24 @@ def compressibility_factor(code, mach, mach_cap):
     """Prandtl-Glauert lift factor 1/beta, beta = sqrt(1 - M^2), M capped at ``mach_cap`` < 1.
 
     Glauert (1928); Leishman, Principles of Helicopter Aerodynamics (2nd ed., 2006), Sect. 7.6.
-    Returns 1 for ``code == 0`` or M <= 0 (the Karman-Tsien lift reduces to this at small lift)."""
+    Not an equation of Leishman & Ananthan (2006), who only mention the Glauert correction; used by
+    the generated sections (``airfoils.generated``), whose compressibility it serves.
+
+    Parameters
+    ----------
+    code : int
+        Compressibility model: 0 none (factor 1), otherwise the Prandtl-Glauert factor (the
+        Karman-Tsien lift of :func:`compressible_lift` reduces to it at small lift).
+    mach : float
+        Mach number [-]; <= 0 means incompressible (factor 1).
+    mach_cap : float
+        Largest Mach number used [-] (< 1).
+
+    Returns
+    -------
+    float
+        1/beta [-]; 1 for ``code == 0`` or ``mach`` <= 0.
+    """
     if code == 0 or mach <= 0.0:
         return 1.0
     m = min(mach, mach_cap)
@@ -95,9 +114,9 @@ def compressibility_factor(code, mach, mach_cap):
 
 @njit(cache=True, inline="always")
 def compressible_lift(code, cl0, mach, mach_cap):
-    """Compressible lift from the incompressible ``cl0``: (cl, dcl/dcl0).
+    """Compressible lift from the incompressible ``cl0``; serves :func:`analytic_full`.
 
-    * code 1, Prandtl-Glauert: cl = cl0 / beta.
+    * code 1, Prandtl-Glauert: cl = cl0 / beta, beta = sqrt(1 - M^2).
     * code 2, Karman-Tsien (von Karman 1941; Tsien 1939): the rule
       Cp = Cp0 / (beta + M^2/(1+beta) Cp0/2) applied to the two surfaces of a thin, uniformly
       loaded section (Cp0 = -+cl0/2 on the upper/lower surface) gives
@@ -105,7 +124,27 @@ def compressible_lift(code, cl0, mach, mach_cap):
       This is odd in cl0 (a symmetric section stays symmetric), reduces to Prandtl-Glauert as
       cl0 -> 0 and grows faster at high lift. q is limited to 0.5 beta and the curve continued
       linearly beyond (C1), which only matters far past any realistic Cl_max.
-    The Mach number is capped at ``mach_cap`` (< 1)."""
+
+    Section-model physics, not an equation of Leishman & Ananthan (2006).
+
+    Parameters
+    ----------
+    code : int
+        Compressibility model: 0 none, 1 Prandtl-Glauert, 2 Karman-Tsien.
+    cl0 : float
+        Incompressible lift coefficient [-].
+    mach : float
+        Mach number [-]; <= 0 means incompressible (cl = cl0).
+    mach_cap : float
+        Largest Mach number used [-] (< 1).
+
+    Returns
+    -------
+    cl : float
+        Compressible lift coefficient [-].
+    dcl_dcl0 : float
+        Its derivative d cl / d cl0 [-].
+    """
     if code == 0 or mach <= 0.0:
         return cl0, 1.0
     m = min(mach, mach_cap)
@@ -132,7 +171,28 @@ def compressible_lift(code, cl0, mach, mach_cap):
 
 @njit(cache=True)
 def incompressible_lift_for(code, cl, mach, mach_cap):
-    """Inverse of :func:`compressible_lift`: the cl0 whose compressible lift is ``cl``."""
+    """Inverse of :func:`compressible_lift`: the cl0 whose compressible lift is ``cl``.
+
+    Serves :func:`_analytic_stall_angles` (the incompressible lift at Cl_max / Cl_min). For
+    Karman-Tsien it solves the quadratic of the inverse in a cancellation-free form, and inverts
+    the linear continuation beyond the q limit.
+
+    Parameters
+    ----------
+    code : int
+        Compressibility model: 0 none, 1 Prandtl-Glauert, 2 Karman-Tsien.
+    cl : float
+        Compressible lift coefficient [-].
+    mach : float
+        Mach number [-]; <= 0 means incompressible (cl0 = cl).
+    mach_cap : float
+        Largest Mach number used [-] (< 1).
+
+    Returns
+    -------
+    float
+        The incompressible lift coefficient cl0 [-].
+    """
     if code == 0 or mach <= 0.0:
         return cl
     m = min(mach, mach_cap)
@@ -158,7 +218,8 @@ def incompressible_lift_for(code, cl, mach, mach_cap):
 
 @njit(cache=True)
 def korn_drag_rise(cl, mach, thickness, kappa_a):
-    """Wave drag from Korn's relation and Lock's fourth-power law: (cd_wave, d cd_wave / d cl).
+    """Wave drag from Korn's relation and Lock's fourth-power law; serves :func:`analytic_full`
+    (and the generated sections, ``airfoils.generated``).
 
     Korn's relation as generalised by Mason (Configuration Aerodynamics, Sect. 7.5.2) for an
     unswept section: M_dd = kappa_a - |cl|/10 - t/c (kappa_a = 0.87 for conventional sections,
@@ -167,7 +228,26 @@ def korn_drag_rise(cl, mach, thickness, kappa_a):
     that dcd/dM = 0.1 at M_dd (the usual definition of drag divergence). |cl| is smoothed as
     cl tanh(cl / 0.1) (within 0.5% of |cl| beyond |cl| = 0.3, and exactly 0 at zero lift), so the
     wave drag is smooth and even in cl instead of having a cusp at zero lift (AeroSandbox smooths
-    |cl| the same way, with a softmax)."""
+    |cl| the same way, with a softmax). Not an equation of Leishman & Ananthan (2006).
+
+    Parameters
+    ----------
+    cl : float
+        Lift coefficient [-].
+    mach : float
+        Mach number [-].
+    thickness : float
+        Thickness-to-chord ratio t/c [-].
+    kappa_a : float
+        Korn's technology factor [-].
+
+    Returns
+    -------
+    cd_wave : float
+        Wave drag coefficient [-] (0 at or below M_cr).
+    dcd_wave_dcl : float
+        Its derivative d cd_wave / d cl [-].
+    """
     x = cl / KORN_CL_SMOOTH
     th = math.tanh(x)
     acl = cl * th
@@ -189,11 +269,14 @@ def korn_drag_rise(cl, mach, thickness, kappa_a):
 def _viterna(alpha, cl_s, cd_s, alpha_s, cdmax):
     """Viterna-Corrigan post-stall model on alpha_s <= alpha <= pi/2: (cl, cd, dcl, dcd).
 
-    cl = A1 sin 2a + A2 cos^2 a / sin a, cd = B1 sin^2 a + B2 cos a with B1 = cd_max,
-    A1 = B1/2, A2 = (cl_s - cd_max sin a_s cos a_s) sin a_s / cos^2 a_s,
+    Helper of :func:`_post_stall_positive`. cl = A1 sin 2a + A2 cos^2 a / sin a,
+    cd = B1 sin^2 a + B2 cos a with B1 = cd_max, A1 = B1/2,
+    A2 = (cl_s - cd_max sin a_s cos a_s) sin a_s / cos^2 a_s,
     B2 = (cd_s - cd_max sin^2 a_s) / cos a_s (Viterna & Corrigan, "Fixed pitch rotor performance
     of large horizontal axis wind turbines", NASA CP-2230, 1982), matched in value at (a_s, cl_s,
-    cd_s). cl(pi/2) = 0 and cd(pi/2) = cd_max exactly."""
+    cd_s) (arguments ``alpha_s``, ``cl_s``, ``cd_s``; ``cdmax`` is cd_max). cl(pi/2) = 0 and
+    cd(pi/2) = cd_max exactly. dcl, dcd are the derivatives in ``alpha`` [1/rad].
+    """
     sa = math.sin(alpha)
     ca = math.cos(alpha)
     ss = math.sin(alpha_s)
@@ -212,15 +295,17 @@ def _viterna(alpha, cl_s, cd_s, alpha_s, cdmax):
 def _post_stall_positive(a, ap, clp, cdp, cdmax, krev, cdr0, model, blend):
     """Post-stall branch for ap < a <= pi, matched at (ap, clp, cdp): (cl, cd, dcl, dcd).
 
-    Viterna (model 1), after AirfoilPrep (Hansen, NREL) for the reverse-flow side:
-      ap < a <= pi/2         Viterna;
+    Helper of :func:`post_stall` (arguments as there). Viterna (model 1), after AirfoilPrep
+    (Hansen, NREL) for the reverse-flow side:
+      ap < a <= pi/2         Viterna (:func:`_viterna`);
       pi/2 < a <= pi - ap    cl = -krev cl_V(pi - a), cd = cd_V(pi - a) (reflected about 90 deg);
       pi - ap < a <= pi      the section in reverse flow near zero incidence, a' = a - pi:
                              cl = krev (clp/ap) a', cd = cdr0 + (cdp - cdr0) (a'/ap)^2.
     Continuous everywhere, finite at +-180 deg (cl = 0, cd = cdr0 there).
     Flat plate (model 2): cl_fp = cd_max sin a cos a, cd_fp = cdr0 + cd_max sin^2 a (normal-force
     model of a flat plate, e.g. Hoerner, Fluid-Dynamic Lift, 1985), blended from the stall point
-    with a smoothstep over ``blend`` radians."""
+    with a smoothstep over ``blend`` radians.
+    """
     if model == STALL_FLAT_PLATE:
         sa = math.sin(a)
         ca = math.cos(a)
@@ -250,11 +335,41 @@ def _post_stall_positive(a, ap, clp, cdp, cdmax, krev, cdr0, model, blend):
 
 @njit(cache=True)
 def post_stall(a, ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, blend):
-    """Post-stall coefficients outside [an, ap] (a in [-pi, pi)): (cl, cd, dcl, dcd).
+    """Post-stall coefficients outside [an, ap] (a in [-pi, pi)); serves :func:`analytic_full` and
+    the table builder (through :func:`post_stall_many`).
 
     The positive side is matched at (ap, clp, cdp), the negative side by mirror symmetry at
     (an, cln, cdn): cl(a) = -cl+(-a) built from (-an, -cln, cdn). A symmetric section
-    (an = -ap, cln = -clp, cdn = cdp) gives an odd cl and an even cd."""
+    (an = -ap, cln = -clp, cdn = cdp) gives an odd cl and an even cd. The models (Viterna &
+    Corrigan 1982 with AirfoilPrep-style reverse flow, or a flat plate after Hoerner 1985) are
+    those of :func:`_post_stall_positive`; not an equation of Leishman & Ananthan (2006).
+
+    Parameters
+    ----------
+    a : float
+        Angle of attack [rad], in [-pi, pi), outside [an, ap].
+    ap, clp, cdp : float
+        Positive stall angle [rad] and the lift and drag coefficients [-] there.
+    an, cln, cdn : float
+        Negative stall angle [rad] and the lift and drag coefficients [-] there.
+    cdmax : float
+        Drag coefficient at 90 deg [-].
+    krev : float
+        Lift factor of the reverse-flow side [-] (cl there is -krev times the reflected forward cl).
+    cdr0 : float
+        Drag coefficient at +-180 deg [-].
+    model : int
+        Post-stall model: 1 Viterna-Corrigan, 2 flat plate.
+    blend : float
+        Width [rad] of the smoothstep blend from the stall point to the flat plate (model 2).
+
+    Returns
+    -------
+    cl, cd : float
+        Lift and drag coefficients [-].
+    dcl, dcd : float
+        Their derivatives in ``a`` [1/rad].
+    """
     if a > ap:
         return _post_stall_positive(a, ap, clp, cdp, cdmax, krev, cdr0, model, blend)
     c1, c2, c3, c4 = _post_stall_positive(-a, -an, -cln, cdn, cdmax, krev, cdr0, model, blend)
@@ -263,19 +378,52 @@ def post_stall(a, ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, blend):
 
 @njit(cache=True)
 def flat_plate_moment(a, cl, cd):
-    """Quarter-chord moment of a flat-plate normal force with the centre of pressure moving
-    linearly from the quarter chord at 0 to mid-chord at 90 deg and the 3/4 chord at 180 deg:
-    cm = -cn (x_cp - 1/4), cn = cl cos a + cd sin a, x_cp = 1/4 + |a| / (2 pi)."""
+    """Quarter-chord moment of a flat-plate normal force; helper of :func:`post_stall_moment`.
+
+    The centre of pressure moves linearly from the quarter chord at 0 to mid-chord at 90 deg and
+    the 3/4 chord at 180 deg: cm = -cn (x_cp - 1/4), cn = cl cos a + cd sin a,
+    x_cp = 1/4 + |a| / (2 pi) (a flat-plate model, not an equation of Leishman & Ananthan 2006).
+
+    Parameters
+    ----------
+    a : float
+        Angle of attack [rad], in [-pi, pi].
+    cl, cd : float
+        Lift and drag coefficients [-] at ``a``.
+
+    Returns
+    -------
+    float
+        Quarter-chord pitching-moment coefficient cm [-].
+    """
     cn = cl * math.cos(a) + cd * math.sin(a)
     return -cn * 0.5 * abs(a) / PI
 
 
 @njit(cache=True)
 def post_stall_moment(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn):
-    """Pitching moment outside [an, ap], continuous at the match points and at +-180 deg.
+    """Pitching moment outside [an, ap], continuous at the match points and at +-180 deg; serves
+    :func:`analytic_full` and the table builder (through :func:`post_stall_moment_many`).
 
     cm = cm_s w + cm_pi (1 - w) + cm_fp(a) - w cm_fp(a_s), with w falling linearly from 1 at the
-    match point a_s to 0 at +-pi and cm_pi = (cm_p + cm_n)/2 (cm_fp: :func:`flat_plate_moment`)."""
+    match point a_s to 0 at +-pi and cm_pi = (cm_p + cm_n)/2 (cm_fp: :func:`flat_plate_moment`).
+
+    Parameters
+    ----------
+    a : float
+        Angle of attack [rad], in [-pi, pi), outside [an, ap].
+    cl, cd : float
+        Lift and drag coefficients [-] at ``a`` (from :func:`post_stall`).
+    ap, cmp_, clp, cdp : float
+        Positive stall angle [rad] and the moment, lift and drag coefficients [-] there.
+    an, cmn, cln, cdn : float
+        Negative stall angle [rad] and the moment, lift and drag coefficients [-] there.
+
+    Returns
+    -------
+    float
+        Quarter-chord pitching-moment coefficient cm [-].
+    """
     if a > ap:
         w = (PI - a) / (PI - ap)
         cmf_s = flat_plate_moment(ap, clp, cdp)
