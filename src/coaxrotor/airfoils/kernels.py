@@ -441,7 +441,10 @@ def post_stall_moment(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn):
 # ------------------------------------------------------------------------------------------------
 @njit(cache=True)
 def _analytic_stall_angles(p, mach):
-    """(alpha_s+, alpha_s-) where the compressible linear lift reaches Cl_max / Cl_min."""
+    """(alpha_s+, alpha_s-) [rad] where the compressible linear lift reaches Cl_max / Cl_min at
+    ``mach``; helper of :func:`analytic_full` (and used by ``AnalyticSection``). ``p`` is the
+    packed analytic parameter vector (layout in ``base.py``).
+    """
     code = int(p[P_COMPRESS])
     cap = p[P_MACH_CAP]
     cla = p[P_CLA]
@@ -452,7 +455,35 @@ def _analytic_stall_angles(p, mach):
 
 @njit(cache=True, inline="always")
 def analytic_full(p, alpha, reynolds, mach):
-    """Analytic section: (cl, cd, cm, dcl/dalpha, dcd/dalpha); see ``AnalyticSection``."""
+    """Analytic section (see ``AnalyticSection``); serves :func:`section_eval`, :func:`section_eval_cm`
+    and :func:`evaluate_compiled_full`.
+
+    cl = cl_alpha (alpha - alpha0), made compressible by :func:`compressible_lift`
+    (Prandtl-Glauert or Karman-Tsien); beyond Cl_max / Cl_min clipped or continued by
+    :func:`post_stall` and :func:`post_stall_moment`. cd = (d0 + d1 ae + d2 ae^2) (Re_ref/Re)^n,
+    ae = alpha - alpha0 (a turbulent flat-plate skin-friction scaling for n = 0.2), plus the
+    Korn/Lock wave drag of :func:`korn_drag_rise` when enabled. cm = cm0 before stall. These are
+    section-model physics, not equations of Leishman & Ananthan (2006), whose BEMT takes only the
+    lift-curve slope and zero-lift angle.
+
+    Parameters
+    ----------
+    p : ndarray of float64
+        Packed parameters of the analytic section (``P_*`` layout in ``base.py``).
+    alpha : float
+        Angle of attack [rad] (folded into [-pi, pi)).
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given (no Reynolds scaling).
+    mach : float
+        Mach number [-]; <= 0 means incompressible.
+
+    Returns
+    -------
+    cl, cd, cm : float
+        Lift, drag and quarter-chord moment coefficients [-].
+    dcl, dcd : float
+        d cl / d alpha and d cd / d alpha [1/rad] (dcl = 0 where cl is clipped).
+    """
     alpha0 = p[P_ALPHA0]
     code = int(p[P_COMPRESS])
     cap = p[P_MACH_CAP]
@@ -494,7 +525,25 @@ def analytic_full(p, alpha, reynolds, mach):
 
 @njit(cache=True, inline="always")
 def analytic_eval(p, alpha, reynolds, mach):
-    """(cl, cd, dcl/dalpha, dcd/dalpha) of an analytic section."""
+    """Lift and drag of an analytic section with their alpha-derivatives (:func:`analytic_full`
+    without cm); serves :func:`section_eval`.
+
+    Parameters
+    ----------
+    p : ndarray of float64
+        Packed parameters of the analytic section (layout in ``base.py``).
+    alpha : float
+        Angle of attack [rad].
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given.
+    mach : float
+        Mach number [-].
+
+    Returns
+    -------
+    tuple of float
+        (cl, cd, dcl/dalpha, dcd/dalpha): coefficients [-] and derivatives [1/rad].
+    """
     cl, cd, _, dcl, dcd = analytic_full(p, alpha, reynolds, mach)
     return cl, cd, dcl, dcd
 
@@ -504,7 +553,9 @@ def analytic_eval(p, alpha, reynolds, mach):
 # ------------------------------------------------------------------------------------------------
 @njit(cache=True, inline="always")
 def _bracket(blob, start, n, x):
-    """(i, w): x ~ g[i] (1-w) + g[i+1] w on the grid blob[start:start+n], clamped to the ends."""
+    """(i, w): x ~ g[i] (1-w) + g[i+1] w on the grid g = blob[start:start+n], clamped to the ends;
+    helper of :func:`table_bracket` and :func:`table_core` (bisection on the sorted grid).
+    """
     if n == 1:
         return 0, 0.0
     if x <= blob[start]:
@@ -524,10 +575,30 @@ def _bracket(blob, start, n, x):
 
 @njit(cache=True, inline="always")
 def table_bracket(p, blob, reynolds, mach):
-    """The Mach, Reynolds-number and thickness brackets of a tabulated section at (Re, M):
-    (im, wm, ir, wr, it, wt, re_fac), see :func:`table_core`. A solver whose station Reynolds and
-    Mach numbers stay fixed while the angle of attack iterates (the small-angle BEMT, W = Omega r)
-    computes this once per station and calls :func:`table_interp` in its iteration."""
+    """The Mach, Reynolds-number and thickness brackets of a tabulated section at (Re, M); serves
+    :func:`table_interp` and :func:`section_bracket` (the BEMT station kernels).
+
+    A solver whose station Reynolds and Mach numbers stay fixed while the angle of attack
+    iterates (the small-angle BEMT, W = Omega r) computes this once per station and calls
+    :func:`table_interp` in its iteration. Brackets and Reynolds scaling as in :func:`table_core`.
+
+    Parameters
+    ----------
+    p : ndarray of float64
+        Packed parameters of the table (``P_TAB_*`` layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data (grids, index map and node data; layout in :func:`table_core`).
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given (the lowest tabulated one is used).
+    mach : float
+        Mach number [-].
+
+    Returns
+    -------
+    tuple
+        (im, wm, ir, wr, it, wt, re_fac): the lower grid index and weight in Mach, log10 Re and
+        t/c, and the drag factor [-] (the Reynolds extrapolation times ``p[P_TAB_CD_SCALE]``).
+    """
     off = int(p[P_TAB_OFFSET])
     na = int(p[P_TAB_NALPHA])
     nm = int(p[P_TAB_NMACH])
@@ -555,7 +626,10 @@ def table_bracket(p, blob, reynolds, mach):
 
 @njit(cache=True, inline="always")
 def _table_interval(p, blob, alpha):
-    """(wrapped alpha, interval i, its start a0, its width h) of a table's alpha grid (O(1) map)."""
+    """(wrapped alpha, interval i, its start a0, its width h) of a table's alpha grid, found in O(1)
+    through the uniform index map of the blob; helper of :func:`table_interp`, :func:`table_core`
+    and :func:`table_blend`.
+    """
     off = int(p[P_TAB_OFFSET])
     na = int(p[P_TAB_NALPHA])
     nmap = int(p[P_TAB_NMAP])
@@ -576,7 +650,9 @@ def _table_interval(p, blob, alpha):
 @njit(cache=True, inline="always")
 def _corner_blend(p, blob, i, brk, want_cm):
     """Node values and slopes (v0, m0, v1, m1) of cl, cd and (when ``want_cm``) cm on alpha interval
-    i, blended linearly over the 2-8 Mach/Reynolds/thickness corners of ``brk``: a 12-tuple."""
+    i, blended linearly over the 2-8 Mach/Reynolds/thickness corners of ``brk``: a 12-tuple.
+    Helper of :func:`table_interp`, :func:`table_core` and :func:`table_blend`.
+    """
     im, wm, ir, wr, it, wt, _ = brk
     na = int(p[P_TAB_NALPHA])
     nm = int(p[P_TAB_NMACH])
@@ -625,7 +701,9 @@ def _corner_blend(p, blob, i, brk, want_cm):
 @njit(cache=True, inline="always")
 def _hermite_basis(a, a0, h):
     """Cubic Hermite basis (h00, h10, h01, h11) and its a-derivative (g00, g10, g01, g11) at a on
-    the interval [a0, a0 + h] (the h10/h11 terms carry h: they multiply slopes)."""
+    the interval [a0, a0 + h] (the h10/h11 terms carry h: they multiply slopes); helper of
+    :func:`_interpolate` and :func:`blend_eval`.
+    """
     s = (a - a0) / h
     s2 = s * s
     s3 = s2 * s
@@ -637,14 +715,17 @@ def _hermite_basis(a, a0, h):
 @njit(cache=True, inline="always")
 def _hermite(basis, v0, m0, v1, m1):
     """(value, d/da) of the cubic Hermite through (v0, slope m0) and (v1, m1) with ``basis`` from
-    :func:`_hermite_basis`."""
+    :func:`_hermite_basis`; helper of :func:`_interpolate` and :func:`blend_eval`.
+    """
     h00, h10, h01, h11, g00, g10, g01, g11 = basis
     return h00 * v0 + h10 * m0 + h01 * v1 + h11 * m1, g00 * v0 + g10 * m0 + g01 * v1 + g11 * m1
 
 
 @njit(cache=True, inline="always")
 def _interpolate(a, a0, h, blended, re_fac, want_cm):
-    """(cl, cd, cm, dcl/dalpha, dcd/dalpha) at a from the blended node data of :func:`_corner_blend`."""
+    """(cl, cd, cm, dcl/dalpha, dcd/dalpha) at a from the blended node data of :func:`_corner_blend`,
+    cd scaled by ``re_fac``; helper of :func:`table_interp` and :func:`table_core`.
+    """
     lv0, lm0, lv1, lm1, dv0, dm0, dv1, dm1, mv0, mm0, mv1, mm1 = blended
     basis = _hermite_basis(a, a0, h)
     cl, dcl = _hermite(basis, lv0, lm0, lv1, lm1)
