@@ -31,7 +31,6 @@ PACKAGE = SRC / "coaxrotor"
 
 NOT_YET_COVERED = (
     "coaxrotor.sweeps",
-    "coaxrotor.bemt.kernels",
     "coaxrotor.airfoils.kernels",
     "coaxrotor.design.kernels",
 )

@@ -179,7 +179,9 @@ def loss_factor(k, phi, form):
 
 @njit(cache=True, inline="always", fastmath=True)
 def _losses(k_tip, k_root, phi, tip_form, root_form):
-    """F = F_tip F_root and dF/dphi."""
+    """Combined loss factor F = F_tip F_root (Eqs. 9-10) and dF/dphi; helper of :func:`station_residual`
+    and :func:`phi_state` (``k_root`` <= 0: no root loss).
+    """
     Ft, dFt = loss_factor(k_tip, phi, tip_form)
     if k_root > 0.0:
         Fr, dFr = loss_factor(k_root, phi, root_form)
@@ -225,15 +227,59 @@ def station_residual(
     lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, tip_form, root_form,
     kind, params, blob, tip_speed, density, viscosity, sound, has_bracket, brk, blend,
 ):
-    """The annulus' thrust balance as an explicit function of lam (no swirl): Eq. 12 (small-angle:
-    cl only, W = r, phi = lam/r; general: cn through phi = atan(lam/r), W^2 = lam^2 + r^2) minus
-    the momentum thrust 4 F |lam| (lam - lam_in) r (Eq. 11 generalised, F of Eqs. 9-10).
+    """Thrust balance of one annulus as an explicit function of lam (no swirl): Eqs. 11-12.
 
-    The small-angle form's Newton iteration runs on it; the design sensitivities differentiate it.
-    Returns (R, dR/dlam, dR/dtheta, be_thrust, F, dF/dlam, phi, alpha, cl, cd, dcl, dcd, W2,
-    Re, M, dphi/dlam, blend). ``has_bracket``/``brk``: a table's (Re, M) brackets fixed for the
-    station (small-angle form); ``blend``: the table's blended alpha interval from the previous
-    evaluation, reused when alpha stays inside it (the returned ``blend`` is the current one)."""
+    Blade-element thrust (Eq. 12; small-angle: cl only, W = r, phi = lam/r; general: cn through
+    phi = atan(lam/r), W^2 = lam^2 + r^2) minus the momentum thrust 4 F |lam| (lam - lam_in) r
+    (Eq. 11 generalised, F of Eqs. 9-10). The small-angle form's Newton iteration runs on it; the
+    design sensitivities differentiate it.
+
+    Parameters
+    ----------
+    lam : float
+        Axial inflow ratio at the disk, lambda (Eq. 7) [-].
+    r : float
+        Radial station r/R [-].
+    sigma : float
+        Local solidity [-].
+    theta : float
+        Blade pitch [rad].
+    lam_in : float
+        Axial velocity arriving at the annulus, Omega R units [-].
+    chord : float
+        Chord [m] (for the Reynolds number).
+    k_tip, k_root : float
+        (Nb/2)(1 - r)/r of the tip loss (>= 1e299: none) and (Nb/2)(r - r_0)/r_0 of the root loss
+        (<= 0: none) of Eq. 10 [-].
+    form : int
+        FORM_SMALL_ANGLE or FORM_GENERAL.
+    tip_form, root_form : int
+        LOSS_NONE, LOSS_PRANDTL, LOSS_PRANDTL_SINE or LOSS_PRANDTL_TAN (:func:`loss_factor`).
+    kind, params, blob
+        The station's packed section (``coaxrotor.airfoils.base``).
+    tip_speed : float
+        Omega R [m/s].
+    density : float
+        Air density [kg/m^3].
+    viscosity : float
+        Dynamic viscosity [Pa s].
+    sound : float
+        Speed of sound [m/s].
+    has_bracket, brk
+        Whether a table's (Re, M) bracket is fixed for the station (small-angle form), and that
+        bracket (``NO_BRACKET`` otherwise).
+    blend
+        The table's blended alpha interval from the previous evaluation, reused while alpha stays
+        inside it (``NO_BLEND`` for none).
+
+    Returns
+    -------
+    tuple
+        (R, dR/dlam, dR/dtheta, be_thrust, F, dF/dlam, phi, alpha, cl, cd, dcl, dcd, W2, Re, M,
+        dphi/dlam, blend): the residual [-], its derivatives, the blade-element thrust, the loss
+        factor, the angles [rad], the section coefficients and their alpha derivatives [1/rad],
+        W^2 [-], the Reynolds and Mach numbers and the current blended interval.
+    """
     if form == FORM_SMALL_ANGLE:
         phi = lam / r
         dphi = 1.0 / r
@@ -288,7 +334,9 @@ NO_GUESS = -1e300
 def _taylor_step(res, step, lam, r, sigma, lam_in):
     """The small-angle residual state of :func:`station_residual` moved from lam to lam + step to
     first order (W = r fixed; alpha, phi, cl, cd and F linear in the step); thrust and residual are
-    recomputed from the moved state, so the returned residual is the remaining O(step^2) part."""
+    recomputed from the moved state, so the returned residual is the remaining O(step^2) part.
+    Helper of ``_solve_small_angle`` (Eqs. 11-12).
+    """
     (R, dR, dbe_dalpha, be, F, dF, phi, alpha, cl, cd, dcl, dcd, W2, Re, M, dphi, blend) = res
     lam1 = lam + step
     dalpha = -dphi * step
@@ -465,7 +513,9 @@ def _buhl(k_wt, F):
     """Axial induction a of Buhl's (2005) empirical thrust in the turbulent-wake state, from
     4 F k_wt (1 - a)^2 = 8/9 + (4F - 40/9) a + (50/9 - 4F) a^2 (the blade-element thrust written
     with the wind-turbine k_wt = G - 1 set equal to Buhl's curve), the root below 1; returns
-    (a, da/dk_wt, da/dF) by implicit differentiation of the quadratic Q(a) = 0."""
+    (a, da/dk_wt, da/dF) by implicit differentiation of the quadratic Q(a) = 0. Helper of
+    :func:`phi_state` (``high_thrust=HT_BUHL``; not a paper equation: Buhl, NREL/TP-500-36834).
+    """
     x = 2.0 * F * k_wt
     g1 = x + F - 10.0 / 9.0
     g2 = max(x - F * (4.0 / 3.0 - F), 0.0)
@@ -488,13 +538,58 @@ def _buhl(k_wt, F):
 @njit(cache=True)
 def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
               kind, params, blob, tip_speed, density, viscosity, sound, kp_re, cl_lnw, cd_lnw):
-    """Everything of the general form at inflow angle ``phi`` (module docstring, Ning 2014):
-    (R, dR/dphi, dR/dtheta, G, dG/dphi, dG/dtheta, k', dk'/dphi, dk'/dtheta, F, cl, cd, cn, ct,
-    cn_phi, cn_theta, ct_phi, ct_theta, Re, M, k', region). The section is taken at the Reynolds
-    and Mach numbers of the relative speed W = vy / ((1 + kp_re) cos phi), exact in phi; only the
-    swirl factor ``kp_re`` in it comes from the previous evaluation (the iteration converges it;
-    without swirl it is 0 and W exact). ``cl_lnw``, ``cd_lnw``: d(cl, cd)/d ln W of the section (its
-    Reynolds and Mach dependence), so that dR/dphi includes W(phi). region: 0 momentum, 1 Buhl."""
+    """Everything of the general form at inflow angle ``phi`` (Eqs. 9-12 resolved through phi, Ning 2014).
+
+    Serves ``_solve_general`` (module docstring). The section is taken at the Reynolds and Mach
+    numbers of the relative speed W = vy / ((1 + kp_re) cos phi), exact in phi; only the swirl factor
+    ``kp_re`` in it comes from the previous evaluation (the iteration converges it; without swirl it
+    is 0 and W exact).
+
+    Parameters
+    ----------
+    phi : float
+        Inflow angle [rad].
+    r : float
+        Radial station r/R [-].
+    sigma : float
+        Local solidity [-].
+    theta : float
+        Blade pitch [rad].
+    vx, vy : float
+        Arriving axial velocity lam_in and tangential velocity r + vt_in, Omega R units [-].
+    chord : float
+        Chord [m].
+    k_tip, k_root : float
+        (Nb/2)(1 - r)/r of the tip loss (>= 1e299: none) and (Nb/2)(r - r_0)/r_0 of the root loss
+        (<= 0: none) of Eq. 10 [-].
+    tip_form, root_form : int
+        LOSS_NONE, LOSS_PRANDTL, LOSS_PRANDTL_SINE or LOSS_PRANDTL_TAN (:func:`loss_factor`).
+    swirl : bool
+        Include the tangential balance (k'); without it k' = 0.
+    high_thrust : int
+        HT_NONE or HT_BUHL (Buhl's empirical thrust above axial induction 0.4).
+    kind, params, blob
+        The station's packed section (``coaxrotor.airfoils.base``).
+    tip_speed : float
+        Omega R [m/s].
+    density : float
+        Air density [kg/m^3].
+    viscosity : float
+        Dynamic viscosity [Pa s].
+    sound : float
+        Speed of sound [m/s].
+    kp_re : float
+        k' of the previous evaluation, used only for W in the Reynolds and Mach numbers.
+    cl_lnw, cd_lnw : float
+        d(cl, cd)/d ln W of the section (its Reynolds and Mach dependence), so that dR/dphi
+        includes W(phi).
+
+    Returns
+    -------
+    tuple
+        (R, dR/dphi, dR/dtheta, G, dG/dphi, dG/dtheta, k', dk'/dphi, dk'/dtheta, F, cl, cd, cn, ct,
+        cn_phi, cn_theta, ct_phi, ct_theta, Re, M, k', region); region 0 momentum, 1 Buhl.
+    """
     s = math.sin(phi)
     c = math.cos(phi)
     alpha = theta - phi
@@ -560,7 +655,10 @@ def _solve_general(
     r, sigma, theta, lam_in, vt_in, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
 ):
-    """The general form in phi (module docstring): safeguarded Newton inside a sign-change bracket."""
+    """The general form in phi (module docstring; Eqs. 9-12 resolved through phi): safeguarded
+    Newton inside a sign-change bracket on :func:`phi_state`. Helper of :func:`solve_station`,
+    which passes its arguments (``k_tip``, ``k_root`` as there) and the column ``j`` of ``out``.
+    """
     vx = lam_in
     vy = r + vt_in
     if not (vy > 0.0):
@@ -821,17 +919,29 @@ def solve_rotor_stations(
 ):
     """Solve every annulus of one rotor (stations are independent, Eq. 13).
 
+    Calls :func:`solve_station` per station; the scalars are passed to each.
+
     Parameters
     ----------
     r, dr, sigma, theta, lam_in, vt_in, chord : numpy.ndarray
         Per station: r/R [-], width [-], solidity [-], pitch [rad], incoming axial and tangential
         velocities [Omega R units] and chord [m].
+    n_blades, r_root : float
+        Number of blades and root cutout r_0/R [-].
+    tip_loss, root_loss, form, swirl, high_thrust : int
+        LOSS_*, FORM_SMALL_ANGLE or FORM_GENERAL, swirl on (1) or off (0), HT_NONE or HT_BUHL.
     kinds, params : numpy.ndarray
-        Per station: the packed section's kind and parameter row; ``blob`` the section tables.
+        Per station: the packed section's kind and parameter row.
+    blob : numpy.ndarray
+        The section tables (``coaxrotor.airfoils.base``).
+    tip_speed, density, viscosity, sound : float
+        Omega R [m/s], air density [kg/m^3], dynamic viscosity [Pa s], speed of sound [m/s].
     lam_guess : numpy.ndarray
         Per-station warm starts (NO_GUESS where none).
+    tol, max_iter : float, int
+        Relative tolerance of the root and iteration limit.
     out : numpy.ndarray
-        (N_OUT, n) rows written in place; the scalars as in :func:`solve_station`.
+        (N_OUT, n) rows, written in place.
     """
     for j in range(r.size):
         solve_station(
@@ -843,12 +953,19 @@ def solve_rotor_stations(
 
 @njit(cache=True)
 def station_ranges(reynolds, mach):
-    """(min Re, max Re, min M, max M) of the stations (for the table range check).
+    """(min Re, max Re, min M, max M) of the stations, for the table range check.
+
+    Used by ``coaxrotor.bemt.solver`` after a solve by :func:`solve_rotor_stations`.
 
     Parameters
     ----------
     reynolds, mach : numpy.ndarray
-        Per-station Reynolds and Mach numbers [-].
+        Per-station Reynolds and Mach numbers [-] (at least one station).
+
+    Returns
+    -------
+    tuple of float
+        (min Re, max Re, min M, max M).
     """
     re_lo = re_hi = reynolds[0]
     m_lo = m_hi = mach[0]
@@ -924,7 +1041,9 @@ def development_factor(z):
 
 @njit(cache=True)
 def _interp_upper(r_upper, values, ru):
-    """Linear interpolation on the upper stations (clamped at the ends): (value, k, t)."""
+    """Linear interpolation of ``values`` on the upper stations ``r_upper`` at ``ru`` (clamped at the
+    ends): (value, k, t); helper of :func:`lower_incoming`.
+    """
     nu = r_upper.size
     if nu == 1:
         return values[0], 0, 0.0
@@ -945,27 +1064,60 @@ def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r
                    variant, separation, carry_swirl):
     """Axial and tangential velocity arriving at the lower rotor's annuli from the upper slipstream.
 
-    Axial (docs/theory.md; Eqs. 18-19), by ``variant``:
-    0 'streamtube' (default): lam_inf + lam_iu(r / r_c) / r_c^2 inside r_c (the upper annulus at r_u
-      reaches the lower rotor at r_c r_u; the induced flow of each streamtube conserved);
-    1 'same-radius': lam_inf + lam_iu(r) / r_c^2 inside r_c (Eq. 18 read literally);
-    2 'disk-average': lam_inf + <lam_iu> / r_c^2 inside r_c, <.> the area average over the upper disk;
-    3 'developed': a mass-conserving developed slipstream: the upper rotor's induced velocity has
+    Axial (Eqs. 18-19; docs/theory.md), by ``variant``:
+
+    * 0 'streamtube' (default): lam_inf + lam_iu(r / r_c) / r_c^2 inside r_c (the upper annulus at
+      r_u reaches the lower rotor at r_c r_u; the induced flow of each streamtube conserved);
+    * 1 'same-radius': lam_inf + lam_iu(r) / r_c^2 inside r_c (Eq. 18 read literally);
+    * 2 'disk-average': lam_inf + <lam_iu> / r_c^2 inside r_c, <.> the area average over the upper
+      disk;
+    * 3 'developed': a mass-conserving developed slipstream: the upper rotor's induced velocity has
       grown to kappa(z) lam_iu at z = separation/R (:func:`development_factor`) and each streamtube
-      conserves its mass flux, (lam_inf + lam_iu) d(r_u^2) = (lam_inf + kappa lam_iu) d(r_l^2), which
-      maps r_u to r_l and gives the contraction r_c = r_l(1) from the loading (the ideal 2^-1/2 in
-      hover far downstream; in climb less contraction, and no loss of the free-stream mass flux).
+      conserves its mass flux, (lam_inf + lam_iu) d(r_u^2) = (lam_inf + kappa lam_iu) d(r_l^2),
+      which maps r_u to r_l and gives the contraction r_c = r_l(1) from the loading (the ideal
+      2^-1/2 in hover far downstream; in climb less contraction, and no loss of the free-stream mass
+      flux).
+
     Outside the slipstream the lower rotor sees lam_inf (Eq. 19); inside the upper rotor's root
     cutout the streamtube carries no induced velocity.
 
-    Tangential (``carry_swirl``): the upper annulus leaves with the swirl 2 u_t,u (twice its value at
-    the disk, the actuator-disk jump); angular momentum is conserved along the streamtube, so the
+    Tangential (``carry_swirl``): the upper annulus leaves with the swirl 2 u_t,u (twice its value
+    at the disk, the actuator-disk jump); angular momentum is conserved along the streamtube, so the
     lower annulus at r_l meets vt_in = 2 u_t,u(r_u) r_u / r_l turning against its blades
     (counter-rotation).
 
-    Returns (lam_in_lower, vt_in_lower, idx, w, inside, source_radius, r_c): the interpolation data
-    (index, weight) on the upper stations for the chain rule, the upper radius each lower station's
-    streamtube came from and the contraction used."""
+    Parameters
+    ----------
+    r_lower : numpy.ndarray
+        Lower-rotor stations r/R [-].
+    lam_inf : float
+        Free-stream (climb) inflow ratio lambda_inf [-].
+    r_upper, dr_upper : numpy.ndarray
+        Upper-rotor stations r/R and annulus widths [-].
+    lam_i_upper : numpy.ndarray
+        Upper rotor's induced inflow per station (its lam minus its incoming axial velocity),
+        in the upper rotor's Omega R units [-].
+    ut_upper : numpy.ndarray
+        Upper rotor's own swirl at the disk u_t per station, Omega R units [-].
+    r_root_upper : float
+        Upper rotor's root cutout r_0/R [-].
+    wake_contraction : float
+        Slipstream radius r_c at the lower rotor over R [-] (variants 0-2; variant 3 computes it).
+    variant : int
+        SLIP_STREAMTUBE, SLIP_SAME_RADIUS, SLIP_DISK_AVERAGE or SLIP_DEVELOPED.
+    separation : float
+        Rotor separation over R [-] (variant 3).
+    carry_swirl : bool
+        Carry the upper rotor's swirl to the lower rotor.
+
+    Returns
+    -------
+    tuple
+        (lam_in_lower, vt_in_lower, idx, w, inside, source_radius, r_c): the incoming axial and
+        tangential velocities per lower station [-], the interpolation data (index, weight) on the
+        upper stations for the chain rule, whether the station is inside the slipstream, the upper
+        radius each lower station's streamtube came from (NaN outside) and the contraction used.
+    """
     n = r_lower.size
     lam_in = np.empty(n)
     vt_in = np.zeros(n)
