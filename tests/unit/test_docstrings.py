@@ -32,7 +32,6 @@ PACKAGE = SRC / "coaxrotor"
 NOT_YET_COVERED = (
     "coaxrotor.sweeps",
     "coaxrotor.airfoils.kernels",
-    "coaxrotor.design.kernels",
 )
 
 _RETURNS = re.compile(r"(?:^|\n)\s*Returns\s*\n\s*-{3,}|(?:^|[.!?:]\s+|\n\s*)Returns?\b")

@@ -66,6 +66,10 @@ ALPHA_LIMIT = 0.5 * math.pi
 @njit(cache=True)
 def _station(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl,
              kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j):
+    """One annulus solved by the BEMT's ``solve_station`` (Eq. 15, or Eqs. 18-19; no incoming swirl,
+    HT_BUHL) into column ``j`` of ``out``; returns (dCT/dr, d(dCT/dr)/d theta). Helper of
+    :func:`design_stations`.
+    """
     K.solve_station(r, sigma, theta, lam_in, 0.0, chord, n_blades, r_root, tip_loss, root_loss, form, swirl,
                     K.HT_BUHL, kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter,
                     out, j)
@@ -78,8 +82,48 @@ def design_stations(r, sigma, target, lam_in, chord, n_blades, r_root, tip_loss,
                     max_iter, out, theta_out, flags, iters):
     """Pitch theta_j at every station such that the annulus carries ``target[j]`` = dCT/dr.
 
-    Writes the converged station rows (O_*) of the designed pitch into ``out``, the pitch into
-    ``theta_out``, a DESIGN_* flag and the number of Newton steps per station."""
+    Inverse design of the paper's "Optimum Hovering Coaxial Rotor" section: the converged annulus of
+    Eq. 15 (Eqs. 18-19 with ``lam_in``; tip loss of Eqs. 9-10 converged) is brought to the target
+    thrust gradient by a safeguarded Newton iteration on theta (see the module docstring). Writes
+    the converged station rows (O_*) of the designed pitch into ``out``, the pitch into
+    ``theta_out``, a DESIGN_* flag and the number of Newton steps per station.
+
+    Parameters
+    ----------
+    r, sigma, chord : numpy.ndarray
+        Per station: r/R [-], local solidity [-] and chord [m].
+    target : numpy.ndarray
+        Target thrust gradient dCT/dr per station [-].
+    lam_in : numpy.ndarray
+        Axial velocity arriving at each annulus, Omega R units [-].
+    n_blades, r_root : float
+        Number of blades and root cutout r_0/R [-] (loss factors, Eq. 10).
+    tip_loss, root_loss, form : int
+        LOSS_* of :mod:`coaxrotor.bemt.kernels`, FORM_SMALL_ANGLE or FORM_GENERAL.
+    swirl : int
+        Swirl on (1) or off (0), general form.
+    kinds, params : numpy.ndarray
+        Per station: the packed section's kind and parameter row.
+    blob : numpy.ndarray
+        The section tables (``coaxrotor.airfoils.base``).
+    tip_speed, density, viscosity, sound : float
+        Omega R [m/s], air density [kg/m^3], dynamic viscosity [Pa s], speed of sound [m/s].
+    theta_guess : numpy.ndarray
+        Starting pitch per station [rad] (clipped to THETA_RANGE_*).
+    tol : float
+        Relative tolerance on dCT/dr (relative to the target).
+    station_tol, max_iter : float, int
+        Tolerance and iteration limit of each BEMT station solve.
+    out : numpy.ndarray
+        (N_OUT, n) station rows, written in place.
+    theta_out : numpy.ndarray
+        Output: the designed pitch per station [rad].
+    flags : numpy.ndarray
+        Output: DESIGN_OK, DESIGN_STALL (target above the section's maximum: left at the pitch of
+        the largest thrust found) or DESIGN_NOT_CONVERGED per station.
+    iters : numpy.ndarray
+        Output: Newton steps taken per station.
+    """
     n = r.size
     if form == K.FORM_SMALL_ANGLE:
         THETA_MIN, THETA_MAX = THETA_RANGE_SMALL_ANGLE
@@ -158,10 +202,37 @@ def design_stations(r, sigma, target, lam_in, chord, n_blades, r_root, tip_loss,
 @njit(cache=True)
 def uniform_inflow_loading(r, lam_in, k, sigma, chord, n_blades, r_root, tip_loss, root_loss, form,
                            kinds, params, blob, tip_speed, density, viscosity, sound, lam_out, F_out):
-    """Inflow and tip-loss factor of the loading dCT/dr = F k r (uniform disk loading reduced by
-    the tip loss): the momentum balance 4 F lam (lam - lam_in) r = F k r gives
-    lam = lam_in/2 + sqrt(lam_in^2/4 + k/4) independently of F, and F at that inflow (from the
-    BEMT's own residual function, so exactly the F the analysis will use)."""
+    """Inflow and tip-loss factor of the loading dCT/dr = F k r (uniform disk loading reduced by the tip loss).
+
+    The momentum balance (Eq. 11 generalised) 4 F lam (lam - lam_in) r = F k r gives
+    lam = lam_in/2 + sqrt(lam_in^2/4 + k/4) independently of F, and F (Eqs. 9-10) at that inflow
+    comes from the BEMT's own ``station_residual``, so exactly the F the analysis will use.
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Stations r/R [-].
+    lam_in : numpy.ndarray
+        Axial velocity arriving at each annulus, Omega R units [-].
+    k : float
+        Loading constant: dCT/dr = F k r [-].
+    sigma, chord : numpy.ndarray
+        Local solidity [-] and chord [m] per station.
+    n_blades, r_root : float
+        Number of blades and root cutout r_0/R [-] (loss factors, Eq. 10).
+    tip_loss, root_loss, form : int
+        LOSS_* of :mod:`coaxrotor.bemt.kernels`, FORM_SMALL_ANGLE or FORM_GENERAL.
+    kinds, params : numpy.ndarray
+        Per station: the packed section's kind and parameter row.
+    blob : numpy.ndarray
+        The section tables (``coaxrotor.airfoils.base``).
+    tip_speed, density, viscosity, sound : float
+        Omega R [m/s], air density [kg/m^3], dynamic viscosity [Pa s], speed of sound [m/s].
+    lam_out : numpy.ndarray
+        Output: the inflow ratio lam per station [-].
+    F_out : numpy.ndarray
+        Output: the loss factor F per station [-].
+    """
     for j in range(r.size):
         rj = r[j]
         lam = 0.5 * lam_in[j] + math.sqrt(0.25 * lam_in[j] * lam_in[j] + 0.25 * k)
@@ -179,7 +250,10 @@ def uniform_inflow_loading(r, lam_in, k, sigma, chord, n_blades, r_root, tip_los
 @njit(cache=True)
 def _eqs(lam, theta, chord, lam_in, r, n_blades_over_pi_radius, k_tip, k_root, form,
          kind, params, blob, tip_speed, density, viscosity, sound, tip_loss, root_loss):
-    """(R, dCT/dr, dCQ/dr, cl) of one annulus as explicit functions of (lam, theta, chord, lam_in)."""
+    """(R, dCT/dr, dCQ/dr, cl) of one annulus as explicit functions of (lam, theta, chord, lam_in):
+    Eqs. 11-12 through the BEMT's ``station_residual``, dCQ/dr as in Eqs. 16-17. Helper of
+    :func:`station_partials`.
+    """
     sigma = chord * n_blades_over_pi_radius
     res = K.station_residual(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, tip_loss, root_loss,
                              kind, params, blob, tip_speed, density, viscosity, sound, False, K.NO_BRACKET,
@@ -202,9 +276,36 @@ def station_partials(r, chord, theta, lam, lam_in, state, n_blades, radius, r_ro
                      kinds, params, blob, tip_speed, density, viscosity, sound, outp):
     """Partial derivatives (rows P_*) of the annulus residual and outputs at converged stations.
 
-    Central differences of the explicit annulus equations (``_eqs``); brake-state stations (where
-    the BEMT holds lam = lam_in/2, not a root) get R_lam = 1, R_lamin = -1/2 so that the implicit
-    rule d lam = -R_x dx / R_lam reproduces d lam = d lam_in / 2 there."""
+    Central differences of the explicit annulus equations (Eqs. 11-12, dCQ/dr as in Eqs. 16-17; see
+    ``_eqs``) in (lam, theta, chord, lam_in); brake-state stations (where the BEMT holds
+    lam = lam_in/2, not a root) get R_lam = 1, R_lamin = -1/2 so that the implicit rule
+    d lam = -R_x dx / R_lam reproduces d lam = d lam_in / 2 there.
+
+    Parameters
+    ----------
+    r, chord, theta : numpy.ndarray
+        Per station: r/R [-], chord [m] and pitch [rad].
+    lam, lam_in : numpy.ndarray
+        Converged inflow ratio and incoming axial velocity per station, Omega R units [-].
+    state : numpy.ndarray
+        The BEMT's STATE_* per station.
+    n_blades : float
+        Number of blades.
+    radius : float
+        Rotor radius R [m] (solidity sigma = n_blades chord / (pi R)).
+    r_root : float
+        Root cutout r_0/R [-].
+    tip_loss, root_loss, form : int
+        LOSS_* of :mod:`coaxrotor.bemt.kernels`, FORM_SMALL_ANGLE or FORM_GENERAL.
+    kinds, params : numpy.ndarray
+        Per station: the packed section's kind and parameter row.
+    blob : numpy.ndarray
+        The section tables (``coaxrotor.airfoils.base``).
+    tip_speed, density, viscosity, sound : float
+        Omega R [m/s], air density [kg/m^3], dynamic viscosity [Pa s], speed of sound [m/s].
+    outp : numpy.ndarray
+        (N_PARTIALS, n) partial derivatives, written in place.
+    """
     nb_pr = n_blades / (math.pi * radius)
     for j in range(r.size):
         rj = r[j]
