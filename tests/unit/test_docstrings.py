@@ -30,8 +30,6 @@ SRC = Path(__file__).resolve().parents[2] / "src"
 PACKAGE = SRC / "coaxrotor"
 
 NOT_YET_COVERED = (
-    "coaxrotor.sweeps",
-    "coaxrotor.airfoils.kernels",
 )
 
 _RETURNS = re.compile(r"(?:^|\n)\s*Returns\s*\n\s*-{3,}|(?:^|[.!?:]\s+|\n\s*)Returns?\b")

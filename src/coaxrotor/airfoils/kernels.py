@@ -738,15 +738,35 @@ def _interpolate(a, a0, h, blended, re_fac, want_cm):
 
 @njit(cache=True, inline="always")
 def table_interp(p, blob, alpha, brk, want_cm):
-    """(cl, cd, cm, dcl/dalpha, dcd/dalpha) of a tabulated section at ``alpha`` inside the brackets
-    ``brk`` of :func:`table_bracket` (see :func:`table_core`)."""
+    """A tabulated section at ``alpha`` inside the brackets ``brk`` of :func:`table_bracket` (see
+    :func:`table_core`); serves :func:`section_eval_bracketed` and :func:`section_eval_blended`.
+
+    Parameters
+    ----------
+    p : ndarray of float64
+        Packed parameters of the table (layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data.
+    alpha : float
+        Angle of attack [rad].
+    brk : tuple
+        Mach/Reynolds/thickness brackets from :func:`table_bracket`.
+    want_cm : bool
+        Whether to interpolate cm (0 is returned otherwise).
+
+    Returns
+    -------
+    tuple of float
+        (cl, cd, cm, dcl/dalpha, dcd/dalpha): coefficients [-] and derivatives [1/rad].
+    """
     a, i, a0, h = _table_interval(p, blob, alpha)
     return _interpolate(a, a0, h, _corner_blend(p, blob, i, brk, want_cm), brk[6], want_cm)
 
 
 @njit(cache=True, inline="always")
 def table_core(p, blob, alpha, reynolds, mach, want_cm):
-    """Tabulated section (or a thickness family of them): (cl, cd, cm, dcl/dalpha, dcd/dalpha).
+    """Tabulated section (or a thickness family of them); serves :func:`table_eval`,
+    :func:`section_eval_cm` and :func:`evaluate_compiled_full`.
 
     Blob layout from ``p[P_TAB_OFFSET]``: alpha[na] (rad, -pi..pi), mach[nm], log10 Re[nr],
     t/c[nt], map[nmap], then node data [nt][nr][nm][coef: cl, cd, cm][na][value, slope].
@@ -755,7 +775,29 @@ def table_core(p, blob, alpha, reynolds, mach, want_cm):
     an O(1) interval lookup through a uniform index map. Linear in Mach, log10 Re and t/c, held
     constant outside their ranges, except that below/above the Reynolds range cd is scaled by
     (Re_edge / Re)**n (n = ``p[P_TAB_RE_EXP]``, a turbulent skin-friction law for n = 0.2; a
-    table of one unknown Reynolds number has n = 0). cd is multiplied by ``p[P_TAB_CD_SCALE]``."""
+    table of one unknown Reynolds number has n = 0). cd is multiplied by ``p[P_TAB_CD_SCALE]``.
+    Not an equation of Leishman & Ananthan (2006).
+
+    Parameters
+    ----------
+    p : ndarray of float64
+        Packed parameters of the table (``P_TAB_*`` layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data (layout above).
+    alpha : float
+        Angle of attack [rad] (folded into [-pi, pi)).
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given (the lowest tabulated one is used).
+    mach : float
+        Mach number [-].
+    want_cm : bool
+        Whether to interpolate cm (0 is returned otherwise).
+
+    Returns
+    -------
+    tuple of float
+        (cl, cd, cm, dcl/dalpha, dcd/dalpha): coefficients [-] and derivatives [1/rad].
+    """
     # The Mach/Reynolds/thickness brackets are written out here rather than taken from
     # table_bracket: composed from that helper, this full lookup measured 70-90 ns against 50-55 ns
     # (benchmarks on the 2-CPU development machine; numba/LLVM schedule the inlined helper's
@@ -784,7 +826,27 @@ def table_core(p, blob, alpha, reynolds, mach, want_cm):
 
 @njit(cache=True, inline="always")
 def table_eval(p, blob, alpha, reynolds, mach):
-    """(cl, cd, dcl/dalpha, dcd/dalpha) of a tabulated section (see :func:`table_core`)."""
+    """Lift and drag of a tabulated section with their alpha-derivatives (:func:`table_core`
+    without cm); serves :func:`section_eval`.
+
+    Parameters
+    ----------
+    p : ndarray of float64
+        Packed parameters of the table (layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data.
+    alpha : float
+        Angle of attack [rad].
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given.
+    mach : float
+        Mach number [-].
+
+    Returns
+    -------
+    tuple of float
+        (cl, cd, dcl/dalpha, dcd/dalpha): coefficients [-] and derivatives [1/rad].
+    """
     cl, cd, _, dcl, dcd = table_core(p, blob, alpha, reynolds, mach, False)
     return cl, cd, dcl, dcd
 
@@ -797,9 +859,29 @@ NO_BLEND = (math.inf, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 @njit(cache=True, inline="always")
 def table_blend(p, blob, alpha, brk):
     """The Mach/Reynolds/thickness blend of a table's node data on the alpha interval holding
-    ``alpha`` (inside the brackets ``brk``): (a0, h, cl0, cl0', cl1, cl1', cd0, cd0', cd1, cd1',
-    re_fac). :func:`blend_eval` then gives (cl, cd, dcl, dcd) anywhere on [a0, a0 + h) from the
-    cubic Hermite basis alone, the same numbers :func:`table_interp` gives there."""
+    ``alpha`` (inside the brackets ``brk``); serves :func:`section_eval_blended`.
+
+    :func:`blend_eval` then gives (cl, cd, dcl, dcd) anywhere on [a0, a0 + h) from the cubic
+    Hermite basis alone, the same numbers :func:`table_interp` gives there. A wrapped angle
+    (outside [-pi, pi)) gets a0 = inf, so that the blend is never reused.
+
+    Parameters
+    ----------
+    p : ndarray of float64
+        Packed parameters of the table (layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data.
+    alpha : float
+        Angle of attack [rad].
+    brk : tuple
+        Mach/Reynolds/thickness brackets from :func:`table_bracket`.
+
+    Returns
+    -------
+    tuple of float
+        (a0, h, cl0, cl0', cl1, cl1', cd0, cd0', cd1, cd1', re_fac): the interval [rad], the node
+        values and slopes of cl and cd, and the drag factor [-].
+    """
     a, i, a0, h = _table_interval(p, blob, alpha)
     if alpha != a:
         a0 = math.inf  # a wrapped angle: no reuse
@@ -809,7 +891,21 @@ def table_blend(p, blob, alpha, brk):
 
 @njit(cache=True, inline="always")
 def blend_eval(blend, alpha):
-    """(cl, cd, dcl/dalpha, dcd/dalpha) from a :func:`table_blend` (alpha in its interval)."""
+    """Lift and drag from a :func:`table_blend` (alpha in its interval); serves
+    :func:`section_eval_blended`.
+
+    Parameters
+    ----------
+    blend : tuple of float
+        The interval blend from :func:`table_blend`.
+    alpha : float
+        Angle of attack [rad], in [a0, a0 + h) of ``blend``.
+
+    Returns
+    -------
+    tuple of float
+        (cl, cd, dcl/dalpha, dcd/dalpha): coefficients [-] and derivatives [1/rad].
+    """
     a0, h, lv0, lm0, lv1, lm1, dv0, dm0, dv1, dm1, re_fac = blend
     basis = _hermite_basis(alpha, a0, h)
     cl, dcl = _hermite(basis, lv0, lm0, lv1, lm1)
@@ -820,7 +916,36 @@ def blend_eval(blend, alpha):
 @njit(cache=True, inline="always")
 def section_eval_blended(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
     """:func:`section_eval_bracketed` that reuses ``blend`` (a :func:`table_blend`) when alpha lies
-    in its interval; returns (cl, cd, dcl, dcd, blend) with the blend of the interval evaluated."""
+    in its interval; serves the small-angle BEMT station kernels (``bemt.kernels``), which keep
+    it inlined.
+
+    Parameters
+    ----------
+    kind : int
+        Section kind: ``KIND_ANALYTIC`` or a table (``base.py``).
+    params : ndarray of float64
+        Packed parameters of the section (layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data (unused by an analytic section).
+    alpha : float
+        Angle of attack [rad].
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given (used only without a bracket).
+    mach : float
+        Mach number [-] (used only without a bracket).
+    has_bracket : bool
+        Whether ``brk`` holds the table's brackets (from :func:`section_bracket`).
+    brk : tuple
+        Mach/Reynolds/thickness brackets (``NO_BRACKET`` for an analytic section).
+    blend : tuple of float
+        The blend carried from the previous call (``NO_BLEND`` at first).
+
+    Returns
+    -------
+    tuple
+        (cl, cd, dcl/dalpha, dcd/dalpha, blend): coefficients [-], derivatives [1/rad] and the
+        blend of the interval evaluated (``NO_BLEND`` where none applies), for the next call.
+    """
     if has_bracket:
         if blend[0] <= alpha < blend[0] + blend[1]:
             cl, cd, dcl, dcd = blend_eval(blend, alpha)
@@ -839,7 +964,26 @@ def section_eval_blended(kind, params, blob, alpha, reynolds, mach, has_bracket,
 def section_walk_blended(kind, params, blob, alphas, reynolds, mach, out):
     """Evaluate one packed section along ``alphas`` at fixed (Re, M) as the small-angle BEMT does
     (brackets once, the alpha-interval blend carried from call to call); ``out[k]`` = (cl, cd,
-    dcl, dcd) minus :func:`section_eval`'s (a check of the fast path, used by the tests)."""
+    dcl, dcd) minus :func:`section_eval`'s (a check of the fast path of
+    :func:`section_eval_blended`, used by the tests).
+
+    Parameters
+    ----------
+    kind : int
+        Section kind: ``KIND_ANALYTIC`` or a table (``base.py``).
+    params : ndarray of float64
+        Packed parameters of the section (layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data (unused by an analytic section).
+    alphas : ndarray of float64
+        Angles of attack [rad], in the order evaluated.
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given.
+    mach : float
+        Mach number [-].
+    out : ndarray of float64, shape (len(alphas), 4)
+        Filled with the differences.
+    """
     has, brk = section_bracket(kind, params, blob, reynolds, mach)
     blend = NO_BLEND
     for k in range(alphas.size):
@@ -853,7 +997,27 @@ def section_walk_blended(kind, params, blob, alphas, reynolds, mach, out):
 
 @njit(cache=True, inline="always")
 def section_bracket(kind, params, blob, reynolds, mach):
-    """(has_bracket, bracket) for :func:`section_eval_bracketed` at fixed (Re, M): tables only."""
+    """(has_bracket, bracket) for :func:`section_eval_bracketed` and :func:`section_eval_blended` at
+    fixed (Re, M): tables only; serves the small-angle BEMT station kernels (``bemt.kernels``).
+
+    Parameters
+    ----------
+    kind : int
+        Section kind: ``KIND_ANALYTIC`` or a table (``base.py``).
+    params : ndarray of float64
+        Packed parameters of the section (layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data (unused by an analytic section).
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given.
+    mach : float
+        Mach number [-].
+
+    Returns
+    -------
+    tuple
+        (False, ``NO_BRACKET``) for an analytic section, else (True, :func:`table_bracket`).
+    """
     if kind == KIND_ANALYTIC:
         return False, NO_BRACKET
     return True, table_bracket(params, blob, reynolds, mach)
@@ -861,7 +1025,35 @@ def section_bracket(kind, params, blob, reynolds, mach):
 
 @njit(cache=True, inline="always")
 def section_eval_bracketed(kind, params, blob, alpha, reynolds, mach, has_bracket, brk):
-    """:func:`section_eval`, with the (Re, M) brackets of a table precomputed when ``has_bracket``."""
+    """:func:`section_eval`, with the (Re, M) brackets of a table precomputed when ``has_bracket``.
+
+    Serves solvers whose station (Re, M) stay fixed while alpha iterates; no caller in the package
+    at present (the BEMT station kernels use :func:`section_eval_blended`, which extends it).
+
+    Parameters
+    ----------
+    kind : int
+        Section kind: ``KIND_ANALYTIC`` or a table (``base.py``).
+    params : ndarray of float64
+        Packed parameters of the section (layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data (unused by an analytic section).
+    alpha : float
+        Angle of attack [rad].
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given (used only without a bracket).
+    mach : float
+        Mach number [-] (used only without a bracket).
+    has_bracket : bool
+        Whether ``brk`` holds the table's brackets (from :func:`section_bracket`).
+    brk : tuple
+        Mach/Reynolds/thickness brackets (``NO_BRACKET`` for an analytic section).
+
+    Returns
+    -------
+    tuple of float
+        (cl, cd, dcl/dalpha, dcd/dalpha): coefficients [-] and derivatives [1/rad].
+    """
     if has_bracket:
         cl, cd, _, dcl, dcd = table_interp(params, blob, alpha, brk, False)
         return cl, cd, dcl, dcd
@@ -870,7 +1062,30 @@ def section_eval_bracketed(kind, params, blob, alpha, reynolds, mach, has_bracke
 
 @njit(cache=True, inline="always")
 def section_eval(kind, params, blob, alpha, reynolds, mach):
-    """(cl, cd, dcl/dalpha, dcd/dalpha) of one packed section at (alpha [rad], Re, M)."""
+    """Lift and drag of one packed section with their alpha-derivatives; serves the BEMT station
+    kernels (``bemt.kernels``, through ``section_eval_call``) and the free-wake lifting line
+    (through :func:`section_eval_many`).
+
+    Parameters
+    ----------
+    kind : int
+        Section kind: ``KIND_ANALYTIC`` or a table (``base.py``).
+    params : ndarray of float64
+        Packed parameters of the section (layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data (unused by an analytic section).
+    alpha : float
+        Angle of attack [rad].
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given.
+    mach : float
+        Mach number [-].
+
+    Returns
+    -------
+    tuple of float
+        (cl, cd, dcl/dalpha, dcd/dalpha): coefficients [-] and derivatives [1/rad].
+    """
     if kind == KIND_ANALYTIC:
         return analytic_eval(params, alpha, reynolds, mach)
     return table_eval(params, blob, alpha, reynolds, mach)
@@ -878,7 +1093,30 @@ def section_eval(kind, params, blob, alpha, reynolds, mach):
 
 @njit(cache=True)
 def section_eval_cm(kind, params, blob, alpha, reynolds, mach):
-    """(cl, cd, cm) of one packed section (the Python face; the solvers use ``section_eval``)."""
+    """Lift, drag and moment of one packed section (the Python face; the solvers use
+    :func:`section_eval`); serves Python callers of the compiled section (none inside the
+    package at present: the section models use :func:`evaluate_compiled_full`).
+
+    Parameters
+    ----------
+    kind : int
+        Section kind: ``KIND_ANALYTIC`` or a table (``base.py``).
+    params : ndarray of float64
+        Packed parameters of the section (layout in ``base.py``).
+    blob : ndarray of float64
+        Packed table data (unused by an analytic section).
+    alpha : float
+        Angle of attack [rad].
+    reynolds : float
+        Reynolds number [-]; <= 0 means not given.
+    mach : float
+        Mach number [-].
+
+    Returns
+    -------
+    tuple of float
+        (cl, cd, cm) [-].
+    """
     if kind == KIND_ANALYTIC:
         cl, cd, cm, _, _ = analytic_full(params, alpha, reynolds, mach)
         return cl, cd, cm
@@ -888,7 +1126,22 @@ def section_eval_cm(kind, params, blob, alpha, reynolds, mach):
 
 @njit(cache=True)
 def section_eval_many(kinds, params, blob, alpha, reynolds, mach, cl, cd):
-    """Vectorised evaluation over stations/points: fills cl, cd."""
+    """Vectorised :func:`section_eval` over stations/points, each with its own section; used by the
+    free-wake lifting line (``fvm.lifting_line``).
+
+    Parameters
+    ----------
+    kinds : ndarray of int
+        Section kind of each point.
+    params : ndarray of float64, shape (n, n_params)
+        Packed parameters of each point's section (row i for point i).
+    blob : ndarray of float64
+        Packed table data shared by the sections.
+    alpha, reynolds, mach : ndarray of float64, shape (n,)
+        Angle of attack [rad], Reynolds number [-] (<= 0: not given) and Mach number [-] per point.
+    cl, cd : ndarray of float64, shape (n,)
+        Filled with the lift and drag coefficients [-].
+    """
     for i in range(alpha.size):
         c1, c2, _, _ = section_eval(kinds[i], params[i], blob, alpha[i], reynolds[i], mach[i])
         cl[i] = c1
@@ -897,6 +1150,10 @@ def section_eval_many(kinds, params, blob, alpha, reynolds, mach, cl, cd):
 
 @njit(cache=True)
 def _eval_one_model(kind, params, blob, alpha, reynolds, mach, cl, cd, cm, dcl, dcd):
+    """Evaluation of one packed section over the points of ``alpha``, filling cl, cd, cm, dcl, dcd;
+    helper of :func:`evaluate_compiled_full` (analytic: :func:`analytic_full`, table:
+    :func:`table_core`).
+    """
     for i in range(alpha.size):
         if kind == KIND_ANALYTIC:
             c1, c2, c3, c4, c5 = analytic_full(params, alpha[i], reynolds[i], mach[i])
@@ -910,7 +1167,26 @@ def _eval_one_model(kind, params, blob, alpha, reynolds, mach, cl, cd, cm, dcl, 
 
 
 def evaluate_compiled_full(compiled, alpha, reynolds=None, mach=None):
-    """Python face over a compiled section: broadcast arrays (cl, cd, cm, dcl/dalpha, dcd/dalpha)."""
+    """Python face over a compiled section, broadcasting its inputs; serves the section models'
+    ``evaluate`` methods (``AnalyticSection``, ``TabulatedSection``, spanwise sections).
+
+    Parameters
+    ----------
+    compiled : CompiledSection
+        The packed section (``kind``, ``params``, ``blob``; see ``base.py``).
+    alpha : array_like
+        Angle of attack [rad].
+    reynolds : array_like, optional
+        Reynolds number [-]; None (default) or <= 0 means not given.
+    mach : array_like, optional
+        Mach number [-]; None (default) means 0 (incompressible).
+
+    Returns
+    -------
+    tuple of ndarray
+        (cl, cd, cm, dcl/dalpha, dcd/dalpha), of the broadcast shape of the inputs: coefficients
+        [-] and derivatives [1/rad].
+    """
     alpha = np.asarray(alpha, dtype=float)
     re = np.zeros(1) if reynolds is None else np.asarray(reynolds, dtype=float)
     ma = np.zeros(1) if mach is None else np.asarray(mach, dtype=float)
@@ -934,14 +1210,43 @@ def evaluate_compiled_full(compiled, alpha, reynolds=None, mach=None):
 
 
 def evaluate_compiled(compiled, alpha, reynolds=None, mach=None):
-    """Python face over a compiled section (broadcasting): (cl, cd)."""
+    """Python face over a compiled section (broadcasting): :func:`evaluate_compiled_full` without
+    cm and the derivatives; a helper of callers that need only (cl, cd) (none inside the package
+    at present).
+
+    Parameters
+    ----------
+    compiled : CompiledSection
+        The packed section (see ``base.py``).
+    alpha : array_like
+        Angle of attack [rad].
+    reynolds : array_like, optional
+        Reynolds number [-]; None (default) or <= 0 means not given.
+    mach : array_like, optional
+        Mach number [-]; None (default) means 0.
+
+    Returns
+    -------
+    tuple of ndarray
+        (cl, cd) [-], of the broadcast shape of the inputs.
+    """
     cl, cd, _, _, _ = evaluate_compiled_full(compiled, alpha, reynolds, mach)
     return cl, cd
 
 
 @njit(cache=True)
 def post_stall_many(a, ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, blend, cl, cd, dcl, dcd):
-    """Vectorised :func:`post_stall` over the angles ``a`` (used by the table builder)."""
+    """Vectorised :func:`post_stall` over the angles ``a`` (used by the table builder, ``tables.py``).
+
+    Parameters
+    ----------
+    a : ndarray of float64
+        Angles of attack [rad], in [-pi, pi), outside [an, ap].
+    ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, blend
+        As in :func:`post_stall`.
+    cl, cd, dcl, dcd : ndarray of float64, shape of ``a``
+        Filled with the coefficients [-] and their derivatives in ``a`` [1/rad].
+    """
     for i in range(a.size):
         c1, c2, c3, c4 = post_stall(a[i], ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, blend)
         cl[i] = c1
@@ -952,7 +1257,17 @@ def post_stall_many(a, ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, ble
 
 @njit(cache=True)
 def post_stall_moment_many(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn, cm):
-    """Vectorised :func:`post_stall_moment` (used by the table builder)."""
+    """Vectorised :func:`post_stall_moment` (used by the table builder, ``tables.py``).
+
+    Parameters
+    ----------
+    a, cl, cd : ndarray of float64
+        Angles of attack [rad] outside [an, ap] and the lift and drag coefficients [-] there.
+    ap, cmp_, clp, cdp, an, cmn, cln, cdn : float
+        As in :func:`post_stall_moment`.
+    cm : ndarray of float64, shape of ``a``
+        Filled with the pitching-moment coefficients [-].
+    """
     for i in range(a.size):
         cm[i] = post_stall_moment(a[i], cl[i], cd[i], ap, cmp_, clp, cdp, an, cmn, cln, cdn)
 
