@@ -70,7 +70,30 @@ def _coaxial_batch_kernel(
 
 @dataclass(frozen=True)
 class CoaxialBatchResult:
-    """Totals of a batch of coaxial solutions (coefficients on one rotor's disk area)."""
+    """Totals of a batch of coaxial solutions (coefficients on one rotor's disk area and tip speed).
+
+    Returned by :func:`batch_coaxial`; one entry per operating point.
+
+    Attributes
+    ----------
+    tip_speed : numpy.ndarray
+        Tip speed Omega R [m/s].
+    climb_ratio : numpy.ndarray
+        Climb inflow ratio lambda_inf [-].
+    collective_upper, collective_lower : numpy.ndarray
+        Collective pitch of the upper and lower rotor [rad].
+    CT_upper, CQ_upper, CP_profile_upper : numpy.ndarray
+        Upper rotor's thrust, torque (= power) and profile power coefficients [-] (Eqs. 16-17).
+    CT_lower, CQ_lower, CP_profile_lower : numpy.ndarray
+        The same for the lower rotor [-].
+    converged : numpy.ndarray of bool
+        All stations converged and no energy created (negative induced power of the pair, or a
+        hover figure of merit above 1), as :func:`coaxrotor.bemt.solve_coaxial` checks.
+    n_brake_stations : numpy.ndarray of int
+        Stations of both rotors in the turbulent-wake/brake state.
+    message : str
+        "converged", or what went wrong at how many points.
+    """
 
     tip_speed: np.ndarray
     climb_ratio: np.ndarray
@@ -88,13 +111,23 @@ class CoaxialBatchResult:
 
     @property
     def CT(self):
+        """Total thrust coefficient CT_upper + CT_lower per point [-]."""
         return self.CT_upper + self.CT_lower
 
     @property
     def CP(self):
+        """Total power coefficient CQ_upper + CQ_lower per point [-] (CP = CQ)."""
         return self.CQ_upper + self.CQ_lower
 
     def to_xarray(self):
+        """The batch as an ``xarray.Dataset`` (requires xarray).
+
+        Returns
+        -------
+        xarray.Dataset
+            Every field but ``message``, plus ``CT`` and ``CP``, on the dimension ``point``; units in the
+            variables' attributes.
+        """
         import xarray as xr
 
         dims = ("point",)
@@ -149,8 +182,37 @@ def _run_batch_kernel(ts, cr, cu, cl, prep, blob, parl, settings, atmosphere, to
 
 def batch_coaxial(coaxial, tip_speed, climb_ratio, collective_upper, collective_lower,
                   settings: BEMTSettings = BEMTSettings(), atmosphere: Atmosphere = Atmosphere()) -> CoaxialBatchResult:
-    """Coaxial BEMT at many operating points at once (arrays broadcast together): tip speed
-    [m/s], climb ratio lambda_inf, collectives [rad]."""
+    """Coaxial BEMT at many operating points at once (one compiled, multi-threaded call).
+
+    The paper's one-way coupling (``settings.upper_inflow="isolated"``, Eqs. 18-19) at fixed
+    collectives; no trim. The operating-point arrays broadcast together.
+
+    Parameters
+    ----------
+    coaxial : CoaxialRotor or PreparedCoaxial
+        The coaxial rotor.
+    tip_speed : array_like
+        Tip speed Omega R [m/s], positive.
+    climb_ratio : array_like
+        Climb inflow ratio lambda_inf [-].
+    collective_upper, collective_lower : array_like
+        Collective pitch of each rotor [rad], |collective| <= pi/2.
+    settings : BEMTSettings, optional
+        Solver settings; ``upper_inflow`` must be ``"isolated"``.
+    atmosphere : Atmosphere, optional
+        Air density, viscosity and speed of sound.
+
+    Returns
+    -------
+    CoaxialBatchResult
+        Totals and flags per point (a bad point never stops the batch).
+
+    Raises
+    ------
+    InputError
+        For non-finite inputs, a tip speed <= 0, a collective beyond pi/2 or another upper-inflow
+        model.
+    """
     if settings.upper_inflow != "isolated":
         raise InputError("settings.upper_inflow", settings.upper_inflow,
                          "'isolated' for batch solves (use solve_coaxial for the mutual model)")
