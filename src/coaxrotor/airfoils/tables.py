@@ -31,7 +31,6 @@ from functools import cached_property
 from typing import Sequence
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from .._validation import InputError, finite_float, in_range, positive
 from .base import (
@@ -497,12 +496,20 @@ def _extension_grid(step: float) -> np.ndarray:
     return np.concatenate([-g[::-1], g[1:]])
 
 
+def _pchip(xs, ys):
+    """scipy's PchipInterpolator through (xs, ys), imported on first use (scipy.interpolate is half
+    a second of every command's start-up otherwise, the rejection of a bad case file included)."""
+    from scipy.interpolate import PchipInterpolator
+
+    return PchipInterpolator(xs, ys)
+
+
 def _periodic_pchip(xs, ys):
     if xs[-1] - xs[0] >= TWO_PI - NODE_MERGE_TOL:
         xs, ys = xs[:-1], ys[:-1]
     xx = np.concatenate([xs - TWO_PI, xs, xs + TWO_PI])
     yy = np.concatenate([ys, ys, ys])
-    return PchipInterpolator(xx, yy)
+    return _pchip(xx, yy)
 
 
 def _subtable_curve(coef: str, xs, ys, nodes, sec: TabulatedSection, cd_min: float):
@@ -518,7 +525,7 @@ def _subtable_curve(coef: str, xs, ys, nodes, sec: TabulatedSection, cd_min: flo
         out_v[:] = p(shifted)
         out_s[:] = p(shifted, 1)
         return out_v, out_s
-    p = PchipInterpolator(xs, ys)
+    p = _pchip(xs, ys)
     out_v[inside] = p(nodes[inside])
     out_s[inside] = p(nodes[inside], 1)
     ext = ~inside
@@ -597,7 +604,7 @@ def _node_data(sec: TabulatedSection) -> _NodeData:
                 jm = int(np.searchsorted(mach, t.mach[im]))
                 clv = out[ir, jm, 0, :, 0]
                 cdv = out[ir, jm, 1, :, 0]
-                p = PchipInterpolator(xs, ys)
+                p = _pchip(xs, ys)
                 inside = (nodes >= lo - 1e-12) & (nodes <= hi + 1e-12)
                 v = np.empty(na)
                 v[inside] = p(nodes[inside])
