@@ -202,10 +202,12 @@ class PreparedRotor:
     def __post_init__(self):
         object.__setattr__(self, "_solidity", self.rotor.solidity)
         object.__setattr__(self, "_has_tables", bool(np.any(self.kinds != 0)))
-        # constant kernel inputs, made once (a solve's Python overhead is part of its cost)
+        # constant kernel inputs, made once (a solve's Python overhead is part of its cost). They stay
+        # writable like the per-call arrays they stand in for (a warm-start guess, an incoming swirl):
+        # numba compiles a read-only array as another type, so read-only constants made the station
+        # kernel compile four versions instead of one. The kernel only reads them.
         n = self.r.size
         for name, value in (("no_guess", np.full(n, K.NO_GUESS)), ("zeros", np.zeros(n))):
-            value.setflags(write=False)
             object.__setattr__(self, name, value)
         object.__setattr__(self, "_norms", {})
 
