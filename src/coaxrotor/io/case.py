@@ -852,6 +852,10 @@ def parse_blade(path, where, table: dict, origins: dict | None = None):
         raise CaseError(f"{path}: {key(user)} = {_shown(value)}: expected {e.expected}") from None
 
 
+# a rotor-speed key of a case file -> (the OperatingPoint field it sets, the factor to SI)
+SPEED_UNITS = {"tip_speed": ("tip_speed", 1.0), "tip_speed_ft_s": ("tip_speed", FT),
+               "rotor_speed_rpm": ("rotor_speed", 2 * math.pi / 60), "rotor_speed": ("rotor_speed", 1.0)}
+
 OPERATING_KEYS = {"tip_speed", "tip_speed_ft_s", "rotor_speed_rpm", "rotor_speed", "climb_speed", "climb_ratio",
                   "altitude", "density", "viscosity", "speed_of_sound", "max_tip_mach"}
 
@@ -886,15 +890,8 @@ def parse_operating(path, table: dict, where: str = "operating."):
                         f"rotor_speed (found {given or 'none'})")
     k = given[0]
     v = float(parse_number(path, where + k, table[k], positive=True))
-    kw = {}
-    if k == "tip_speed":
-        kw["tip_speed"] = v
-    elif k == "tip_speed_ft_s":
-        kw["tip_speed"] = v * FT
-    elif k == "rotor_speed_rpm":
-        kw["rotor_speed"] = v * 2 * math.pi / 60
-    else:
-        kw["rotor_speed"] = v
+    field_name, factor = SPEED_UNITS[k]
+    kw = {field_name: v * factor}
     if "density" in table:
         if "altitude" in table:
             raise CaseError(f"{path}: {where.rstrip('.')}: give altitude or density, not both")
@@ -1417,8 +1414,8 @@ def _lower_tip_mach(operating: OperatingPoint, radius: float) -> None:
 
 def _tip_speed_of(key: str, value: float, radius: float) -> float:
     """A rotor speed given with one of :data:`SPEED_KEYS` as a tip speed Omega R [m/s]."""
-    return {"tip_speed": value, "tip_speed_ft_s": value * FT, "rotor_speed_rpm": value * 2 * math.pi / 60 * radius,
-            "rotor_speed": value * radius}[key]
+    field_name, factor = SPEED_UNITS[key]
+    return value * factor * (radius if field_name == "rotor_speed" else 1.0)
 
 
 def _rotor_speeds(path, op_t: dict, spec: RunSpec, rotor_speeds: dict, radius: float):
