@@ -158,6 +158,17 @@ def rsqrt(x):
     return y
 
 
+@njit(inline="always", fastmath=True)
+def _one_minus_cos(l1l2, d, c2):
+    """L1 L2 - r1.r2 without cancellation (helper of the Biot-Savart sum kernels): where the angle
+    between r1 and r2 is small (d > 0; a point near a segment's extension line, or far from a short
+    segment) the difference loses its digits, and the identity (L1 L2 - d)(L1 L2 + d) = |r1 x r2|^2
+    gives it as c2 / (L1 L2 + d) instead."""
+    if d > 0.0:
+        return c2 / (l1l2 + d)
+    return l1l2 - d
+
+
 # --- core factors: K as a function of c2 = |r1 x r2|^2 and the per-segment parameter p ------
 @njit(inline="always", fastmath=True)
 def _core_vatistas(c2, p):
@@ -286,7 +297,7 @@ def _sum_vatistas(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
             i1 = rsqrt(s1)
             i2 = rsqrt(s2)
             d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * (s1 * i1 * s2 * i2 - d) * _core_vatistas(c2, p[j])
+            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_vatistas(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -344,7 +355,7 @@ def _sum_vatistas_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
             i1 = rsqrt(s1)
             i2 = rsqrt(s2)
             d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * (s1 * i1 * s2 * i2 - d) * _core_vatistas(c2, p[j])
+            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_vatistas(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -402,7 +413,7 @@ def _sum_scully(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
             i1 = rsqrt(s1)
             i2 = rsqrt(s2)
             d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * (s1 * i1 * s2 * i2 - d) * _core_scully(c2, p[j])
+            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_scully(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -460,7 +471,7 @@ def _sum_scully_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
             i1 = rsqrt(s1)
             i2 = rsqrt(s2)
             d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * (s1 * i1 * s2 * i2 - d) * _core_scully(c2, p[j])
+            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_scully(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -518,7 +529,7 @@ def _sum_rankine(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
             i1 = rsqrt(s1)
             i2 = rsqrt(s2)
             d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * (s1 * i1 * s2 * i2 - d) * _core_rankine(c2, p[j])
+            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_rankine(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -576,7 +587,7 @@ def _sum_rankine_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
             i1 = rsqrt(s1)
             i2 = rsqrt(s2)
             d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * (s1 * i1 * s2 * i2 - d) * _core_rankine(c2, p[j])
+            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_rankine(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -634,7 +645,7 @@ def _sum_lamb_oseen(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
             i1 = rsqrt(s1)
             i2 = rsqrt(s2)
             d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * (s1 * i1 * s2 * i2 - d) * _core_lamb_oseen(c2, p[j])
+            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_lamb_oseen(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -692,7 +703,7 @@ def _sum_lamb_oseen_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz)
             i1 = rsqrt(s1)
             i2 = rsqrt(s2)
             d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * (s1 * i1 * s2 * i2 - d) * _core_lamb_oseen(c2, p[j])
+            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_lamb_oseen(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -762,7 +773,7 @@ def pair_influence(code, px, py, pz, ax, ay, az, bx, by, bz, p, out):
             i1 = rsqrt(s1)
             i2 = rsqrt(s2)
             d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = (i1 + i2) * (s1 * i1 * s2 * i2 - d) * _core_by_code(code, c2, p[j])
+            f = (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_by_code(code, c2, p[j])
             out[i, j, 0] = f * cx
             out[i, j, 1] = f * cy
             out[i, j, 2] = f * cz
