@@ -23,6 +23,54 @@ from .operating import Atmosphere
 from .results import FM_MARGIN
 
 
+@njit(cache=True)
+def _coaxial_batch_point(
+    p,
+    tip_speed, climb_ratio, coll_u, coll_l,
+    ru, dru, sigu, twu, chu, kindu, paru, nbu, rootu,
+    rl, drl, sigl, twl, chl, kindl, parl, nbl, rootl,
+    blob, density, viscosity, sound, rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation,
+    tol, max_iter, totals,
+):
+    """Point ``p`` of :func:`_coaxial_batch_kernel`: both rotors' stations (Eqs. 13-19 per
+    annulus) and the totals row ``totals[p]``. A function of its own, compiled as the single
+    solves' kernels are: inlined into the parallel loop's body, the station kernels were rounded
+    differently from the looped solves (in the last bits; a batch must equal them exactly)."""
+    nu = ru.size
+    nl = rl.size
+    outu = np.empty((K.N_OUT, nu))
+    outl = np.empty((K.N_OUT, nl))
+    li = climb_ratio[p]
+    for j in range(nu):
+        K.solve_station(ru[j], sigu[j], coll_u[p] + twu[j], li, 0.0, chu[j], nbu, rootu, tip, root, form, swirl,
+                        high_thrust, kindu[j], paru[j], blob, tip_speed[p], density, viscosity, sound,
+                        K.NO_GUESS, tol, max_iter, outu, j)
+    lam_iu = np.empty(nu)
+    ut_u = np.empty(nu)
+    for j in range(nu):
+        lam_iu[j] = outu[K.O_LAM, j] - li
+        ut_u[j] = outu[K.O_SWIRL, j] * ru[j]
+    lam_in_l, vt_in_l, _, _, _, _, _ = K.lower_incoming(rl, li, ru, lam_iu, ut_u, dru, rootu, rc, variant,
+                                                        separation, carry_swirl)
+    for j in range(nl):
+        K.solve_station(rl[j], sigl[j], coll_l[p] + twl[j], lam_in_l[j], vt_in_l[j], chl[j], nbl, rootl, tip,
+                        root, form, swirl, high_thrust, kindl[j], parl[j], blob, tip_speed[p], density,
+                        viscosity, sound, K.NO_GUESS, tol, max_iter, outl, j)
+    # totals and station counts of each rotor (the same midpoint sums as the single solves)
+    ctu, cqu, cp0u, _, _, _, brake_u, bad_u, _ = K.summarize_rotor(outu, dru)
+    ctl, cql, cp0l, _, _, _, brake_l, bad_l, _ = K.summarize_rotor(outl, drl)
+    bad = float(bad_u + bad_l)
+    brake = float(brake_u + brake_l)
+    totals[p, 0] = ctu
+    totals[p, 1] = cqu
+    totals[p, 2] = cp0u
+    totals[p, 3] = ctl
+    totals[p, 4] = cql
+    totals[p, 5] = cp0l
+    totals[p, 6] = bad
+    totals[p, 7] = brake
+
+
 @njit(cache=True, parallel=True)
 def _coaxial_batch_kernel(
     tip_speed, climb_ratio, coll_u, coll_l,
@@ -31,41 +79,12 @@ def _coaxial_batch_kernel(
     blob, density, viscosity, sound, rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation,
     tol, max_iter, totals,
 ):
-    npts = tip_speed.size
-    nu = ru.size
-    nl = rl.size
-    for p in prange(npts):
-        outu = np.empty((K.N_OUT, nu))
-        outl = np.empty((K.N_OUT, nl))
-        li = climb_ratio[p]
-        for j in range(nu):
-            K.solve_station(ru[j], sigu[j], coll_u[p] + twu[j], li, 0.0, chu[j], nbu, rootu, tip, root, form, swirl,
-                            high_thrust, kindu[j], paru[j], blob, tip_speed[p], density, viscosity, sound,
-                            K.NO_GUESS, tol, max_iter, outu, j)
-        lam_iu = np.empty(nu)
-        ut_u = np.empty(nu)
-        for j in range(nu):
-            lam_iu[j] = outu[K.O_LAM, j] - li
-            ut_u[j] = outu[K.O_SWIRL, j] * ru[j]
-        lam_in_l, vt_in_l, _, _, _, _, _ = K.lower_incoming(rl, li, ru, lam_iu, ut_u, dru, rootu, rc, variant,
-                                                            separation, carry_swirl)
-        for j in range(nl):
-            K.solve_station(rl[j], sigl[j], coll_l[p] + twl[j], lam_in_l[j], vt_in_l[j], chl[j], nbl, rootl, tip,
-                            root, form, swirl, high_thrust, kindl[j], parl[j], blob, tip_speed[p], density,
-                            viscosity, sound, K.NO_GUESS, tol, max_iter, outl, j)
-        # totals and station counts of each rotor (the same midpoint sums as the single solves)
-        ctu, cqu, cp0u, _, _, _, brake_u, bad_u, _ = K.summarize_rotor(outu, dru)
-        ctl, cql, cp0l, _, _, _, brake_l, bad_l, _ = K.summarize_rotor(outl, drl)
-        bad = float(bad_u + bad_l)
-        brake = float(brake_u + brake_l)
-        totals[p, 0] = ctu
-        totals[p, 1] = cqu
-        totals[p, 2] = cp0u
-        totals[p, 3] = ctl
-        totals[p, 4] = cql
-        totals[p, 5] = cp0l
-        totals[p, 6] = bad
-        totals[p, 7] = brake
+    """Every point of a coaxial batch in parallel (numba ``prange``), each by :func:`_coaxial_batch_point`."""
+    for p in prange(tip_speed.size):
+        _coaxial_batch_point(p, tip_speed, climb_ratio, coll_u, coll_l, ru, dru, sigu, twu, chu, kindu, paru, nbu,
+                             rootu, rl, drl, sigl, twl, chl, kindl, parl, nbl, rootl, blob, density, viscosity, sound,
+                             rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation, tol, max_iter,
+                             totals)
 
 
 @dataclass(frozen=True)

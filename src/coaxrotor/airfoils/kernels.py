@@ -22,7 +22,6 @@ import math
 import numpy as np
 from numba import njit
 
-from .._compile import entry_point
 
 from .base import (
     KIND_ANALYTIC,
@@ -112,7 +111,7 @@ def compressibility_factor(code, mach, mach_cap):
     return 1.0 / math.sqrt(1.0 - m * m)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def compressible_lift(code, cl0, mach, mach_cap):
     """Compressible lift from the incompressible ``cl0``; serves :func:`analytic_full`.
 
@@ -453,7 +452,7 @@ def _analytic_stall_angles(p, mach):
     return p[P_ALPHA0] + x_p / cla, p[P_ALPHA0] + x_n / cla
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def analytic_full(p, alpha, reynolds, mach):
     """Analytic section (see ``AnalyticSection``); serves :func:`section_eval`, :func:`section_eval_cm`
     and :func:`evaluate_compiled_full`.
@@ -523,7 +522,7 @@ def analytic_full(p, alpha, reynolds, mach):
     return cl, cd, cm, dcl, dcd
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def analytic_eval(p, alpha, reynolds, mach):
     """Lift and drag of an analytic section with their alpha-derivatives (:func:`analytic_full`
     without cm); serves :func:`section_eval`.
@@ -573,7 +572,7 @@ def _bracket(blob, start, n, x):
     return lo, (x - blob[start + lo]) / (blob[start + lo + 1] - blob[start + lo])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def table_bracket(p, blob, reynolds, mach):
     """The Mach, Reynolds-number and thickness brackets of a tabulated section at (Re, M); serves
     :func:`table_interp` and :func:`section_bracket` (the BEMT station kernels).
@@ -624,7 +623,7 @@ def table_bracket(p, blob, reynolds, mach):
     return im, wm, ir, wr, it, wt, re_fac * p[P_TAB_CD_SCALE]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _table_interval(p, blob, alpha):
     """(wrapped alpha, interval i, its start a0, its width h) of a table's alpha grid, found in O(1)
     through the uniform index map of the blob; helper of :func:`table_interp`, :func:`table_core`
@@ -647,7 +646,7 @@ def _table_interval(p, blob, alpha):
     return a, i, a0, blob[off + i + 1] - a0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _corner_blend(p, blob, i, brk, want_cm):
     """Node values and slopes (v0, m0, v1, m1) of cl, cd and (when ``want_cm``) cm on alpha interval
     i, blended linearly over the 2-8 Mach/Reynolds/thickness corners of ``brk``: a 12-tuple.
@@ -721,7 +720,7 @@ def _hermite(basis, v0, m0, v1, m1):
     return h00 * v0 + h10 * m0 + h01 * v1 + h11 * m1, g00 * v0 + g10 * m0 + g01 * v1 + g11 * m1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _interpolate(a, a0, h, blended, re_fac, want_cm):
     """(cl, cd, cm, dcl/dalpha, dcd/dalpha) at a from the blended node data of :func:`_corner_blend`,
     cd scaled by ``re_fac``; helper of :func:`table_interp` and :func:`table_core`.
@@ -736,7 +735,7 @@ def _interpolate(a, a0, h, blended, re_fac, want_cm):
     return cl, cd * re_fac, cm, dcl, dcd * re_fac
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def table_interp(p, blob, alpha, brk, want_cm):
     """A tabulated section at ``alpha`` inside the brackets ``brk`` of :func:`table_bracket` (see
     :func:`table_core`); serves :func:`section_eval_bracketed` and :func:`section_eval_blended`.
@@ -763,7 +762,7 @@ def table_interp(p, blob, alpha, brk, want_cm):
     return _interpolate(a, a0, h, _corner_blend(p, blob, i, brk, want_cm), brk[6], want_cm)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def table_core(p, blob, alpha, reynolds, mach, want_cm):
     """Tabulated section (or a thickness family of them); serves :func:`table_eval`,
     :func:`section_eval_cm` and :func:`evaluate_compiled_full`.
@@ -824,7 +823,7 @@ def table_core(p, blob, alpha, reynolds, mach, want_cm):
                         re_fac, want_cm)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def table_eval(p, blob, alpha, reynolds, mach):
     """Lift and drag of a tabulated section with their alpha-derivatives (:func:`table_core`
     without cm); serves :func:`section_eval`.
@@ -856,7 +855,7 @@ NO_BRACKET = (0, 0.0, 0, 0.0, 0, 0.0, 1.0)
 NO_BLEND = (math.inf, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def table_blend(p, blob, alpha, brk):
     """The Mach/Reynolds/thickness blend of a table's node data on the alpha interval holding
     ``alpha`` (inside the brackets ``brk``); serves :func:`section_eval_blended`.
@@ -913,11 +912,10 @@ def blend_eval(blend, alpha):
     return cl, cd * re_fac, dcl, dcd * re_fac
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def section_eval_blended(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
     """:func:`section_eval_bracketed` that reuses ``blend`` (a :func:`table_blend`) when alpha lies
-    in its interval; serves the small-angle BEMT station kernels (``bemt.kernels``), which keep
-    it inlined.
+    in its interval; serves the small-angle BEMT station kernels (``bemt.kernels``).
 
     Parameters
     ----------
@@ -995,7 +993,7 @@ def section_walk_blended(kind, params, blob, alphas, reynolds, mach, out):
         out[k, 3] = dcd - ref[3]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def section_bracket(kind, params, blob, reynolds, mach):
     """(has_bracket, bracket) for :func:`section_eval_bracketed` and :func:`section_eval_blended` at
     fixed (Re, M): tables only; serves the small-angle BEMT station kernels (``bemt.kernels``).
@@ -1023,7 +1021,7 @@ def section_bracket(kind, params, blob, reynolds, mach):
     return True, table_bracket(params, blob, reynolds, mach)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def section_eval_bracketed(kind, params, blob, alpha, reynolds, mach, has_bracket, brk):
     """:func:`section_eval`, with the (Re, M) brackets of a table precomputed when ``has_bracket``.
 
@@ -1060,10 +1058,10 @@ def section_eval_bracketed(kind, params, blob, alpha, reynolds, mach, has_bracke
     return section_eval(kind, params, blob, alpha, reynolds, mach)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def section_eval(kind, params, blob, alpha, reynolds, mach):
     """Lift and drag of one packed section with their alpha-derivatives; serves the BEMT station
-    kernels (``bemt.kernels``, through ``section_eval_call``) and the free-wake lifting line
+    kernels (``bemt.kernels``) and the free-wake lifting line
     (through :func:`section_eval_many`).
 
     Parameters
@@ -1270,12 +1268,3 @@ def post_stall_moment_many(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn, cm)
     """
     for i in range(a.size):
         cm[i] = post_stall_moment(a[i], cl[i], cd[i], ap, cmp_, clp, cdp, an, cmn, cln, cdn)
-
-
-# The called (not inlined) face of section_eval for the general form of the BEMT station kernel
-# (phi_state, _solve_general; see coaxrotor._compile): one compiled copy instead of one per call
-# site. Compiled without fastmath, as those kernels are, so their results are bit-identical to
-# the inlined evaluation. The small-angle form (fastmath kernels) keeps section_eval_blended
-# inlined: a separately compiled fastmath copy changes the last bits of its results (LLVM
-# contracts multiply-adds across the inlined code differently).
-section_eval_call = entry_point(section_eval, "section_eval_call")

@@ -74,7 +74,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ..airfoils.kernels import NO_BLEND, NO_BRACKET, section_bracket, section_eval_blended, section_eval_call
+# (NO_BRACKET also serves design.kernels' calls of station_residual)
+from ..airfoils.kernels import NO_BLEND, NO_BRACKET, section_bracket, section_eval, section_eval_blended
 
 # forms and options (strings at the API, small ints only inside the kernels)
 FORM_SMALL_ANGLE = 0
@@ -127,8 +128,14 @@ N_OUT = 28
 TWO_OVER_PI = 2.0 / math.pi
 HALF_PI = 0.5 * math.pi
 
+# The fast-math flags of the station kernels: no NaN, inf or signed-zero bookkeeping, but no
+# contraction, reassociation or approximate functions either, which would let LLVM round a kernel
+# differently in each caller it is inlined into (a batched sweep must equal the looped solves bit
+# for bit).
+VALUE_SAFE_FASTMATH = {"nnan", "ninf", "nsz"}
 
-@njit(cache=True, inline="always", fastmath=True)
+
+@njit(cache=True, inline="always", fastmath=VALUE_SAFE_FASTMATH)
 def loss_factor(k, phi, form):
     """One Prandtl loss factor (Eqs. 9-10), with its derivative in phi.
 
@@ -177,7 +184,7 @@ def loss_factor(k, phi, form):
     return F, dFdf * (-f / ad) * s * dd
 
 
-@njit(cache=True, inline="always", fastmath=True)
+@njit(cache=True, inline="always", fastmath=VALUE_SAFE_FASTMATH)
 def _losses(k_tip, k_root, phi, tip_form, root_form):
     """Combined loss factor F = F_tip F_root (Eqs. 9-10) and dF/dphi; helper of :func:`station_residual`
     and :func:`phi_state` (``k_root`` <= 0: no root loss).
@@ -222,7 +229,7 @@ def eq15_inflow(sigma, lift_slope, theta, r, climb_ratio, F):
     return math.sqrt(s * s + sigma * lift_slope * theta * r / (8.0 * F)) - s
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=VALUE_SAFE_FASTMATH)
 def station_residual(
     lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, tip_form, root_form,
     kind, params, blob, tip_speed, density, viscosity, sound, has_bracket, brk, blend,
@@ -350,44 +357,68 @@ def _taylor_step(res, step, lam, r, sigma, lam_in):
     return (R1, dR, dbe_dalpha, be1, F1, dF, phi1, alpha1, cl1, cd1, dcl, dcd, W2, Re, M, dphi, blend)
 
 
-@njit(cache=True, inline="always")
-def _initial_inflow(r, sigma, theta, lam_in, chord, k_tip, kind, params, blob, tip_speed, density, viscosity,
-                    sound, form, has_bracket, brk, blend):
-    """Start of the station iteration: Eq. 15 with the section's linear lift (P_GUESS_SLOPE/
-    P_GUESS_ALPHA0 = slots 22, 23), F = 1 then F at that inflow (the paper's first two tip-loss
-    iterations); for a tabulated (nonlinear) lift curve in the small-angle form, the lift is
-    replaced by its tangent at the first estimate's angle of attack, so Eq. 15 solves the
-    lift-linearised annulus exactly (the secant through the zero-lift angle near stall)."""
-    cla = params[22] if params[22] > 0.0 else (params[0] if kind == 0 else 2.0 * math.pi)
-    th0 = theta - (params[23] if params[22] > 0.0 else (params[1] if kind == 0 else 0.0))
-    F = 1.0
-    lam = lam_in
+@njit(cache=True)
+def _eq15_linear(r, sigma, th0, lam_in, cla, F):
+    """Eq. 15 (with the incoming inflow lam_in, Eq. 18) for a linear lift cla (alpha - alpha_0),
+    th0 = theta - alpha_0, at the loss factor F; lam_in where the root is not real."""
+    s = sigma * cla / (16.0 * F) - 0.5 * lam_in
+    disc = s * s + sigma * cla * th0 * r / (8.0 * F)
+    return math.sqrt(disc) - s if disc > 0.0 else lam_in
+
+
+@njit(cache=True)
+def _linear_lift(kind, params):
+    """The section's linear lift of Eq. 15 for the start of the station iteration (helper of
+    :func:`_initial_inflow` and :func:`_initial_inflow_tangent`): (slope, zero-lift angle)
+    from P_GUESS_SLOPE/P_GUESS_ALPHA0 (slots 22, 23) where given, else the analytic section's own
+    (slots 0, 1), else thin-airfoil 2 pi about zero."""
+    if params[22] > 0.0:
+        return params[22], params[23]
+    if kind == 0:
+        return params[0], params[1]
+    return 2.0 * math.pi, 0.0
+
+
+@njit(cache=True)
+def _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params):
+    """Start of the station iteration: Eq. 15 with the section's linear lift (:func:`_linear_lift`),
+    F = 1 then F at that inflow (the paper's first two tip-loss iterations)."""
+    cla, alpha_0 = _linear_lift(kind, params)
+    th0 = theta - alpha_0
+    lam = _eq15_linear(r, sigma, th0, lam_in, cla, 1.0)
+    F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
+    return _eq15_linear(r, sigma, th0, lam_in, cla, max(F, 0.05))
+
+
+@njit(cache=True)
+def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, blob, reynolds, mach, has_bracket, brk,
+                            blend):
+    """:func:`_initial_inflow` for a tabulated (nonlinear) lift curve in the small-angle form: after
+    the first estimate, the lift is replaced by its tangent at that estimate's angle of attack (the
+    secant through the zero-lift angle near stall), so Eq. 15 solves the lift-linearised annulus
+    exactly; then F at that inflow and Eq. 15 once more. Returns (lam, blend)."""
+    cla, alpha_0 = _linear_lift(kind, params)
+    th0 = theta - alpha_0
     alpha0 = theta - th0
-    n_guess = 3 if (kind != 0 and form == FORM_SMALL_ANGLE) else 2
-    for k in range(n_guess):
-        s = sigma * cla / (16.0 * F) - 0.5 * lam_in
-        disc = s * s + sigma * cla * th0 * r / (8.0 * F)
-        lam = math.sqrt(disc) - s if disc > 0.0 else lam_in
-        if k == n_guess - 1:
-            break
-        F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
-        F = max(F, 0.05)
-        if k == 0 and n_guess == 3:
-            a_g = theta - lam / r
-            cl_g, _cd, dcl_g, _dd, blend = section_eval_blended(
-                kind, params, blob, a_g, density * r * tip_speed * chord / viscosity, r * tip_speed / sound,
-                has_bracket, brk, blend)
-            if dcl_g > 0.2 * cla and dcl_g < 2.0 * cla:
-                cla = dcl_g
-                th0 = theta - (a_g - cl_g / dcl_g)
-            elif abs(a_g - alpha0) > 1e-3:
-                sec = cl_g / (a_g - alpha0)
-                if sec > 0.2 * cla and sec < 2.0 * cla:
-                    cla = sec
-    return lam, blend
+    lam = _eq15_linear(r, sigma, th0, lam_in, cla, 1.0)
+    F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
+    F = max(F, 0.05)
+    a_g = theta - lam / r
+    cl_g, _cd, dcl_g, _dd, blend = section_eval_blended(kind, params, blob, a_g, reynolds, mach, has_bracket, brk,
+                                                        blend)
+    if dcl_g > 0.2 * cla and dcl_g < 2.0 * cla:
+        cla = dcl_g
+        th0 = theta - (a_g - cl_g / dcl_g)
+    elif abs(a_g - alpha0) > 1e-3:
+        sec = cl_g / (a_g - alpha0)
+        if sec > 0.2 * cla and sec < 2.0 * cla:
+            cla = sec
+    lam = _eq15_linear(r, sigma, th0, lam_in, cla, F)
+    F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
+    return _eq15_linear(r, sigma, th0, lam_in, cla, max(F, 0.05)), blend
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=VALUE_SAFE_FASTMATH)
 def _solve_small_angle(
     r, sigma, theta, lam_in, chord, k_tip, k_root, tip_form, root_form,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
@@ -405,8 +436,12 @@ def _solve_small_angle(
     if lam_guess > NO_GUESS * 0.5 and lam_guess >= lam_min:
         lam = lam_guess
     else:
-        lam, blend = _initial_inflow(r, sigma, theta, lam_in, chord, k_tip, kind, params, blob, tip_speed, density,
-                                     viscosity, sound, FORM_SMALL_ANGLE, has_bracket, brk, blend)
+        if kind != 0:
+            lam, blend = _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, blob,
+                                                 density * r * tip_speed * chord / viscosity, r * tip_speed / sound,
+                                                 has_bracket, brk, blend)
+        else:
+            lam = _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params)
         if lam < lam_min:
             lam = lam_min
     lo = lam_min
@@ -596,7 +631,7 @@ def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root
     W_re = abs(vy / ((1.0 + kp_re) * max(c, 1e-12)))
     Re = density * W_re * tip_speed * chord / viscosity
     M = W_re * tip_speed / sound
-    cl, cd, dcl, dcd = section_eval_call(kind, params, blob, alpha, Re, M)
+    cl, cd, dcl, dcd = section_eval(kind, params, blob, alpha, Re, M)
     F, dF = _losses(k_tip, k_root, phi, tip_form, root_form)
     if F < 1e-12:
         F = 1e-12
@@ -667,8 +702,7 @@ def _solve_general(
     if lam_guess > NO_GUESS * 0.5:
         lam0 = lam_guess
     else:
-        lam0, _b = _initial_inflow(r, sigma, theta, lam_in, chord, k_tip, kind, params, blob, tip_speed, density,
-                                   viscosity, sound, FORM_GENERAL, False, NO_BRACKET, NO_BLEND)
+        lam0 = _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params)
     phi = math.atan2(lam0, vy)
     kp_lag = 0.0  # the swirl factor k' in the section's relative speed (lagged by one evaluation)
     # the section's sensitivity to its relative speed (Reynolds and Mach numbers), once per station
@@ -676,8 +710,8 @@ def _solve_general(
     W0 = vy / max(c0, 1e-6)
     re0 = density * W0 * tip_speed * chord / viscosity
     m0 = W0 * tip_speed / sound
-    cl1, cd1, _d1, _d2 = section_eval_call(kind, params, blob, theta - phi, re0, m0)
-    cl2, cd2, _d1, _d2 = section_eval_call(kind, params, blob, theta - phi, re0 * 1.0001, m0 * 1.0001)
+    cl1, cd1, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0, m0)
+    cl2, cd2, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0 * 1.0001, m0 * 1.0001)
     cl_lnw = (cl2 - cl1) / math.log(1.0001)
     cd_lnw = (cd2 - cd1) / math.log(1.0001)
     speed_dependent = swirl and (cl_lnw != 0.0 or cd_lnw != 0.0)

@@ -706,9 +706,20 @@ def _terminate(signum, frame):  # SIGTERM: unwind like Ctrl-C, so temporaries ar
     raise SystemExit(128 + signum)
 
 
+def _quiet_interrupt_in_finalizer(unraisable, default=sys.unraisablehook):
+    """``sys.unraisablehook`` of the console script: a Ctrl-C (or SIGTERM) that lands in a finalizer
+    (e.g. llvmlite's ``__del__`` while numba compiles) is the interruption :func:`main` reports in
+    its one line, not a second traceback; anything else goes to the default hook."""
+    if isinstance(unraisable.exc_value, (KeyboardInterrupt, SystemExit)):
+        return
+    default(unraisable)
+
+
 def entry_point():  # console script
     """The console script: :func:`main` with SIGTERM unwinding like Ctrl-C (exit status 143); exits the process."""
     import signal
+
+    sys.unraisablehook = _quiet_interrupt_in_finalizer
 
     try:
         signal.signal(signal.SIGTERM, _terminate)
