@@ -896,6 +896,18 @@ def _solve_general(
 
 
 @njit(cache=True)
+def _loss_constants(r, n_blades, r_root, tip_loss, root_loss):
+    """k = (Nb/2)(1 - r)/r of the tip loss and (Nb/2)(r - r_0)/r_0 of the root loss (Eq. 10) at
+    station r; k_tip = 1e300 (F = 1) without a tip loss, k_root = 0 without a root loss. Helper of
+    :func:`solve_station` and the rotor loops."""
+    k_tip = 0.5 * n_blades * (1.0 - r) / r if tip_loss != LOSS_NONE else 1e300
+    k_root = 0.0
+    if root_loss != LOSS_NONE and r_root > 0.0:
+        k_root = 0.5 * n_blades * (r - r_root) / r_root
+    return k_tip, k_root
+
+
+@njit(cache=True)
 def solve_station(
     r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
@@ -932,11 +944,7 @@ def solve_station(
     out : numpy.ndarray
         (N_OUT, n) station rows, written in place; ``j`` its column.
     """
-    # k = (Nb/2)(1 - r)/r of Eq. 10; a huge k gives F = 1 (no tip loss)
-    k_tip = 0.5 * n_blades * (1.0 - r) / r if tip_loss != LOSS_NONE else 1e300
-    k_root = 0.0
-    if root_loss != LOSS_NONE and r_root > 0.0:
-        k_root = 0.5 * n_blades * (r - r_root) / r_root
+    k_tip, k_root = _loss_constants(r, n_blades, r_root, tip_loss, root_loss)
     if form == FORM_SMALL_ANGLE:
         _solve_small_angle(r, sigma, theta, lam_in, chord, k_tip, k_root, tip_loss, root_loss, kind, params, blob,
                            tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j)
@@ -946,14 +954,15 @@ def solve_station(
                        max_iter, out, j)
 
 
-@njit(cache=True)
 def solve_rotor_stations(
     r, dr, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust,
     kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out,
 ):
     """Solve every annulus of one rotor (stations are independent, Eq. 13).
 
-    Calls :func:`solve_station` per station; the scalars are passed to each.
+    Each station as :func:`solve_station` does it. A Python function over one compiled loop per form
+    (:func:`_stations_small_angle`, :func:`_stations_general`), so that a run compiles only the
+    form it uses.
 
     Parameters
     ----------
@@ -977,12 +986,36 @@ def solve_rotor_stations(
     out : numpy.ndarray
         (N_OUT, n) rows, written in place.
     """
+    if form == FORM_SMALL_ANGLE:
+        _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, kinds, params,
+                              blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out)
+    else:
+        _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, swirl != 0,
+                          high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
+                          max_iter, out)
+
+
+@njit(cache=True)
+def _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, kinds, params, blob,
+                          tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out):
+    """The small-angle form (Eqs. 12-19) at every station; helper of :func:`solve_rotor_stations`."""
     for j in range(r.size):
-        solve_station(
-            r[j], sigma[j], theta[j], lam_in[j], vt_in[j], chord[j], n_blades, r_root, tip_loss, root_loss, form,
-            swirl, high_thrust, kinds[j], params[j], blob, tip_speed, density, viscosity, sound, lam_guess[j], tol,
-            max_iter, out, j,
-        )
+        k_tip, k_root = _loss_constants(r[j], n_blades, r_root, tip_loss, root_loss)
+        _solve_small_angle(r[j], sigma[j], theta[j], lam_in[j], chord[j], k_tip, k_root, tip_loss, root_loss, kinds[j],
+                           params[j], blob, tip_speed, density, viscosity, sound, lam_guess[j], tol, max_iter, out, j)
+
+
+@njit(cache=True)
+def _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, swirl,
+                      high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
+                      max_iter, out):
+    """The general form in phi (Eqs. 9-12 through phi, with the incoming swirl) at every station;
+    helper of :func:`solve_rotor_stations`."""
+    for j in range(r.size):
+        k_tip, k_root = _loss_constants(r[j], n_blades, r_root, tip_loss, root_loss)
+        _solve_general(r[j], sigma[j], theta[j], lam_in[j], vt_in[j], chord[j], k_tip, k_root, tip_loss, root_loss,
+                       swirl, high_thrust, kinds[j], params[j], blob, tip_speed, density, viscosity, sound,
+                       lam_guess[j], tol, max_iter, out, j)
 
 
 @njit(cache=True)
