@@ -237,12 +237,38 @@ class Comparison:
         raise KeyError((rotors_running, tip_speed_ft_s))
 
 
+def _fvm_trims(coaxial: CoaxialRotor, points, atmosphere, fvm_settings, progress) -> list:
+    """Free-wake trims of ``points`` (helper of :func:`compare_with_measurements`): one
+    :func:`coaxrotor.fvm.trim_sweep_fvm` per configuration, rotors running and tip speed, its
+    points in increasing thrust; returns the solutions in the order of ``points``."""
+    from .fvm import FVMSettings, trim_sweep_fvm
+    from .operating import FT
+
+    fvm_settings = fvm_settings if fvm_settings is not None else FVMSettings()
+    groups: dict = {}
+    for i, p in enumerate(points):
+        groups.setdefault((p.configuration, p.rotors_running, p.tip_speed_ft_s), []).append(i)
+    solved = [None] * len(points)
+    for (config, running, tip_ft_s), idx in groups.items():
+        idx = sorted(idx, key=lambda i: points[i].CT)
+        system = coaxial if config == "coaxial" else (coaxial.lower if "lower" in running else coaxial.upper)
+        op = OperatingPoint(tip_speed=tip_ft_s * FT, atmosphere=atmosphere)
+        callback = progress(f"{config} ({running}) at {tip_ft_s:g} ft/s", len(idx)) if progress else None
+        for i, sol in zip(idx, trim_sweep_fvm(system, op, [points[i].CT for i in idx], fvm_settings,
+                                              progress=callback)):
+            solved[i] = sol
+    return solved
+
+
 def compare_with_measurements(coaxial: CoaxialRotor, points, settings: BEMTSettings = BEMTSettings(),
                               *, min_CT: float = 0.0, max_CT_over_sigma: float = math.inf,
-                              atmosphere=None) -> Comparison:
+                              atmosphere=None, model: str = "bemt", fvm_settings=None,
+                              fvm_progress=None) -> Comparison:
     """Trim the model to each measured thrust as that configuration was flown and compare CP.
 
-    Torque balance for a coaxial, the rotor alone otherwise.
+    Torque balance for a coaxial, the rotor alone otherwise. ``model="fvm"`` trims the free-vortex
+    wake instead of the BEMT (:func:`coaxrotor.fvm.trim_sweep_fvm`: the points of one
+    configuration and tip speed in order of thrust, one wake continued from point to point).
 
     Parameters
     ----------
@@ -259,6 +285,13 @@ def compare_with_measurements(coaxial: CoaxialRotor, points, settings: BEMTSetti
         Points with CT / sigma above it (sigma of the rotors running) are skipped (default no limit).
     atmosphere : Atmosphere, optional
         Air (default ``Atmosphere()``, ISA sea level).
+    model : str, optional
+        "bemt" (default, with ``settings``) or "fvm" (the free-vortex wake with ``fvm_settings``).
+    fvm_settings : FVMSettings, optional
+        Free-wake settings for ``model="fvm"`` (default ``FVMSettings()``, the converged defaults).
+    fvm_progress : callable, optional
+        For ``model="fvm"``: called as ``fvm_progress(label, n_points)`` before each configuration's
+        sweep, and it returns the progress callback of that sweep (or None).
 
     Returns
     -------
@@ -266,16 +299,27 @@ def compare_with_measurements(coaxial: CoaxialRotor, points, settings: BEMTSetti
     """
     from .operating import FT, Atmosphere
 
+    if model not in ("bemt", "fvm"):
+        raise ValueError(f"model = {model!r}: expected 'bemt' or 'fvm'")
     atm = atmosphere if atmosphere is not None else Atmosphere()
     prep = prepare_coaxial(coaxial, settings)
-    rows = []
+    kept = []
     for p in points:
         coax = p.configuration == "coaxial"
         sigma = prep.coaxial.solidity if coax else prep.upper.solidity
         if p.CT <= min_CT or p.CT / sigma > max_CT_over_sigma:
             continue
+        kept.append(p)
+    if model == "fvm":
+        solved = _fvm_trims(coaxial, kept, atm, fvm_settings, fvm_progress)
+    rows = []
+    for i, p in enumerate(kept):
         op = OperatingPoint(tip_speed=p.tip_speed_ft_s * FT, atmosphere=atm)
-        if coax:
+        if model == "fvm":
+            res = solved[i]
+            cp, cu = res.CP, res.rotors[0].collective
+            cl = res.rotors[1].collective if res.is_coaxial else math.nan
+        elif p.configuration == "coaxial":
             res = trim_coaxial(prep, op, p.CT, "torque-balance", settings)
             cp, cu, cl = res.CP, res.upper.collective, res.lower.collective
         else:

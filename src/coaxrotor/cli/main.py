@@ -508,11 +508,20 @@ def cmd_validate(args) -> int:
     from ..io.measurements import read_measurements
 
     _check_data_file(args.data)
+    fvm = getattr(args, "model", "bemt") == "fvm"
+    if getattr(args, "fvm_quick", False) and not fvm:
+        raise UserError("--fvm-quick: only with --model fvm")
     if _is_propeller_file(args.data):
+        if fvm:
+            raise UserError(f"--model fvm: {args.data} is propeller-format data (J, CT, CP); the free wake is "
+                            "compared with Harrington-format data (configuration, tip_speed_ft_s, CT, CP)")
         from . import propeller_command
 
         return propeller_command.validate(args)
     if _use_stand_path(args):
+        if fvm:
+            raise UserError(f"--model fvm: {args.data} is test-stand data; the free wake is compared with "
+                            "Harrington-format data (configuration, tip_speed_ft_s, CT, CP)")
         return cmd_validate_stand(args)
     skipped = []
     points = read_measurements(args.data, skipped=skipped)  # a bad file is rejected before the model is built
@@ -542,8 +551,20 @@ def cmd_validate(args) -> int:
         settings = bemt_preset(args.preset) if args.preset else H.bemt_settings(args.fidelity)
     else:
         model, settings = case.rotor, case.settings
+    fvm_settings, fvm_progress = None, None
+    if fvm:
+        from ..fvm import FVMSettings
+        from .fvm_command import fvm_settings_from_table
+
+        if args.fvm_quick:
+            fvm_settings = FVMSettings.quick()
+        elif not builtin and "fvm" in case.raw:
+            fvm_settings = fvm_settings_from_table(case.path, case.raw["fvm"])
+        fvm_progress = _fvm_progress_bars(quiet=args.json)
     cmp = compare_with_measurements(model, points, settings,
-                                    atmosphere=None if builtin else case.operating.atmosphere)
+                                    atmosphere=None if builtin else case.operating.atmosphere,
+                                    model="fvm" if fvm else "bemt", fvm_settings=fvm_settings,
+                                    fvm_progress=fvm_progress)
     if args.json:
         obj = {
             "points": [{"configuration": p.configuration, "rotors_running": p.rotors_running,
@@ -557,6 +578,8 @@ def cmd_validate(args) -> int:
         }
         print(json.dumps(obj, indent=1))
         return 0
+    if fvm:
+        print("model: free-vortex wake" + (" (FVMSettings.quick(): coarse, not converged)" if args.fvm_quick else ""))
     print(f"{'configuration':>12s} {'running':>12s} {'tip ft/s':>8s} {'CT':>10s} {'CP meas':>11s} {'CP model':>11s} {'error %':>8s}")
     for p in cmp.points:
         print(f"{p.configuration:>12s} {p.rotors_running:>12s} {p.tip_speed_ft_s:8.1f} {p.CT:10.6f} {p.CP_measured:11.4e} "
@@ -578,6 +601,29 @@ def cmd_validate(args) -> int:
         print(f"RMS CP error overall: {100 * math.sqrt(sum(e * e for e in errs) / len(errs)):.2f}% over "
               f"{len(errs)} points")
     return 0
+
+
+def _fvm_progress_bars(quiet: bool):
+    """The ``fvm_progress`` of :func:`coaxrotor.analysis.compare_with_measurements` for ``validate
+    --model fvm``: one progress bar (stderr) per configuration's free-wake sweep, or one line each
+    where ``quiet`` (``--json``)."""
+    from tqdm import tqdm
+
+    def start(label, n_points):
+        print(f"coaxrotor validate: free wake, {label}: {n_points} point(s)", file=sys.stderr)
+        if quiet:
+            return None
+        bar = tqdm(total=1000, desc=label, unit="", bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}",
+                   file=sys.stderr)
+
+        def progress(fraction, text):
+            bar.n = int(1000 * min(max(fraction, 0.0), 1.0))
+            bar.set_postfix_str(text[:60])
+            bar.refresh()
+
+        return progress
+
+    return start
 
 
 def cmd_presets(args) -> int:
@@ -658,6 +704,12 @@ def build_parser() -> argparse.ArgumentParser:
                         "running)")
     v.add_argument("--rpm", type=float, default=None,
                    help="rotor speed [rpm] of data without an rpm column (default: the case file's [operating] speed)")
+    v.add_argument("--model", choices=("bemt", "fvm"), default="bemt",
+                   help="the model compared: bemt (default) or fvm, the free-vortex wake trimmed to each measured "
+                        "thrust (Harrington-format data; a case file's [fvm] table sets it up, otherwise the "
+                        "converged defaults: minutes per point)")
+    v.add_argument("--fvm-quick", action="store_true",
+                   help="with --model fvm: the coarse, not converged FVMSettings.quick() (seconds per point)")
     v.set_defaults(func=cmd_validate)
     s = sub.add_parser("presets", help="list the named BEMT physics presets (case files: [solver] preset = NAME)")
     s.set_defaults(func=cmd_presets)
