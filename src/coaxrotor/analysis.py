@@ -241,7 +241,8 @@ def _fvm_trims(coaxial: CoaxialRotor, points, atmosphere, fvm_settings, progress
     """Free-wake trims of ``points`` (helper of :func:`compare_with_measurements`): one
     :func:`coaxrotor.fvm.trim_sweep_fvm` per configuration, rotors running and tip speed, its
     points in increasing thrust; returns the solutions in the order of ``points``."""
-    from .fvm import FVMSettings, trim_sweep_fvm
+    from .fvm.settings import FVMSettings
+    from .fvm.solver import trim_sweep_fvm
     from .operating import FT
 
     fvm_settings = fvm_settings if fvm_settings is not None else FVMSettings()

@@ -853,3 +853,52 @@ def reference_velocity(px, py, pz, ax, ay, az, bx, by, bz, gamma, rc, model_code
             proj = np.dot(r0, r1 / l1 - r2 / l2)
             out[i] += gamma[j] / (4.0 * np.pi) * c / c2 * proj * ratio
     return out
+
+
+@njit(cache=True)
+def lumped_trailer_strengths(gamma, width, band_lo, band_hi, band_tip, panel_band, fl_below, fl_above, fl_sign,
+                             fresh, lumped):
+    """The lumped trailed filaments' newest strengths and the lumped circulation per panel, from
+    the bound circulation; serves ``topology.WakeTopology.trailer_strengths`` (the inner loop of
+    every circulation iteration of the blade solve).
+
+    Parameters
+    ----------
+    gamma, width : numpy.ndarray
+        Bound circulation [m^2/s] and span width [m] of every panel (global panel order).
+    band_lo, band_hi, band_tip : numpy.ndarray
+        Per band (all blades' bands in turn): first and one-past-last panel, and whether it is a
+        blade's outermost band. A band's circulation is the width-weighted mean over its panels,
+        the tip band's the peak (the value of largest magnitude, the first of equals).
+    panel_band : numpy.ndarray
+        The band of every panel (-1: inboard of the first band edge, no lumped circulation).
+    fl_below, fl_above, fl_sign : numpy.ndarray
+        Per filament: the bands inboard and outboard of its edge (-1: none) and the rotation sense.
+    fresh, lumped : numpy.ndarray
+        Written: per filament sign * (band below - band above) [m^2/s]; per panel its band's
+        circulation [m^2/s].
+    """
+    bands = np.empty(band_lo.size)
+    for b in range(band_lo.size):
+        lo = band_lo[b]
+        hi = band_hi[b]
+        if band_tip[b]:
+            best = gamma[lo]
+            for i in range(lo + 1, hi):
+                if abs(gamma[i]) > abs(best):
+                    best = gamma[i]
+            bands[b] = best
+        else:
+            num = 0.0
+            den = 0.0
+            for i in range(lo, hi):
+                num += gamma[i] * width[i]
+                den += width[i]
+            bands[b] = num / den
+    for p in range(panel_band.size):
+        lumped[p] = bands[panel_band[p]] if panel_band[p] >= 0 else 0.0
+    for i in range(fl_sign.size):
+        below = bands[fl_below[i]] if fl_below[i] >= 0 else 0.0
+        above = bands[fl_above[i]] if fl_above[i] >= 0 else 0.0
+        fresh[i] = fl_sign[i] * (below - above)
+

@@ -27,6 +27,7 @@ from scipy import sparse
 
 from ..geometry import Rotor
 from .blades import BladeDiscretization, with_root_release
+from .kernels import lumped_trailer_strengths
 from .settings import FVMSettings
 
 
@@ -190,6 +191,7 @@ class WakeTopology:
         self.fl_edge_index = np.array(fl_band_lo)
         self.fl_sign = np.array([self.entries[ei].sign for ei in fl_rotor], dtype=float)
         self.n_fl = self.fl_blade.size
+        self._band_maps = self._build_band_maps()
         # Inboard filaments stand for a spread trailed sheet, not a rolled-up vortex: their core is
         # at least half the radial extent of the vorticity they lump (between the neighbouring band
         # centres; for the root filament of K = 1, between the root and the peak circulation).
@@ -231,26 +233,47 @@ class WakeTopology:
         self.rotation_senses = [self.fl_sign.copy(), blade_sign[self.nw_blade] if self.n_nwl else np.zeros(0)]
 
     # ------------------------------------------------------------------ strengths
+    def _build_band_maps(self):
+        """The flat band arrays of ``kernels.lumped_trailer_strengths``: panel widths, per band its
+        panel range and tip flag, per panel its band, per filament the bands beside its edge and its
+        rotation sense (all blades in global order)."""
+        width = np.empty(self.n_unknowns)
+        panel_band = np.full(self.n_unknowns, -1, dtype=np.int64)
+        band_lo, band_hi, band_tip, first_band = [], [], [], []
+        for gb, (ei, _) in enumerate(self.blades):
+            disc = self.entries[ei].disc
+            off = int(self.panel_offset[gb])
+            first_band.append(len(band_lo))
+            k = disc.band_edges.size - 1
+            for b in range(k):
+                band_lo.append(off + int(disc.band_edges[b]))
+                band_hi.append(off + int(disc.band_edges[b + 1]))
+                band_tip.append(b == k - 1)
+            width[off : off + disc.n_panels] = disc.width
+            inside = disc.panel_band >= 0
+            panel_band[off : off + disc.n_panels][inside] = first_band[-1] + disc.panel_band[inside]
+        fl_below = np.full(self.n_fl, -1, dtype=np.int64)
+        fl_above = np.full(self.n_fl, -1, dtype=np.int64)
+        for i in range(self.n_fl):
+            gb = int(self.fl_blade[i])
+            b = int(self.fl_edge_index[i])
+            k = self.entries[self.blades[gb][0]].disc.band_edges.size - 1
+            if b >= 1:
+                fl_below[i] = first_band[gb] + b - 1
+            if b < k:
+                fl_above[i] = first_band[gb] + b
+        return (width, np.array(band_lo, dtype=np.int64), np.array(band_hi, dtype=np.int64),
+                np.array(band_tip, dtype=np.bool_), panel_band, fl_below, fl_above,
+                np.ascontiguousarray(self.fl_sign, dtype=np.float64))
+
     def trailer_strengths(self, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Returns, from the bound circulation ``gamma`` (n_unknowns,) [m^2/s], the newest-segment strengths
         (n_fl,) [m^2/s] of the lumped filaments (the jump in lumped band circulation at their edge,
-        times the rotation sense) and the lumped distribution per panel (n_unknowns,) [m^2/s]."""
+        times the rotation sense) and the lumped distribution per panel (n_unknowns,) [m^2/s]
+        (the bands as :func:`lumped_bands`; compiled: ``kernels.lumped_trailer_strengths``)."""
         fresh = np.empty(self.n_fl)
         lumped_panel = np.empty(self.n_unknowns)
-        bands = []
-        for gb, (ei, _) in enumerate(self.blades):
-            disc = self.entries[ei].disc
-            off = self.panel_offset[gb]
-            g = gamma[off : off + disc.n_panels]
-            lb = lumped_bands(g, disc)
-            bands.append(lb)
-            lumped_panel[off : off + disc.n_panels] = np.where(disc.panel_band >= 0, lb[disc.panel_band], 0.0)
-        for i in range(self.n_fl):
-            lb = bands[self.fl_blade[i]]
-            b = self.fl_edge_index[i]
-            below = lb[b - 1] if b >= 1 else 0.0
-            above = lb[b] if b < lb.size else 0.0
-            fresh[i] = self.fl_sign[i] * (below - above)
+        lumped_trailer_strengths(np.ascontiguousarray(gamma, dtype=np.float64), *self._band_maps, fresh, lumped_panel)
         return fresh, lumped_panel
 
     def strength_for_level(self, strength: np.ndarray, strength_level: int, k: int) -> np.ndarray:
