@@ -452,7 +452,7 @@ def _analytic_stall_angles(p, mach):
     return p[P_ALPHA0] + x_p / cla, p[P_ALPHA0] + x_n / cla
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def analytic_full(p, alpha, reynolds, mach):
     """Analytic section (see ``AnalyticSection``); serves :func:`section_eval`, :func:`section_eval_cm`
     and :func:`evaluate_compiled_full`.
@@ -522,7 +522,7 @@ def analytic_full(p, alpha, reynolds, mach):
     return cl, cd, cm, dcl, dcd
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def analytic_eval(p, alpha, reynolds, mach):
     """Lift and drag of an analytic section with their alpha-derivatives (:func:`analytic_full`
     without cm); serves :func:`section_eval`.
@@ -912,7 +912,7 @@ def blend_eval(blend, alpha):
     return cl, cd * re_fac, dcl, dcd * re_fac
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def section_eval_blended(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
     """:func:`section_eval_bracketed` that reuses ``blend`` (a :func:`table_blend`) when alpha lies
     in its interval; serves the small-angle BEMT station kernels (``bemt.kernels``).
@@ -993,7 +993,7 @@ def section_walk_blended(kind, params, blob, alphas, reynolds, mach, out):
         out[k, 3] = dcd - ref[3]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def section_bracket(kind, params, blob, reynolds, mach):
     """(has_bracket, bracket) for :func:`section_eval_bracketed` and :func:`section_eval_blended` at
     fixed (Re, M): tables only; serves the small-angle BEMT station kernels (``bemt.kernels``).
@@ -1058,7 +1058,7 @@ def section_eval_bracketed(kind, params, blob, alpha, reynolds, mach, has_bracke
     return section_eval(kind, params, blob, alpha, reynolds, mach)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def section_eval(kind, params, blob, alpha, reynolds, mach):
     """Lift and drag of one packed section with their alpha-derivatives; serves the BEMT station
     kernels (``bemt.kernels``) and the free-wake lifting line
