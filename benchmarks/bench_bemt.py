@@ -8,6 +8,9 @@ Figures (Harrington rotor 1, 100 stations per rotor, Prandtl tip loss, small-ang
   coaxial_trim_us      one torque-balanced coaxial trim to CT = 0.005 (Newton, exact Jacobian)
   batch_coaxial_per_s  fixed-collective coaxial solves per second in a batch of 20,000 points
   *_table              the same with a tabulated section (when coaxrotor.airfoils provides one)
+  station_kernel_us    the compiled station loop alone (kernels.solve_rotor_stations, 100 stations),
+                       no guess; station_kernel_warm_us from the solution times 1.001 (a trim's
+                       case); the MIN over repeats, the steadier figure on a shared machine
 Compilation is done (and excluded) before timing. Timings are the median of repeats.
 """
 
@@ -51,10 +54,42 @@ def _table_section():
         return None
 
 
+def _kernel_figures(rotor, settings, op, repeat):
+    """Min time per call [us] of the station loop alone, cold and warm-started."""
+    from coaxrotor.bemt import kernels as K
+
+    prep = prepare_rotor(rotor, settings)
+    n = prep.r.size
+    theta = np.full(n, math.radians(8.0))
+    out = np.empty((K.N_OUT, n))
+    zeros = np.zeros(n)
+    form, tip, root, swirl, _, high_thrust, _ = settings._codes
+
+    def call(guess):
+        K.solve_rotor_stations(prep.r, prep.dr, prep.sigma, theta, zeros, zeros, prep.chord, float(prep.n_blades),
+                               prep.root_cutout, tip, root, form, swirl, high_thrust, prep.kinds, prep.params,
+                               prep.blob, op.tip_speed, op.atmosphere.density, op.atmosphere.viscosity,
+                               op.atmosphere.speed_of_sound, guess, settings.tolerance, settings.max_iterations, out)
+
+    cold = np.full(n, K.NO_GUESS)
+    call(cold)
+    warm = out[K.O_LAM].copy() * 1.001
+    figures = {}
+    for key, guess in (("station_kernel_us", cold), ("station_kernel_warm_us", warm)):
+        best = math.inf
+        for _ in range(3 * repeat):
+            t0 = time.perf_counter()
+            for _ in range(1000):
+                call(guess)
+            best = min(best, (time.perf_counter() - t0) / 1000)
+        figures[key] = 1e6 * best
+    return figures
+
+
 def run(repeat: int = 5) -> dict:
     settings = BEMTSettings(n_stations=100)
     op = H.operating_point(500)
-    figures = {}
+    figures = _kernel_figures(H.harrington_rotor(1, "paper").upper, settings, op, repeat)
     cases = [("", H.harrington_rotor(1, "paper"))]
     table = _table_section()
     if table is not None:
