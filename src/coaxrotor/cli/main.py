@@ -755,14 +755,24 @@ def main(argv=None) -> int:
 
 
 def _terminate(signum, frame):  # SIGTERM: unwind like Ctrl-C, so temporaries are removed
+    _INTERRUPTED.append(signum)
     raise SystemExit(128 + signum)
 
 
+_INTERRUPTED = []  # set by the console script's SIGINT/SIGTERM handlers
+
+
+def _interrupt(signum, frame):  # SIGINT: note it, then unwind as Python's default handler does
+    _INTERRUPTED.append(signum)
+    raise KeyboardInterrupt
+
+
 def _quiet_interrupt_in_finalizer(unraisable, default=sys.unraisablehook):
-    """``sys.unraisablehook`` of the console script: a Ctrl-C (or SIGTERM) that lands in a finalizer
-    (e.g. llvmlite's ``__del__`` while numba compiles) is the interruption :func:`main` reports in
-    its one line, not a second traceback; anything else goes to the default hook."""
-    if isinstance(unraisable.exc_value, (KeyboardInterrupt, SystemExit)):
+    """``sys.unraisablehook`` of the console script: once Ctrl-C (or SIGTERM) has arrived, an
+    exception in a finalizer (e.g. llvmlite's ``__del__`` of an object the interrupt left half
+    built while numba compiled) is part of that interruption, which :func:`main` reports in its one
+    line, not a second traceback; anything else goes to the default hook."""
+    if _INTERRUPTED or isinstance(unraisable.exc_value, (KeyboardInterrupt, SystemExit)):
         return
     default(unraisable)
 
@@ -772,8 +782,8 @@ def entry_point():  # console script
     import signal
 
     sys.unraisablehook = _quiet_interrupt_in_finalizer
-
     try:
+        signal.signal(signal.SIGINT, _interrupt)
         signal.signal(signal.SIGTERM, _terminate)
     except (ValueError, OSError, AttributeError):  # pragma: no cover - not the main thread / platform
         pass
