@@ -169,6 +169,31 @@ def _one_minus_cos(l1l2, d, c2):
     return l1l2 - d
 
 
+@njit(inline="always", fastmath=True)
+def _segment_geometry(x, y, z, ax, ay, az, bx, by, bz):
+    """The straight-segment law's geometry at point (x, y, z) for the segment A -> B (helper of every
+    Biot-Savart kernel here; module docstring): r1 x r2 = (cx, cy, cz), c2 = |r1 x r2|^2,
+    w = 1/L1 + 1/L2 and omc = L1 L2 - r1.r2 (by :func:`_one_minus_cos`), where r1 = P - A,
+    r2 = P - B, L1 = |r1|, L2 = |r2|. The kernels form w * omc * K(c2, p) (Gamma/4pi times it for a
+    sum)."""
+    r1x = x - ax
+    r1y = y - ay
+    r1z = z - az
+    r2x = x - bx
+    r2y = y - by
+    r2z = z - bz
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    c2 = cx * cx + cy * cy + cz * cz
+    s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
+    s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
+    i1 = rsqrt(s1)
+    i2 = rsqrt(s2)
+    d = r1x * r2x + r1y * r2y + r1z * r2z
+    return cx, cy, cz, c2, i1 + i2, _one_minus_cos(s1 * i1 * s2 * i2, d, c2)
+
+
 # --- core factors: K as a function of c2 = |r1 x r2|^2 and the per-segment parameter p ------
 @njit(inline="always", fastmath=True)
 def _core_vatistas(c2, p):
@@ -282,22 +307,8 @@ def _sum_vatistas(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
         sv = 0.0
         sw = 0.0
         for j in range(m):
-            r1x = x - ax[j]
-            r1y = y - ay[j]
-            r1z = z - az[j]
-            r2x = x - bx[j]
-            r2y = y - by[j]
-            r2z = z - bz[j]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
-            s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
-            i1 = rsqrt(s1)
-            i2 = rsqrt(s2)
-            d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_vatistas(c2, p[j])
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            f = g[j] * w * omc * _core_vatistas(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -340,22 +351,8 @@ def _sum_vatistas_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
         sv = 0.0
         sw = 0.0
         for j in range(m):
-            r1x = x - ax[j]
-            r1y = y - ay[j]
-            r1z = z - az[j]
-            r2x = x - bx[j]
-            r2y = y - by[j]
-            r2z = z - bz[j]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
-            s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
-            i1 = rsqrt(s1)
-            i2 = rsqrt(s2)
-            d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_vatistas(c2, p[j])
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            f = g[j] * w * omc * _core_vatistas(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -398,22 +395,8 @@ def _sum_scully(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
         sv = 0.0
         sw = 0.0
         for j in range(m):
-            r1x = x - ax[j]
-            r1y = y - ay[j]
-            r1z = z - az[j]
-            r2x = x - bx[j]
-            r2y = y - by[j]
-            r2z = z - bz[j]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
-            s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
-            i1 = rsqrt(s1)
-            i2 = rsqrt(s2)
-            d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_scully(c2, p[j])
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            f = g[j] * w * omc * _core_scully(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -456,22 +439,8 @@ def _sum_scully_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
         sv = 0.0
         sw = 0.0
         for j in range(m):
-            r1x = x - ax[j]
-            r1y = y - ay[j]
-            r1z = z - az[j]
-            r2x = x - bx[j]
-            r2y = y - by[j]
-            r2z = z - bz[j]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
-            s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
-            i1 = rsqrt(s1)
-            i2 = rsqrt(s2)
-            d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_scully(c2, p[j])
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            f = g[j] * w * omc * _core_scully(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -514,22 +483,8 @@ def _sum_rankine(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
         sv = 0.0
         sw = 0.0
         for j in range(m):
-            r1x = x - ax[j]
-            r1y = y - ay[j]
-            r1z = z - az[j]
-            r2x = x - bx[j]
-            r2y = y - by[j]
-            r2z = z - bz[j]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
-            s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
-            i1 = rsqrt(s1)
-            i2 = rsqrt(s2)
-            d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_rankine(c2, p[j])
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            f = g[j] * w * omc * _core_rankine(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -572,22 +527,8 @@ def _sum_rankine_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
         sv = 0.0
         sw = 0.0
         for j in range(m):
-            r1x = x - ax[j]
-            r1y = y - ay[j]
-            r1z = z - az[j]
-            r2x = x - bx[j]
-            r2y = y - by[j]
-            r2z = z - bz[j]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
-            s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
-            i1 = rsqrt(s1)
-            i2 = rsqrt(s2)
-            d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_rankine(c2, p[j])
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            f = g[j] * w * omc * _core_rankine(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -630,22 +571,8 @@ def _sum_lamb_oseen(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
         sv = 0.0
         sw = 0.0
         for j in range(m):
-            r1x = x - ax[j]
-            r1y = y - ay[j]
-            r1z = z - az[j]
-            r2x = x - bx[j]
-            r2y = y - by[j]
-            r2z = z - bz[j]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
-            s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
-            i1 = rsqrt(s1)
-            i2 = rsqrt(s2)
-            d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_lamb_oseen(c2, p[j])
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            f = g[j] * w * omc * _core_lamb_oseen(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -688,22 +615,8 @@ def _sum_lamb_oseen_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz)
         sv = 0.0
         sw = 0.0
         for j in range(m):
-            r1x = x - ax[j]
-            r1y = y - ay[j]
-            r1z = z - az[j]
-            r2x = x - bx[j]
-            r2y = y - by[j]
-            r2z = z - bz[j]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
-            s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
-            i1 = rsqrt(s1)
-            i2 = rsqrt(s2)
-            d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = g[j] * (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_lamb_oseen(c2, p[j])
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            f = g[j] * w * omc * _core_lamb_oseen(c2, p[j])
             su += f * cx
             sv += f * cy
             sw += f * cz
@@ -758,22 +671,8 @@ def pair_influence(code, px, py, pz, ax, ay, az, bx, by, bz, p, out):
         y = py[i]
         z = pz[i]
         for j in range(m):
-            r1x = x - ax[j]
-            r1y = y - ay[j]
-            r1z = z - az[j]
-            r2x = x - bx[j]
-            r2y = y - by[j]
-            r2z = z - bz[j]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY
-            s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY
-            i1 = rsqrt(s1)
-            i2 = rsqrt(s2)
-            d = r1x * r2x + r1y * r2y + r1z * r2z
-            f = (i1 + i2) * _one_minus_cos(s1 * i1 * s2 * i2, d, c2) * _core_by_code(code, c2, p[j])
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            f = w * omc * _core_by_code(code, c2, p[j])
             out[i, j, 0] = f * cx
             out[i, j, 1] = f * cy
             out[i, j, 2] = f * cz
