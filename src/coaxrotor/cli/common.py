@@ -37,3 +37,27 @@ def output_folder(args_out, case_path, suffix: str = "") -> Path:
     p = Path(case_path)
     out = Path(args_out) if args_out else p.with_name(p.stem + suffix)
     return check_output_folder(out)
+
+
+def progress_bar_callback(bar):
+    """A free-wake ``progress(fraction, text)`` callback (``coaxrotor.fvm.solver.Progress``) that
+    moves the tqdm ``bar`` (total 1000) and shows the text; serves ``coaxrotor fvm`` and
+    ``coaxrotor validate --model fvm``.
+
+    Parameters
+    ----------
+    bar : tqdm.tqdm
+        The bar (``total=1000``).
+
+    Returns
+    -------
+    callable
+        ``progress(fraction, text)``.
+    """
+    def progress(fraction, text):
+        bar.n = int(1000 * min(max(fraction, 0.0), 1.0))
+        bar.set_postfix_str(text[:60])
+        bar.refresh()
+
+    return progress
+

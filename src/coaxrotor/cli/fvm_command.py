@@ -160,7 +160,7 @@ def cmd_fvm(args) -> int:
     from ..fvm.export import write_wake_vtk
     from ..io.case import CaseError, load_case
     from ..io.writers import OutputSet, csv_text, provenance_lines
-    from .common import output_folder
+    from .common import output_folder, progress_bar_callback
     from dataclasses import replace
 
     case = load_case(args.case)
@@ -181,11 +181,7 @@ def cmd_fvm(args) -> int:
         label = f"point {i + 1}/{len(jobs)}"
         with tqdm(total=1000, desc=label, unit="", bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}",
                   disable=args.quiet) as bar:
-            def progress(fraction, text, bar=bar):
-                bar.n = int(1000 * min(max(fraction, 0.0), 1.0))
-                bar.set_postfix_str(text[:60])
-                bar.refresh()
-
+            progress = progress_bar_callback(bar)
             if kind == "thrust":
                 res = trim_fvm(case.rotor, case.operating, value, settings, progress=progress)
             else:

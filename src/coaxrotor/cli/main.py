@@ -17,7 +17,7 @@ from pathlib import Path
 
 from .._validation import InputError
 from . import design_command, fvm_command, sweep_command
-from .common import EXIT_INTERRUPTED, EXIT_USAGE, UserError, output_folder
+from .common import EXIT_INTERRUPTED, EXIT_USAGE, UserError, output_folder, progress_bar_callback
 
 SPANWISE_LIMIT = 200  # `run` writes the spanwise table for at most this many points unless asked
 PROGRESS_MIN_POINTS = 20  # `run` shows a progress bar for sweeps of at least this many points
@@ -613,15 +613,8 @@ def _fvm_progress_bars(quiet: bool):
         print(f"coaxrotor validate: free wake, {label}: {n_points} point(s)", file=sys.stderr)
         if quiet:
             return None
-        bar = tqdm(total=1000, desc=label, unit="", bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}",
-                   file=sys.stderr)
-
-        def progress(fraction, text):
-            bar.n = int(1000 * min(max(fraction, 0.0), 1.0))
-            bar.set_postfix_str(text[:60])
-            bar.refresh()
-
-        return progress
+        return progress_bar_callback(tqdm(total=1000, desc=label, unit="",
+                                          bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}", file=sys.stderr))
 
     return start
 

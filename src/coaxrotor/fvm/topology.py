@@ -65,26 +65,6 @@ class AttachedElements(NamedTuple):
     owner: np.ndarray
 
 
-def lumped_bands(gamma_blade: np.ndarray, disc: BladeDiscretization) -> np.ndarray:
-    """Circulation of the K lumped bands of one blade.
-
-    ``gamma_blade`` (N,) panel circulations [m^2/s]; ``disc`` the blade's discretisation (its
-    ``band_edges`` and panel ``width`` [m]). Returns (K,) [m^2/s]: the width-weighted mean over
-    each band, the peak for the outermost (tip) band. Panels inboard of ``band_edges[0]`` carry no
-    lumped circulation."""
-    k = disc.band_edges.size - 1
-    out = np.empty(k)
-    for b in range(k):
-        sl = slice(disc.band_edges[b], disc.band_edges[b + 1])
-        if b == k - 1:
-            g = gamma_blade[sl]
-            out[b] = g[np.argmax(np.abs(g))]
-        else:
-            w = disc.width[sl]
-            out[b] = np.sum(gamma_blade[sl] * w) / np.sum(w)
-    return out
-
-
 def sheet_core(disc: BladeDiscretization) -> np.ndarray:
     """Returns the core radius [m] of the chordwise legs and near-wake trailers at the N + 1 nodes
     of ``disc`` (a blade discretisation): half the local trailer spacing, so the discrete trailers represent a continuous sheet. It must not
@@ -270,7 +250,9 @@ class WakeTopology:
         """Returns, from the bound circulation ``gamma`` (n_unknowns,) [m^2/s], the newest-segment strengths
         (n_fl,) [m^2/s] of the lumped filaments (the jump in lumped band circulation at their edge,
         times the rotation sense) and the lumped distribution per panel (n_unknowns,) [m^2/s]
-        (the bands as :func:`lumped_bands`; compiled: ``kernels.lumped_trailer_strengths``)."""
+        (compiled: ``kernels.lumped_trailer_strengths``: a band's circulation is the width-weighted
+        mean over its panels, the peak for the outermost (tip) band; panels inboard of the first band
+        edge carry none)."""
         fresh = np.empty(self.n_fl)
         lumped_panel = np.empty(self.n_unknowns)
         lumped_trailer_strengths(np.ascontiguousarray(gamma, dtype=np.float64), *self._band_maps, fresh, lumped_panel)
