@@ -69,7 +69,7 @@ KORN_CL_SMOOTH = 0.1  # |cl| ~ cl tanh(cl / 0.1) in Korn's relation
 KT_Q_CAP = 0.5  # Karman-Tsien loading term q is limited to KT_Q_CAP * beta (then continued linearly)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def _wrap_angle(alpha):
     """Angle ``alpha`` [rad] folded into [-pi, pi); helper of :func:`analytic_full` and
     :func:`_table_interval` (serves every section kernel).
@@ -82,7 +82,7 @@ def _wrap_angle(alpha):
 # ------------------------------------------------------------------------------------------------
 # compressibility
 # ------------------------------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def compressibility_factor(code, mach, mach_cap):
     """Prandtl-Glauert lift factor 1/beta, beta = sqrt(1 - M^2), M capped at ``mach_cap`` < 1.
 
@@ -111,7 +111,7 @@ def compressibility_factor(code, mach, mach_cap):
     return 1.0 / math.sqrt(1.0 - m * m)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def compressible_lift(code, cl0, mach, mach_cap):
     """Compressible lift from the incompressible ``cl0``; serves :func:`analytic_full`.
 
@@ -168,7 +168,7 @@ def compressible_lift(code, cl0, mach, mach_cap):
     return f, df
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def incompressible_lift_for(code, cl, mach, mach_cap):
     """Inverse of :func:`compressible_lift`: the cl0 whose compressible lift is ``cl``.
 
@@ -215,7 +215,7 @@ def incompressible_lift_for(code, cl, mach, mach_cap):
     return -x if cl < 0.0 else x
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def korn_drag_rise(cl, mach, thickness, kappa_a):
     """Wave drag from Korn's relation and Lock's fourth-power law; serves :func:`analytic_full`
     (and the generated sections, ``airfoils.generated``).
@@ -264,7 +264,7 @@ def korn_drag_rise(cl, mach, thickness, kappa_a):
 # ------------------------------------------------------------------------------------------------
 # post-stall models
 # ------------------------------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _viterna(alpha, cl_s, cd_s, alpha_s, cdmax):
     """Viterna-Corrigan post-stall model on alpha_s <= alpha <= pi/2: (cl, cd, dcl, dcd).
 
@@ -290,7 +290,7 @@ def _viterna(alpha, cl_s, cd_s, alpha_s, cdmax):
     return cl, cd, dcl, dcd
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _post_stall_positive(a, ap, clp, cdp, cdmax, krev, cdr0, model, blend):
     """Post-stall branch for ap < a <= pi, matched at (ap, clp, cdp): (cl, cd, dcl, dcd).
 
@@ -332,7 +332,7 @@ def _post_stall_positive(a, ap, clp, cdp, cdmax, krev, cdr0, model, blend):
     return krev * clp * x, cdr0 + (cdp - cdr0) * x * x, krev * clp / ap, 2.0 * (cdp - cdr0) * x / ap
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def post_stall(a, ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, blend):
     """Post-stall coefficients outside [an, ap] (a in [-pi, pi)); serves :func:`analytic_full` and
     the table builder (through :func:`post_stall_many`).
@@ -375,7 +375,7 @@ def post_stall(a, ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, blend):
     return -c1, c2, c3, -c4
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def flat_plate_moment(a, cl, cd):
     """Quarter-chord moment of a flat-plate normal force; helper of :func:`post_stall_moment`.
 
@@ -399,7 +399,7 @@ def flat_plate_moment(a, cl, cd):
     return -cn * 0.5 * abs(a) / PI
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def post_stall_moment(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn):
     """Pitching moment outside [an, ap], continuous at the match points and at +-180 deg; serves
     :func:`analytic_full` and the table builder (through :func:`post_stall_moment_many`).
@@ -438,7 +438,7 @@ def post_stall_moment(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn):
 # ------------------------------------------------------------------------------------------------
 # analytic section
 # ------------------------------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _analytic_stall_angles(p, mach):
     """(alpha_s+, alpha_s-) [rad] where the compressible linear lift reaches Cl_max / Cl_min at
     ``mach``; helper of :func:`analytic_full` (and used by ``AnalyticSection``). ``p`` is the
@@ -452,7 +452,7 @@ def _analytic_stall_angles(p, mach):
     return p[P_ALPHA0] + x_p / cla, p[P_ALPHA0] + x_n / cla
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def analytic_full(p, alpha, reynolds, mach):
     """Analytic section (see ``AnalyticSection``); serves :func:`section_eval`, :func:`section_eval_cm`
     and :func:`evaluate_compiled_full`.
@@ -522,7 +522,7 @@ def analytic_full(p, alpha, reynolds, mach):
     return cl, cd, cm, dcl, dcd
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def analytic_eval(p, alpha, reynolds, mach):
     """Lift and drag of an analytic section with their alpha-derivatives (:func:`analytic_full`
     without cm); serves :func:`section_eval`.
@@ -550,7 +550,7 @@ def analytic_eval(p, alpha, reynolds, mach):
 # ------------------------------------------------------------------------------------------------
 # tables
 # ------------------------------------------------------------------------------------------------
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def _bracket(blob, start, n, x):
     """(i, w): x ~ g[i] (1-w) + g[i+1] w on the grid g = blob[start:start+n], clamped to the ends;
     helper of :func:`table_bracket` and :func:`table_core` (bisection on the sorted grid).
@@ -572,7 +572,7 @@ def _bracket(blob, start, n, x):
     return lo, (x - blob[start + lo]) / (blob[start + lo + 1] - blob[start + lo])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def table_bracket(p, blob, reynolds, mach):
     """The Mach, Reynolds-number and thickness brackets of a tabulated section at (Re, M); serves
     :func:`table_interp` and :func:`section_bracket` (the BEMT station kernels).
@@ -623,7 +623,7 @@ def table_bracket(p, blob, reynolds, mach):
     return im, wm, ir, wr, it, wt, re_fac * p[P_TAB_CD_SCALE]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _table_interval(p, blob, alpha):
     """(wrapped alpha, interval i, its start a0, its width h) of a table's alpha grid, found in O(1)
     through the uniform index map of the blob; helper of :func:`table_interp`, :func:`table_core`
@@ -646,7 +646,7 @@ def _table_interval(p, blob, alpha):
     return a, i, a0, blob[off + i + 1] - a0
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _corner_blend(p, blob, i, brk, want_cm):
     """Node values and slopes (v0, m0, v1, m1) of cl, cd and (when ``want_cm``) cm on alpha interval
     i, blended linearly over the 2-8 Mach/Reynolds/thickness corners of ``brk``: a 12-tuple.
@@ -697,7 +697,7 @@ def _corner_blend(p, blob, i, brk, want_cm):
     return lv0, lm0, lv1, lm1, dv0, dm0, dv1, dm1, mv0, mm0, mv1, mm1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def _hermite_basis(a, a0, h):
     """Cubic Hermite basis (h00, h10, h01, h11) and its a-derivative (g00, g10, g01, g11) at a on
     the interval [a0, a0 + h] (the h10/h11 terms carry h: they multiply slopes); helper of
@@ -711,7 +711,7 @@ def _hermite_basis(a, a0, h):
             (6.0 * s2 - 6.0 * s) * inv_h, 3.0 * s2 - 4.0 * s + 1.0, (-6.0 * s2 + 6.0 * s) * inv_h, 3.0 * s2 - 2.0 * s)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def _hermite(basis, v0, m0, v1, m1):
     """(value, d/da) of the cubic Hermite through (v0, slope m0) and (v1, m1) with ``basis`` from
     :func:`_hermite_basis`; helper of :func:`_interpolate` and :func:`blend_eval`.
@@ -720,7 +720,7 @@ def _hermite(basis, v0, m0, v1, m1):
     return h00 * v0 + h10 * m0 + h01 * v1 + h11 * m1, g00 * v0 + g10 * m0 + g01 * v1 + g11 * m1
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _interpolate(a, a0, h, blended, re_fac, want_cm):
     """(cl, cd, cm, dcl/dalpha, dcd/dalpha) at a from the blended node data of :func:`_corner_blend`,
     cd scaled by ``re_fac``; helper of :func:`table_interp` and :func:`table_core`.
@@ -735,7 +735,7 @@ def _interpolate(a, a0, h, blended, re_fac, want_cm):
     return cl, cd * re_fac, cm, dcl, dcd * re_fac
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def table_interp(p, blob, alpha, brk, want_cm):
     """A tabulated section at ``alpha`` inside the brackets ``brk`` of :func:`table_bracket` (see
     :func:`table_core`); serves :func:`section_eval_bracketed` and :func:`section_eval_blended`.
@@ -762,7 +762,7 @@ def table_interp(p, blob, alpha, brk, want_cm):
     return _interpolate(a, a0, h, _corner_blend(p, blob, i, brk, want_cm), brk[6], want_cm)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def table_core(p, blob, alpha, reynolds, mach, want_cm):
     """Tabulated section (or a thickness family of them); serves :func:`table_eval`,
     :func:`section_eval_cm` and :func:`evaluate_compiled_full`.
@@ -823,7 +823,7 @@ def table_core(p, blob, alpha, reynolds, mach, want_cm):
                         re_fac, want_cm)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def table_eval(p, blob, alpha, reynolds, mach):
     """Lift and drag of a tabulated section with their alpha-derivatives (:func:`table_core`
     without cm); serves :func:`section_eval`.
@@ -855,7 +855,7 @@ NO_BRACKET = (0, 0.0, 0, 0.0, 0, 0.0, 1.0)
 NO_BLEND = (math.inf, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def table_blend(p, blob, alpha, brk):
     """The Mach/Reynolds/thickness blend of a table's node data on the alpha interval holding
     ``alpha`` (inside the brackets ``brk``); serves :func:`section_eval_blended`.
@@ -888,7 +888,7 @@ def table_blend(p, blob, alpha, brk):
     return (a0, h, lv0, lm0, lv1, lm1, dv0, dm0, dv1, dm1, brk[6])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def blend_eval(blend, alpha):
     """Lift and drag from a :func:`table_blend` (alpha in its interval); serves
     :func:`section_eval_blended`.
@@ -912,7 +912,7 @@ def blend_eval(blend, alpha):
     return cl, cd * re_fac, dcl, dcd * re_fac
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def section_eval_blended(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
     """:func:`section_eval_bracketed` that reuses ``blend`` (a :func:`table_blend`) when alpha lies
     in its interval; serves the small-angle BEMT station kernels (``bemt.kernels``).
@@ -958,7 +958,7 @@ def section_eval_blended(kind, params, blob, alpha, reynolds, mach, has_bracket,
     return cl, cd, dcl, dcd, NO_BLEND
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def section_walk_blended(kind, params, blob, alphas, reynolds, mach, out):
     """Evaluate one packed section along ``alphas`` at fixed (Re, M) as the small-angle BEMT does
     (brackets once, the alpha-interval blend carried from call to call); ``out[k]`` = (cl, cd,
@@ -993,7 +993,7 @@ def section_walk_blended(kind, params, blob, alphas, reynolds, mach, out):
         out[k, 3] = dcd - ref[3]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def section_bracket(kind, params, blob, reynolds, mach):
     """(has_bracket, bracket) for :func:`section_eval_bracketed` and :func:`section_eval_blended` at
     fixed (Re, M): tables only; serves the small-angle BEMT station kernels (``bemt.kernels``).
@@ -1021,7 +1021,7 @@ def section_bracket(kind, params, blob, reynolds, mach):
     return True, table_bracket(params, blob, reynolds, mach)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def section_eval_bracketed(kind, params, blob, alpha, reynolds, mach, has_bracket, brk):
     """:func:`section_eval`, with the (Re, M) brackets of a table precomputed when ``has_bracket``.
 
@@ -1058,7 +1058,7 @@ def section_eval_bracketed(kind, params, blob, alpha, reynolds, mach, has_bracke
     return section_eval(kind, params, blob, alpha, reynolds, mach)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def section_eval(kind, params, blob, alpha, reynolds, mach):
     """Lift and drag of one packed section with their alpha-derivatives; serves the BEMT station
     kernels (``bemt.kernels``) and the free-wake lifting line
@@ -1089,7 +1089,7 @@ def section_eval(kind, params, blob, alpha, reynolds, mach):
     return table_eval(params, blob, alpha, reynolds, mach)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def section_eval_cm(kind, params, blob, alpha, reynolds, mach):
     """Lift, drag and moment of one packed section (the Python face; the solvers use
     :func:`section_eval`); serves Python callers of the compiled section (none inside the
@@ -1122,7 +1122,7 @@ def section_eval_cm(kind, params, blob, alpha, reynolds, mach):
     return cl, cd, cm
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def section_eval_many(kinds, params, blob, alpha, reynolds, mach, cl, cd):
     """Vectorised :func:`section_eval` over stations/points, each with its own section; used by the
     free-wake lifting line (``fvm.lifting_line``).
@@ -1146,7 +1146,7 @@ def section_eval_many(kinds, params, blob, alpha, reynolds, mach, cl, cd):
         cd[i] = c2
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _eval_one_model(kind, params, blob, alpha, reynolds, mach, cl, cd, cm, dcl, dcd):
     """Evaluation of one packed section over the points of ``alpha``, filling cl, cd, cm, dcl, dcd;
     helper of :func:`evaluate_compiled_full` (analytic: :func:`analytic_full`, table:
@@ -1232,7 +1232,7 @@ def evaluate_compiled(compiled, alpha, reynolds=None, mach=None):
     return cl, cd
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def post_stall_many(a, ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, blend, cl, cd, dcl, dcd):
     """Vectorised :func:`post_stall` over the angles ``a`` (used by the table builder, ``tables.py``).
 
@@ -1253,7 +1253,7 @@ def post_stall_many(a, ap, clp, cdp, an, cln, cdn, cdmax, krev, cdr0, model, ble
         dcd[i] = c4
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def post_stall_moment_many(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn, cm):
     """Vectorised :func:`post_stall_moment` (used by the table builder, ``tables.py``).
 

@@ -135,7 +135,7 @@ HALF_PI = 0.5 * math.pi
 VALUE_SAFE_FASTMATH = {"nnan", "ninf", "nsz"}
 
 
-@njit(cache=True, inline="always", fastmath=VALUE_SAFE_FASTMATH)
+@njit(cache=True, _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)
 def loss_factor(k, phi, form):
     """One Prandtl loss factor (Eqs. 9-10), with its derivative in phi.
 
@@ -184,7 +184,7 @@ def loss_factor(k, phi, form):
     return F, dFdf * (-f / ad) * s * dd
 
 
-@njit(cache=True, inline="always", fastmath=VALUE_SAFE_FASTMATH)
+@njit(cache=True, _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)
 def _losses(k_tip, k_root, phi, tip_form, root_form):
     """Combined loss factor F = F_tip F_root (Eqs. 9-10) and dF/dphi; helper of :func:`station_residual`
     and :func:`phi_state` (``k_root`` <= 0: no root loss).
@@ -198,7 +198,7 @@ def _losses(k_tip, k_root, phi, tip_form, root_form):
     return Ft * Fr, dFt * Fr + Ft * dFr
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def eq15_inflow(sigma, lift_slope, theta, r, climb_ratio, F):
     """Closed-form inflow of Eq. 15 (Eqs. 18-19 with ``climb_ratio`` the incoming inflow).
 
@@ -229,7 +229,7 @@ def eq15_inflow(sigma, lift_slope, theta, r, climb_ratio, F):
     return math.sqrt(s * s + sigma * lift_slope * theta * r / (8.0 * F)) - s
 
 
-@njit(cache=True, fastmath=VALUE_SAFE_FASTMATH)
+@njit(cache=True, _nrt=False, fastmath=VALUE_SAFE_FASTMATH)
 def station_residual(
     lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, tip_form, root_form,
     kind, params, blob, tip_speed, density, viscosity, sound, has_bracket, brk, blend,
@@ -337,7 +337,7 @@ def station_residual(
 NO_GUESS = -1e300
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def _taylor_step(res, step, lam, r, sigma, lam_in):
     """The small-angle residual state of :func:`station_residual` moved from lam to lam + step to
     first order (W = r fixed; alpha, phi, cl, cd and F linear in the step); thrust and residual are
@@ -357,7 +357,7 @@ def _taylor_step(res, step, lam, r, sigma, lam_in):
     return (R1, dR, dbe_dalpha, be1, F1, dF, phi1, alpha1, cl1, cd1, dcl, dcd, W2, Re, M, dphi, blend)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _eq15_linear(r, sigma, th0, lam_in, cla, F):
     """Eq. 15 (with the incoming inflow lam_in, Eq. 18) for a linear lift cla (alpha - alpha_0),
     th0 = theta - alpha_0, at the loss factor F; lam_in where the root is not real."""
@@ -366,7 +366,7 @@ def _eq15_linear(r, sigma, th0, lam_in, cla, F):
     return math.sqrt(disc) - s if disc > 0.0 else lam_in
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _linear_lift(kind, params):
     """The section's linear lift of Eq. 15 for the start of the station iteration (helper of
     :func:`_initial_inflow` and :func:`_initial_inflow_tangent`): (slope, zero-lift angle)
@@ -379,7 +379,7 @@ def _linear_lift(kind, params):
     return 2.0 * math.pi, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params):
     """Start of the station iteration: Eq. 15 with the section's linear lift (:func:`_linear_lift`),
     F = 1 then F at that inflow (the paper's first two tip-loss iterations)."""
@@ -390,7 +390,7 @@ def _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params):
     return _eq15_linear(r, sigma, th0, lam_in, cla, max(F, 0.05))
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, blob, reynolds, mach, has_bracket, brk,
                             blend):
     """:func:`_initial_inflow` for a tabulated (nonlinear) lift curve in the small-angle form: after
@@ -418,7 +418,7 @@ def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, blob, 
     return _eq15_linear(r, sigma, th0, lam_in, cla, max(F, 0.05)), blend
 
 
-@njit(cache=True, fastmath=VALUE_SAFE_FASTMATH)
+@njit(cache=True, _nrt=False, fastmath=VALUE_SAFE_FASTMATH)
 def _solve_small_angle(
     r, sigma, theta, lam_in, chord, k_tip, k_root, tip_form, root_form,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
@@ -543,7 +543,7 @@ def _solve_small_angle(
     out[O_VT_IN, j] = 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False, inline="always")
 def _buhl(k_wt, F):
     """Axial induction a of Buhl's (2005) empirical thrust in the turbulent-wake state, from
     4 F k_wt (1 - a)^2 = 8/9 + (4F - 40/9) a + (50/9 - 4F) a^2 (the blade-element thrust written
@@ -570,7 +570,7 @@ def _buhl(k_wt, F):
     return a, -dQk / dQa, -dQF / dQa
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
               kind, params, blob, tip_speed, density, viscosity, sound, kp_re, cl_lnw, cd_lnw):
     """Everything of the general form at inflow angle ``phi`` (Eqs. 9-12 resolved through phi, Ning 2014).
@@ -685,7 +685,7 @@ def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root
 PHI_EDGE = 1e-7
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _solve_general(
     r, sigma, theta, lam_in, vt_in, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
@@ -895,7 +895,7 @@ def _solve_general(
     out[O_VT_IN, j] = vt_in
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _loss_constants(r, n_blades, r_root, tip_loss, root_loss):
     """k = (Nb/2)(1 - r)/r of the tip loss and (Nb/2)(r - r_0)/r_0 of the root loss (Eq. 10) at
     station r; k_tip = 1e300 (F = 1) without a tip loss, k_root = 0 without a root loss. Helper of
@@ -907,7 +907,7 @@ def _loss_constants(r, n_blades, r_root, tip_loss, root_loss):
     return k_tip, k_root
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def solve_station(
     r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
@@ -995,7 +995,7 @@ def solve_rotor_stations(
                           max_iter, out)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, kinds, params, blob,
                           tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out):
     """The small-angle form (Eqs. 12-19) at every station; helper of :func:`solve_rotor_stations`."""
@@ -1005,7 +1005,7 @@ def _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_
                            params[j], blob, tip_speed, density, viscosity, sound, lam_guess[j], tol, max_iter, out, j)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, swirl,
                       high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
                       max_iter, out):
@@ -1018,7 +1018,7 @@ def _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, t
                        lam_guess[j], tol, max_iter, out, j)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def station_ranges(reynolds, mach):
     """(min Re, max Re, min M, max M) of the stations, for the table range check.
 
@@ -1084,7 +1084,7 @@ SLIP_DISK_AVERAGE = 2
 SLIP_DEVELOPED = 3
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def development_factor(z):
     """Development of an actuator disk's induced velocity behind it.
 
@@ -1106,7 +1106,7 @@ def development_factor(z):
     return 1.0 + z / math.sqrt(z * z + 1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _interp_upper(r_upper, values, ru):
     """Linear interpolation of ``values`` on the upper stations ``r_upper`` at ``ru`` (clamped at the
     ends): (value, k, t); helper of :func:`lower_incoming`.
@@ -1252,7 +1252,7 @@ def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r
     return lam_in, vt_in, idx, w, inside, src, rc
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rotor_totals_with_derivatives(out, dr):
     """CT, CQ (Eqs. 16-17) and their derivatives with respect to the collective.
 
@@ -1286,7 +1286,7 @@ def rotor_totals_with_derivatives(out, dr):
     return ct, cq, dct, dcq, n_nc
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def lower_wrt_upper_collective(out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, wake_contraction, variant,
                                separation, carry_swirl):
     """d(CT_l, CQ_l)/d(collective_upper) through the slipstream (Eqs. 18-19).
