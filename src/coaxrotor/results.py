@@ -62,6 +62,28 @@ def _assemble(cls, values: dict):
     return obj
 
 
+class _StationRows:
+    """Per-station fields of a result kept as rows of the solver's station array until first read:
+    an attribute named in ``row_index`` (name -> row) that is not yet in the instance dict is made
+    a read-only view of that row there (``station_state`` as int64), so a solve does not build a
+    dozen array views nobody reads. Mixed into :class:`RotorResult`; the fields stay dataclass
+    fields (equality, ``dataclasses.fields``, ``replace`` and pickling see them as usual)."""
+
+    __slots__ = ()
+
+    def __getattr__(self, name):
+        d = self.__dict__
+        index = d.get("_row_index")
+        if index is None or name not in index:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        row = d["_rows"][index[name]]
+        if name == "station_state":
+            row = row.astype(np.int64)
+            row.setflags(write=False)
+        d[name] = row
+        return row
+
+
 @dataclass(frozen=True)
 class TrimInfo:
     """How a trimmed result was obtained.
@@ -112,7 +134,7 @@ class Dimensional:
 
 
 @dataclass(frozen=True)
-class RotorResult(Dimensional):
+class RotorResult(_StationRows, Dimensional):
     """One rotor's BEMT solution: spanwise distributions (arrays over stations) and totals.
 
     Coefficients are based on this rotor's disk area and tip speed (docs/theory.md,
@@ -237,6 +259,29 @@ class RotorResult(Dimensional):
         Returns a :class:`RotorResult` equal to ``RotorResult(**values)``; ``values`` must name
         every field (the class parameters).
         """
+        return _assemble(cls, values)
+
+    @classmethod
+    def from_rows(cls, rows: np.ndarray, row_index: dict, values: dict) -> "RotorResult":
+        """:meth:`assemble` with the per-station fields named in ``row_index`` (field -> row of
+        ``rows``) read from the read-only station array ``rows`` on first access (no copies).
+
+        Parameters
+        ----------
+        rows : numpy.ndarray
+            The solver's station rows, read-only, owned by the result.
+        row_index : dict of str to int
+            Row of each per-station field; ``values`` gives every other field.
+        values : dict
+            Every other field by name (taken over).
+
+        Returns
+        -------
+        RotorResult
+            Equal to ``RotorResult(**all fields)``.
+        """
+        values["_rows"] = rows
+        values["_row_index"] = row_index
         return _assemble(cls, values)
 
     @property

@@ -32,30 +32,44 @@ def _coaxial_batch_point(
     blob, density, viscosity, sound, rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation,
     tol, max_iter, totals,
 ):
-    """Point ``p`` of :func:`_coaxial_batch_kernel`: both rotors' stations (Eqs. 13-19 per
-    annulus) and the totals row ``totals[p]``. A function of its own, compiled as the single
-    solves' kernels are: inlined into the parallel loop's body, the station kernels were rounded
-    differently from the looped solves (in the last bits; a batch must equal them exactly)."""
+    """Point ``p`` of :func:`_coaxial_batch_kernel`: one coaxial pass (``kernels.coaxial_small_angle``
+    or ``kernels.coaxial_general``, the compiled call :func:`coaxrotor.bemt.solver.solve_coaxial`
+    makes, so a batch point equals that solve bit for bit) and the totals row ``totals[p]``. A
+    function of its own: inlined into the parallel loop's body, the station kernels were rounded
+    differently (in the last bits)."""
     nu = ru.size
     nl = rl.size
     outu = np.empty((K.N_OUT, nu))
     outl = np.empty((K.N_OUT, nl))
-    li = climb_ratio[p]
+    th_u = np.empty(nu)
+    lam_u = np.empty(nu)
+    g_u = np.empty(nu)
     for j in range(nu):
-        K.solve_station(ru[j], sigu[j], coll_u[p] + twu[j], li, 0.0, chu[j], nbu, rootu, tip, root, form, swirl,
-                        high_thrust, kindu[j], paru[j], blob, tip_speed[p], density, viscosity, sound,
-                        K.NO_GUESS, tol, max_iter, outu, j)
-    lam_iu = np.empty(nu)
-    ut_u = np.empty(nu)
-    for j in range(nu):
-        lam_iu[j] = outu[K.O_LAM, j] - li
-        ut_u[j] = outu[K.O_SWIRL, j] * ru[j]
-    lam_in_l, vt_in_l, _, _, _, _, _ = K.lower_incoming(rl, li, ru, lam_iu, ut_u, dru, rootu, rc, variant,
-                                                        separation, carry_swirl)
+        th_u[j] = coll_u[p] + twu[j]
+        lam_u[j] = climb_ratio[p]
+        g_u[j] = K.NO_GUESS
+    th_l = np.empty(nl)
+    g_l = np.empty(nl)
     for j in range(nl):
-        K.solve_station(rl[j], sigl[j], coll_l[p] + twl[j], lam_in_l[j], vt_in_l[j], chl[j], nbl, rootl, tip,
-                        root, form, swirl, high_thrust, kindl[j], parl[j], blob, tip_speed[p], density,
-                        viscosity, sound, K.NO_GUESS, tol, max_iter, outl, j)
+        th_l[j] = coll_l[p] + twl[j]
+        g_l[j] = K.NO_GUESS
+    lam_in_l = np.empty(nl)
+    vt_in_l = np.empty(nl)
+    w = np.empty(nl)
+    src = np.empty(nl)
+    idx = np.empty(nl, dtype=np.int64)
+    inside = np.empty(nl, dtype=np.bool_)
+    if form == K.FORM_SMALL_ANGLE:
+        K.coaxial_small_angle(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], g_u,
+                              rl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], g_l, tip, root,
+                              density, viscosity, sound, climb_ratio[p], 1.0, rc, variant, separation, tol, max_iter,
+                              outu, outl, lam_in_l, vt_in_l, idx, w, inside, src)
+    else:
+        K.coaxial_general(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], g_u,
+                          rl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], g_l, tip, root,
+                          swirl != 0, high_thrust, carry_swirl, density, viscosity, sound, climb_ratio[p], 1.0, rc,
+                          variant, separation, tol, max_iter, np.zeros(nu), outu, outl, lam_in_l, vt_in_l, idx, w,
+                          inside, src)
     # totals and station counts of each rotor (the same midpoint sums as the single solves)
     ctu, cqu, cp0u, _, _, _, brake_u, bad_u, _ = K.summarize_rotor(outu, dru)
     ctl, cql, cp0l, _, _, _, brake_l, bad_l, _ = K.summarize_rotor(outl, drl)

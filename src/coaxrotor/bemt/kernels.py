@@ -1184,14 +1184,34 @@ def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r
         tangential velocities per lower station [-], the interpolation data (index, weight) on the
         upper stations for the chain rule, whether the station is inside the slipstream, the upper
         radius each lower station's streamtube came from (NaN outside) and the contraction used.
+        Computed by :func:`lower_incoming_into`.
     """
     n = r_lower.size
     lam_in = np.empty(n)
-    vt_in = np.zeros(n)
-    idx = np.zeros(n, dtype=np.int64)
-    w = np.zeros(n)
-    inside = np.zeros(n, dtype=np.bool_)
-    src = np.full(n, np.nan)
+    vt_in = np.empty(n)
+    idx = np.empty(n, dtype=np.int64)
+    w = np.empty(n)
+    inside = np.empty(n, dtype=np.bool_)
+    src = np.empty(n)
+    rc = lower_incoming_into(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r_root_upper,
+                             wake_contraction, variant, separation, carry_swirl, lam_in, vt_in, idx, w, inside, src)
+    return lam_in, vt_in, idx, w, inside, src, rc
+
+
+@njit(cache=True)
+def lower_incoming_into(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r_root_upper, wake_contraction,
+                        variant, separation, carry_swirl, lam_in, vt_in, idx, w, inside, src):
+    """:func:`lower_incoming` written into the caller's arrays ``lam_in``, ``vt_in``, ``idx``, ``w``,
+    ``inside`` and ``src`` (one entry per lower station, every entry set); returns r_c. Serves
+    :func:`lower_incoming` and the coaxial passes (:func:`coaxial_small_angle`,
+    :func:`coaxial_general`), which take no arrays back to Python.
+    """
+    n = r_lower.size
+    vt_in[:n] = 0.0
+    idx[:n] = 0
+    w[:n] = 0.0
+    inside[:n] = False
+    src[:n] = np.nan
     nu = r_upper.size
     rc = wake_contraction
     kappa = 1.0
@@ -1249,7 +1269,71 @@ def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r
         if carry_swirl:
             ut, _k, _t = _interp_upper(r_upper, ut_upper, ru)
             vt_in[j] = 2.0 * ut * ru / rl
-    return lam_in, vt_in, idx, w, inside, src, rc
+    return rc
+
+
+@njit(cache=True)
+def _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
+                separation, carry_swirl, lam_in_l, vt_in_l, idx, w, inside, src):
+    """The velocities arriving at the lower rotor (:func:`lower_incoming_into`) from the upper
+    rotor's station rows ``out_u`` (its induced inflow lam - lam_in,u and its swirl a' r), in the
+    lower rotor's own units (divided by ``speed_ratio`` s = Omega_l / Omega_u); returns r_c. Helper
+    of the coaxial passes."""
+    nu = r_u.size
+    lam_iu = np.empty(nu)
+    ut_u = np.empty(nu)
+    for k in range(nu):
+        lam_iu[k] = out_u[O_LAM, k] - lam_in_u[k]
+        ut_u[k] = out_u[O_SWIRL, k] * r_u[k]
+    rc = lower_incoming_into(r_l, climb_ratio, r_u, lam_iu, ut_u, dr_u, root_u, wake_contraction, variant, separation,
+                             carry_swirl, lam_in_l, vt_in_l, idx, w, inside, src)
+    if speed_ratio != 1.0:
+        for j in range(r_l.size):
+            lam_in_l[j] = lam_in_l[j] / speed_ratio
+            vt_in_l[j] = vt_in_l[j] / speed_ratio
+    return rc
+
+
+@njit(cache=True)
+def coaxial_small_angle(
+    r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u, guess_u,
+    r_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, guess_l,
+    tip_loss, root_loss, density, viscosity, sound, climb_ratio, speed_ratio, wake_contraction, variant, separation,
+    tol, max_iter, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src,
+):
+    """One pass of the paper's coaxial (Eqs. 12-19, small-angle form): the upper rotor's stations
+    (:func:`_stations_small_angle`), the slipstream at the lower rotor (Eqs. 18-19,
+    :func:`_slipstream`) and the lower rotor's stations in it; every array written in place, r_c
+    returned. One compiled call for what a coaxial solve, a trim evaluation and a batch point
+    each do (``bemt.solver.coaxial_stations``, ``sweeps``)."""
+    _stations_small_angle(r_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, kinds_u,
+                          params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol, max_iter, out_u)
+    rc = _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
+                     separation, False, lam_in_l, vt_in_l, idx, w, inside, src)
+    _stations_small_angle(r_l, sigma_l, theta_l, lam_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, kinds_l,
+                          params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol, max_iter, out_l)
+    return rc
+
+
+@njit(cache=True)
+def coaxial_general(
+    r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u, guess_u,
+    r_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, guess_l,
+    tip_loss, root_loss, swirl, high_thrust, carry_swirl, density, viscosity, sound, climb_ratio, speed_ratio,
+    wake_contraction, variant, separation, tol, max_iter, vt_in_u, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside,
+    src,
+):
+    """:func:`coaxial_small_angle` in the general form in phi (:func:`_stations_general`), the
+    lower rotor meeting the upper rotor's swirl where ``carry_swirl`` is set."""
+    _stations_general(r_u, sigma_u, theta_u, lam_in_u, vt_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, swirl,
+                      high_thrust, kinds_u, params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol,
+                      max_iter, out_u)
+    rc = _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
+                     separation, carry_swirl, lam_in_l, vt_in_l, idx, w, inside, src)
+    _stations_general(r_l, sigma_l, theta_l, lam_in_l, vt_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, swirl,
+                      high_thrust, kinds_l, params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol,
+                      max_iter, out_l)
+    return rc
 
 
 @njit(cache=True, _nrt=False)

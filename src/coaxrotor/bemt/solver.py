@@ -211,6 +211,27 @@ class PreparedRotor:
             object.__setattr__(self, name, value)
         object.__setattr__(self, "_norms", {})
 
+    def air_for(self, operating: "OperatingPoint") -> "RotorAir":
+        """``RotorAir(operating, radius)``, kept for the operating point last asked for (an
+        OperatingPoint is immutable, so the same object gives the same air).
+
+        Parameters
+        ----------
+        operating : OperatingPoint
+            Rotor speed, climb speed and air.
+
+        Returns
+        -------
+        RotorAir
+            This rotor's tip speed, air and climb ratio.
+        """
+        last = self.__dict__.get("_last_air")
+        if last is not None and last[0] is operating:
+            return last[1]
+        air = RotorAir(operating, self.radius)
+        object.__setattr__(self, "_last_air", (operating, air))
+        return air
+
     def normalisation(self, air: "RotorAir") -> Normalisation:
         """The coefficients' basis of this rotor at ``air`` (cached per tip speed and density).
 
@@ -350,7 +371,12 @@ def _prepare_rotor(rotor: Rotor, settings: BEMTSettings) -> PreparedRotor:
 
 
 def _as_angle(name: str, value) -> float:
-    return in_range(name, value, -math.pi / 2, math.pi / 2)
+    if type(value) is float and -_HALF_PI <= value <= _HALF_PI:  # the common case, without the checks' calls
+        return value
+    return in_range(name, value, -_HALF_PI, _HALF_PI)
+
+
+_HALF_PI = math.pi / 2
 
 
 class RotorAir:
@@ -463,7 +489,7 @@ def solve_stations(prep: PreparedRotor, air: RotorAir, theta: np.ndarray, lam_in
 
 def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: np.ndarray, lam_in: np.ndarray,
                  out: np.ndarray, *, n_iterations=None, residual=None, trim=None, converged=None,
-                 message=None) -> RotorResult:
+                 message=None, owned: bool = False) -> RotorResult:
     """Package a station solution. ``out`` must be owned by this result: it is made read-only and
     its rows become the result's arrays (no copies).
 
@@ -495,11 +521,15 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: n
         Convergence flag (default: True unless a station did not converge).
     message : str or None, optional
         Message (default: the stations' summary; a summary other than "converged" is appended).
+    owned : bool, optional
+        ``theta`` and ``lam_in`` are the caller's own fresh arrays, taken over and made read-only
+        like ``out`` (default False: copied).
 
     Returns
     -------
     RotorResult
-        The rotor's distributions and totals.
+        The rotor's distributions and totals (the per-station rows are views of ``out``, made
+        on first access).
     """
     CT, CQ, CP0, n_it, res, n_wind, n_brake, n_nc, n_rev = K.summarize_rotor(out, prep.dr)
     CPu = CT * air.climb_ratio
@@ -513,24 +543,27 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: n
     norm = prep.normalisation(air)
     prep.check_section_range(out[K.O_RE], out[K.O_MACH])
     out.setflags(write=False)
-    lam_in = np.array(lam_in)
-    theta = np.array(theta)
+    if not owned:
+        lam_in = np.array(lam_in)
+        theta = np.array(theta)
     lam_in.setflags(write=False)
     theta.setflags(write=False)
-    rows = out
-    return RotorResult.assemble(
-        r=prep.r, dr=prep.dr,
-        inflow_ratio=rows[K.O_LAM], incoming_inflow=lam_in, inflow_angle=rows[K.O_PHI],
-        angle_of_attack=rows[K.O_ALPHA], pitch=theta, cl=rows[K.O_CL], cd=rows[K.O_CD],
-        tip_loss_factor=rows[K.O_F], swirl_factor=rows[K.O_SWIRL], reynolds=rows[K.O_RE],
-        mach=rows[K.O_MACH], dCT_dr=rows[K.O_DCT], dCQ_dr=rows[K.O_DCQ],
-        dCP_profile_dr=rows[K.O_DCP0], station_state=rows[K.O_STATE].astype(np.int64),
-        CT=CT, CQ=CQ, CP_induced=CQ - CP0 - CPu, CP_profile=CP0, CP_useful=CPu,
-        collective=float(collective), climb_ratio=air.climb_ratio, solidity=prep.solidity,
-        n_blades=prep.n_blades, normalisation=norm, converged=bool(converged), message=message,
-        n_iterations=int(n_it if n_iterations is None else n_iterations),
-        residual=float(res if residual is None else residual), trim=trim, incoming_swirl=rows[K.O_VT_IN],
-    )
+    return RotorResult.from_rows(out, _RESULT_ROWS, {
+        "r": prep.r, "dr": prep.dr, "incoming_inflow": lam_in, "pitch": theta,
+        "CT": CT, "CQ": CQ, "CP_induced": CQ - CP0 - CPu, "CP_profile": CP0, "CP_useful": CPu,
+        "collective": float(collective), "climb_ratio": air.climb_ratio, "solidity": prep.solidity,
+        "n_blades": prep.n_blades, "normalisation": norm, "converged": bool(converged), "message": message,
+        "n_iterations": int(n_it if n_iterations is None else n_iterations),
+        "residual": float(res if residual is None else residual), "trim": trim, "incoming_swirl": out[K.O_VT_IN],
+    })
+
+
+# the result fields read from the station rows on first access (RotorResult.from_rows)
+_RESULT_ROWS = {
+    "inflow_ratio": K.O_LAM, "inflow_angle": K.O_PHI, "angle_of_attack": K.O_ALPHA, "cl": K.O_CL, "cd": K.O_CD,
+    "tip_loss_factor": K.O_F, "swirl_factor": K.O_SWIRL, "reynolds": K.O_RE, "mach": K.O_MACH,
+    "dCT_dr": K.O_DCT, "dCQ_dr": K.O_DCQ, "dCP_profile_dr": K.O_DCP0, "station_state": K.O_STATE,
+}
 
 
 def solve_rotor(rotor, operating: OperatingPoint, collective: float,
@@ -556,12 +589,13 @@ def solve_rotor(rotor, operating: OperatingPoint, collective: float,
         Distributions and totals (coefficients on pi R^2 and Omega R).
     """
     prep = prepare_rotor(rotor, settings)
-    air = RotorAir(operating, prep.radius)
+    air = prep.air_for(operating)
     collective = _as_angle("collective", collective)
     theta = collective + prep.twist
-    lam_in = np.full(prep.r.size, air.climb_ratio)
+    lam_in = np.empty(prep.r.size)
+    lam_in.fill(air.climb_ratio)
     out = solve_stations(prep, air, theta, lam_in, settings)
-    return rotor_result(prep, air, collective, theta, lam_in, out)
+    return rotor_result(prep, air, collective, theta, lam_in, out, owned=True)
 
 
 @dataclass(frozen=True, eq=False)
@@ -707,6 +741,66 @@ def lower_in_own_units(lam_in: np.ndarray, vt_in: np.ndarray, speed_ratio: float
     return lam_in / speed_ratio, vt_in / speed_ratio
 
 
+def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u: np.ndarray, theta_l: np.ndarray,
+                 lam_in_u: np.ndarray, settings: BEMTSettings, guess_u=None, guess_l=None):
+    """One pass of the coaxial in one compiled call (``kernels.coaxial_small_angle`` or
+    ``kernels.coaxial_general``): the upper rotor's stations at ``lam_in_u``, the slipstream at the
+    lower rotor (Eqs. 18-19, or the developed slipstream, as :func:`lower_incoming_inflow` gives it)
+    and the lower rotor's stations in it (its own units, :func:`lower_in_own_units`).
+
+    Parameters
+    ----------
+    prep : PreparedCoaxial
+        Both rotors' stations, r_c and separation.
+    air, air_l : RotorAir
+        The upper rotor's and the lower rotor's (:meth:`RotorAir.for_lower`) air.
+    theta_u, theta_l : numpy.ndarray
+        Blade pitch per station of each rotor [rad].
+    lam_in_u : numpy.ndarray
+        Axial inflow ratio arriving at the upper stations [-].
+    settings : BEMTSettings
+        Solver options.
+    guess_u, guess_l : numpy.ndarray or None, optional
+        Warm starts per station [-] (None: cold, Eq. 15).
+
+    Returns
+    -------
+    tuple
+        ``(out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, r_c)``: the station rows of both rotors,
+        the velocities arriving at the lower stations (its own units), the slipstream's
+        interpolation data on the upper stations and the contraction used.
+    """
+    pu, pl = prep.upper, prep.lower
+    form, tip, root, swirl, variant, high_thrust, carry = settings._codes
+    nl = pl.r.size
+    out_u = np.empty((K.N_OUT, pu.r.size))
+    out_l = np.empty((K.N_OUT, nl))
+    lam_in_l = np.empty(nl)
+    vt_in_l = np.empty(nl)
+    w = np.empty(nl)
+    src = np.empty(nl)
+    idx = np.empty(nl, dtype=np.int64)
+    inside = np.empty(nl, dtype=np.bool_)
+    gu = pu.no_guess if guess_u is None else guess_u
+    gl = pl.no_guess if guess_l is None else guess_l
+    co = prep.coaxial
+    upper = (pu.r, pu.dr, pu.sigma, theta_u, lam_in_u, pu.chord, float(pu.n_blades), pu.root_cutout, pu.kinds,
+             pu.params, pu.blob, air.tip_speed, gu)
+    lower = (pl.r, pl.sigma, theta_l, pl.chord, float(pl.n_blades), pl.root_cutout, pl.kinds, pl.params, pl.blob,
+             air_l.tip_speed, gl)
+    if form == K.FORM_SMALL_ANGLE:
+        rc = K.coaxial_small_angle(*upper, *lower, tip, root, air.density, air.viscosity, air.sound, air.climb_ratio,
+                                   air.lower_speed_ratio, co.wake_contraction, variant, co.separation / co.radius,
+                                   settings.tolerance, settings.max_iterations, out_u, out_l, lam_in_l, vt_in_l, idx, w,
+                                   inside, src)
+    else:
+        rc = K.coaxial_general(*upper, *lower, tip, root, swirl != 0, high_thrust, carry, air.density, air.viscosity,
+                               air.sound, air.climb_ratio, air.lower_speed_ratio, co.wake_contraction, variant,
+                               co.separation / co.radius, settings.tolerance, settings.max_iterations, pu.zeros, out_u,
+                               out_l, lam_in_l, vt_in_l, idx, w, inside, src)
+    return out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc
+
+
 def solve_coaxial(coaxial, operating: OperatingPoint, collective_upper: float, collective_lower: float,
                   settings: BEMTSettings = BEMTSettings()) -> CoaxialResult:
     """Coaxial rotor at fixed collectives [rad]: upper rotor by Eq. 15, lower by Eqs. 18-19, with the
@@ -824,11 +918,8 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
     resid = 0.0
     while True:
         n_pass += 1
-        out_u = solve_stations(prep.upper, air, th_u, lam_in_u, settings, g_u)
-        lam_in_l, vt_in_l, idx, w, inside, _src, rc = lower_incoming_inflow(
-            prep, out_u, air.climb_ratio, settings, lam_in_u if mutual else None)
-        lam_in_l, vt_in_l = lower_in_own_units(lam_in_l, vt_in_l, s)
-        out_l = solve_stations(prep.lower, air_l, th_l, lam_in_l, settings, g_l, vt_in_l)
+        out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc = coaxial_pass(prep, air, air_l, th_u, th_l, lam_in_u,
+                                                                            settings, g_u, g_l)
         if not mutual:
             break
         g_u, g_l = out_u[K.O_LAM], out_l[K.O_LAM]
