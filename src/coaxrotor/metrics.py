@@ -67,6 +67,8 @@ def figure_of_merit_coleman(CW, CP):
     numpy.ndarray
         Figure of merit [-].
     """
+    if type(CW) is float and type(CP) is float and CP != 0.0:  # one point (the energy checks), without numpy
+        return max(CW, 0.0) ** 1.5 / (SQRT2 * CP)
     return _pos(CW) ** 1.5 / (SQRT2 * np.asarray(CP, dtype=float))
 
 

@@ -61,12 +61,12 @@ def _coaxial_batch_point(
     inside = np.empty(nl, dtype=np.bool_)
     if form == K.FORM_SMALL_ANGLE:
         K.coaxial_small_angle(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], g_u,
-                              rl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], g_l, tip, root,
+                              rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], g_l, tip, root,
                               density, viscosity, sound, climb_ratio[p], 1.0, rc, variant, separation, tol, max_iter,
                               outu, outl, lam_in_l, vt_in_l, idx, w, inside, src)
     else:
         K.coaxial_general(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], g_u,
-                          rl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], g_l, tip, root,
+                          rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], g_l, tip, root,
                           swirl != 0, high_thrust, carry_swirl, density, viscosity, sound, climb_ratio[p], 1.0, rc,
                           variant, separation, tol, max_iter, np.zeros(nu), outu, outl, lam_in_l, vt_in_l, idx, w,
                           inside, src)

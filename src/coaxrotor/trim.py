@@ -131,9 +131,30 @@ class RotorEvaluator:
         tuple of float
             CT, CQ [-] and their total derivatives with respect to the collective [1/rad].
         """
+        return self.adopt(collective, lam_in, out, K.rotor_totals_with_derivatives(out, self.prep.dr))
+
+    def adopt(self, collective, lam_in, out, totals):
+        """:meth:`load` with the totals already integrated (a coaxial pass returns them).
+
+        Parameters
+        ----------
+        collective : float
+            Collective theta_0 [rad] of that solution.
+        lam_in : numpy.ndarray
+            Axial inflow ratio arriving at each station [-].
+        out : numpy.ndarray
+            The station rows.
+        totals : tuple
+            ``kernels.rotor_totals_with_derivatives(out, dr)``.
+
+        Returns
+        -------
+        tuple of float
+            CT, CQ [-] and their total derivatives with respect to the collective [1/rad].
+        """
         self.guess = out[K.O_LAM].copy()
         self.out, self.lam_in, self.theta, self.collective = out, lam_in, collective + self.prep.twist, collective
-        CT, CQ, dCT, dCQ, self.n_not_converged = K.rotor_totals_with_derivatives(out, self.prep.dr)
+        CT, CQ, dCT, dCQ, self.n_not_converged = totals
         return CT, CQ, dCT, dCQ
 
     def stations_ok(self) -> bool:
@@ -207,10 +228,9 @@ class CoaxialEvaluator:
         cs = coaxial_stations(self.prep, self.air, cu, cl, self.settings, guesses)
         self.coupling_residual = cs.coupling_residual
         self.rc = cs.wake_contraction
-        CTu, CQu, dCTu, dCQu = self.upper.load(cu, cs.lam_in_u, cs.out_u)
-        CTl, CQl, dCTl_l, dCQl_l = self.lower.load(cl, cs.lam_in_l, cs.out_l)
-        self._chain = cs.chain
-        dCTl_u, dCQl_u = self._lower_wrt_upper()
+        tu, tl, (dCTl_u, dCQl_u) = cs.totals
+        CTu, CQu, dCTu, dCQu = self.upper.adopt(cu, cs.lam_in_u, cs.out_u, tu)
+        CTl, CQl, dCTl_l, dCQl_l = self.lower.adopt(cl, cs.lam_in_l, cs.out_l, tl)
         s = self.speed_ratio
         if s != 1.0:  # the lower rotor's own coefficients on the upper's basis (the chain rule through
             # its incoming velocities, which are 1/s of the upper's units, brings one 1/s)
@@ -218,15 +238,6 @@ class CoaxialEvaluator:
             CTl, CQl, dCTl_l, dCQl_l = CTl * s2, CQl * s2, dCTl_l * s2, dCQl_l * s2
             dCTl_u, dCQl_u = dCTl_u * s, dCQl_u * s
         return (CTu, CQu, CTl, CQl), (dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l)
-
-    def _lower_wrt_upper(self):
-        """d(CTl, CQl)/d(collective_upper) through the slipstream lambda_iu (chain rule)."""
-        idx, w, inside = self._chain
-        pu, pl = self.prep.upper, self.prep.lower
-        codes = self.settings._codes
-        return K.lower_wrt_upper_collective(self.upper.out, pu.r, pu.dr, self.lower.out, pl.r, pl.dr, idx, w, inside,
-                                            self.rc, codes[4], self.prep.coaxial.separation / self.prep.coaxial.radius,
-                                            codes[6])
 
     def stations_ok(self):
         """Returns True where every station of both rotors converged and so did the rotor-rotor coupling."""
@@ -271,7 +282,10 @@ def _initial_collective(prep: PreparedRotor, CT: float, climb_ratio: float, infl
     lam = 0.5 * climb_ratio + math.sqrt(0.25 * climb_ratio**2 + max(CT, 0.0) / 2.0)
     lam *= inflow_factor
     theta75 = 6.0 * CT / (sigma * 2.0 * math.pi) + 1.5 * lam
-    twist75 = float(np.interp(0.75, prep.r, prep.twist))
+    twist75 = prep.__dict__.get("_twist75")
+    if twist75 is None:
+        twist75 = float(np.interp(0.75, prep.r, prep.twist))
+        object.__setattr__(prep, "_twist75", twist75)
     return theta75 - twist75
 
 
@@ -412,11 +426,13 @@ def trim_coaxial(coaxial, operating, target_CT: float, mode: str = "torque-balan
     air = RotorAir(operating, prep.upper.radius)
     ev = CoaxialEvaluator(prep, air, settings)
     scale = max(abs(target), 1e-6)
-    x0 = np.array([
-        _initial_collective(prep.upper, (0.55 if mode == "torque-balance" else 0.5) * target, air.climb_ratio),
-        _initial_collective(prep.lower, (0.45 if mode == "torque-balance" else 0.5) * target, air.climb_ratio, 1.6),
-    ])
-    x0 = np.clip(x0, collective_range.low, collective_range.high)
+    lo_, hi_ = collective_range.low, collective_range.high
+    x0 = (
+        min(max(_initial_collective(prep.upper, (0.55 if mode == "torque-balance" else 0.5) * target,
+                                    air.climb_ratio), lo_), hi_),
+        min(max(_initial_collective(prep.lower, (0.45 if mode == "torque-balance" else 0.5) * target,
+                                    air.climb_ratio, 1.6), lo_), hi_),
+    )
     ok, x, n_it, res, totals = _newton_coaxial(ev, target, mode, x0, collective_range, scale)
     if not ok:
         # a second start, both rotors at the collective of the upper rotor trimmed alone to half the

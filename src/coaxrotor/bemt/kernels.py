@@ -1294,31 +1294,44 @@ def _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_rati
     return rc
 
 
+@njit(cache=True, _nrt=False)
+def _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, carry_swirl):
+    """What a coaxial pass returns: (r_c, upper (CT, CQ, dCT/dtheta, dCQ/dtheta, stations not
+    converged), the same for the lower rotor in its own units, d(CT_l, CQ_l)/d(theta_u)):
+    :func:`rotor_totals_with_derivatives` of each rotor and :func:`lower_wrt_upper_collective`
+    (the trims' Jacobian, Eqs. 16-19 differentiated)."""
+    tu = rotor_totals_with_derivatives(out_u, dr_u)
+    tl = rotor_totals_with_derivatives(out_l, dr_l)
+    dl = lower_wrt_upper_collective(out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, rc, variant, separation,
+                                    carry_swirl)
+    return rc, tu, tl, dl
+
+
 @njit(cache=True)
 def coaxial_small_angle(
     r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u, guess_u,
-    r_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, guess_l,
+    r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, guess_l,
     tip_loss, root_loss, density, viscosity, sound, climb_ratio, speed_ratio, wake_contraction, variant, separation,
     tol, max_iter, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src,
 ):
     """One pass of the paper's coaxial (Eqs. 12-19, small-angle form): the upper rotor's stations
     (:func:`_stations_small_angle`), the slipstream at the lower rotor (Eqs. 18-19,
-    :func:`_slipstream`) and the lower rotor's stations in it; every array written in place, r_c
-    returned. One compiled call for what a coaxial solve, a trim evaluation and a batch point
-    each do (``bemt.solver.coaxial_stations``, ``sweeps``)."""
+    :func:`_slipstream`) and the lower rotor's stations in it; every array written in place, and
+    :func:`_pass_totals` returned. One compiled call for what a coaxial solve, a trim evaluation
+    and a batch point each do (``bemt.solver.coaxial_stations``, ``sweeps``)."""
     _stations_small_angle(r_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, kinds_u,
                           params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol, max_iter, out_u)
     rc = _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
                      separation, False, lam_in_l, vt_in_l, idx, w, inside, src)
     _stations_small_angle(r_l, sigma_l, theta_l, lam_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, kinds_l,
                           params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol, max_iter, out_l)
-    return rc
+    return _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, False)
 
 
 @njit(cache=True)
 def coaxial_general(
     r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u, guess_u,
-    r_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, guess_l,
+    r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, guess_l,
     tip_loss, root_loss, swirl, high_thrust, carry_swirl, density, viscosity, sound, climb_ratio, speed_ratio,
     wake_contraction, variant, separation, tol, max_iter, vt_in_u, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside,
     src,
@@ -1333,7 +1346,7 @@ def coaxial_general(
     _stations_general(r_l, sigma_l, theta_l, lam_in_l, vt_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, swirl,
                       high_thrust, kinds_l, params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol,
                       max_iter, out_l)
-    return rc
+    return _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, carry_swirl)
 
 
 @njit(cache=True, _nrt=False)

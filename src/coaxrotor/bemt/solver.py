@@ -766,9 +766,11 @@ def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u:
     Returns
     -------
     tuple
-        ``(out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, r_c)``: the station rows of both rotors,
-        the velocities arriving at the lower stations (its own units), the slipstream's
-        interpolation data on the upper stations and the contraction used.
+        ``(out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, r_c, totals)``: the station rows of both
+        rotors, the velocities arriving at the lower stations (its own units), the slipstream's
+        interpolation data on the upper stations, the contraction used and the totals with their
+        collective derivatives, ``[(CT, CQ, dCT, dCQ, n not converged) upper, the same lower (own
+        units), (dCT_l, dCQ_l)/dtheta_u]`` (``kernels._pass_totals``).
     """
     pu, pl = prep.upper, prep.lower
     form, tip, root, swirl, variant, high_thrust, carry = settings._codes
@@ -786,19 +788,19 @@ def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u:
     co = prep.coaxial
     upper = (pu.r, pu.dr, pu.sigma, theta_u, lam_in_u, pu.chord, float(pu.n_blades), pu.root_cutout, pu.kinds,
              pu.params, pu.blob, air.tip_speed, gu)
-    lower = (pl.r, pl.sigma, theta_l, pl.chord, float(pl.n_blades), pl.root_cutout, pl.kinds, pl.params, pl.blob,
+    lower = (pl.r, pl.dr, pl.sigma, theta_l, pl.chord, float(pl.n_blades), pl.root_cutout, pl.kinds, pl.params, pl.blob,
              air_l.tip_speed, gl)
     if form == K.FORM_SMALL_ANGLE:
-        rc = K.coaxial_small_angle(*upper, *lower, tip, root, air.density, air.viscosity, air.sound, air.climb_ratio,
+        rc, *totals = K.coaxial_small_angle(*upper, *lower, tip, root, air.density, air.viscosity, air.sound, air.climb_ratio,
                                    air.lower_speed_ratio, co.wake_contraction, variant, co.separation / co.radius,
                                    settings.tolerance, settings.max_iterations, out_u, out_l, lam_in_l, vt_in_l, idx, w,
                                    inside, src)
     else:
-        rc = K.coaxial_general(*upper, *lower, tip, root, swirl != 0, high_thrust, carry, air.density, air.viscosity,
+        rc, *totals = K.coaxial_general(*upper, *lower, tip, root, swirl != 0, high_thrust, carry, air.density, air.viscosity,
                                air.sound, air.climb_ratio, air.lower_speed_ratio, co.wake_contraction, variant,
                                co.separation / co.radius, settings.tolerance, settings.max_iterations, pu.zeros, out_u,
                                out_l, lam_in_l, vt_in_l, idx, w, inside, src)
-    return out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc
+    return out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc, totals
 
 
 def solve_coaxial(coaxial, operating: OperatingPoint, collective_upper: float, collective_lower: float,
@@ -867,14 +869,17 @@ class CoaxialStations:
     resid : float
         The coupling's residual, max |lambda_in,u(new) - lambda_in,u| of the last pass [-] (0 for
         one pass), stored as ``coupling_residual``.
+    totals : list
+        The last pass's totals and collective derivatives (:func:`coaxial_pass`).
     """
 
     __slots__ = ("out_u", "lam_in_u", "out_l", "lam_in_l", "vt_in_l", "chain", "wake_contraction", "n_passes",
-                 "coupling_residual")
+                 "coupling_residual", "totals")
 
-    def __init__(self, out_u, lam_in_u, out_l, lam_in_l, vt_in_l, chain, wake_contraction, n_passes, resid):
+    def __init__(self, out_u, lam_in_u, out_l, lam_in_l, vt_in_l, chain, wake_contraction, n_passes, resid, totals):
         self.out_u, self.lam_in_u, self.out_l, self.lam_in_l, self.vt_in_l = out_u, lam_in_u, out_l, lam_in_l, vt_in_l
         self.chain, self.wake_contraction, self.n_passes, self.coupling_residual = chain, wake_contraction, n_passes, resid
+        self.totals = totals
 
 
 def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None) -> CoaxialStations:
@@ -918,8 +923,8 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
     resid = 0.0
     while True:
         n_pass += 1
-        out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc = coaxial_pass(prep, air, air_l, th_u, th_l, lam_in_u,
-                                                                            settings, g_u, g_l)
+        out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc, totals = coaxial_pass(prep, air, air_l, th_u, th_l,
+                                                                                    lam_in_u, settings, g_u, g_l)
         if not mutual:
             break
         g_u, g_l = out_u[K.O_LAM], out_l[K.O_LAM]
@@ -938,7 +943,8 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
                 omega = min(max(-float(prev_omega * (prev_delta @ dd)) / denom, 0.2), 1.5)
         prev_delta, prev_omega = delta, omega
         lam_in_u = lam_in_u + omega * delta
-    return CoaxialStations(out_u, lam_in_u, out_l, lam_in_l, vt_in_l, (idx, w, inside), float(rc), n_pass, resid)
+    return CoaxialStations(out_u, lam_in_u, out_l, lam_in_l, vt_in_l, (idx, w, inside), float(rc), n_pass, resid,
+                           totals)
 
 
 def with_energy_check(up: RotorResult, lo: RotorResult, message: str, converged: bool) -> tuple[str, bool]:
