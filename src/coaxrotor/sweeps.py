@@ -43,16 +43,13 @@ def _coaxial_batch_point(
     outl = np.empty((K.N_OUT, nl))
     th_u = np.empty(nu)
     lam_u = np.empty(nu)
-    g_u = np.empty(nu)
     for j in range(nu):
         th_u[j] = coll_u[p] + twu[j]
         lam_u[j] = climb_ratio[p]
-        g_u[j] = K.NO_GUESS
     th_l = np.empty(nl)
-    g_l = np.empty(nl)
     for j in range(nl):
         th_l[j] = coll_l[p] + twl[j]
-        g_l[j] = K.NO_GUESS
+    cold = np.empty((K.N_OUT, 0))  # no previous solution: the stations start from Eq. 15
     lam_in_l = np.empty(nl)
     vt_in_l = np.empty(nl)
     w = np.empty(nl)
@@ -60,13 +57,13 @@ def _coaxial_batch_point(
     idx = np.empty(nl, dtype=np.int64)
     inside = np.empty(nl, dtype=np.bool_)
     if form == K.FORM_SMALL_ANGLE:
-        K.coaxial_small_angle(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], g_u,
-                              rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], g_l, tip, root,
+        K.coaxial_small_angle(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], cold, lam_u, 0.0,
+                              rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], cold, lam_u, 0.0, tip, root,
                               density, viscosity, sound, climb_ratio[p], 1.0, rc, variant, separation, tol, max_iter,
                               outu, outl, lam_in_l, vt_in_l, idx, w, inside, src)
     else:
-        K.coaxial_general(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], g_u,
-                          rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], g_l, tip, root,
+        K.coaxial_general(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], cold, lam_u, 0.0,
+                          rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], cold, lam_u, 0.0, tip, root,
                           swirl != 0, high_thrust, carry_swirl, density, viscosity, sound, climb_ratio[p], 1.0, rc,
                           variant, separation, tol, max_iter, np.zeros(nu), outu, outl, lam_in_l, vt_in_l, idx, w,
                           inside, src)

@@ -201,6 +201,7 @@ class CoaxialEvaluator:
         self.mutual = settings.upper_inflow == "lower-induced"
         self.coupling_residual = 0.0
         self.cold = False  # True: every evaluation as solve_coaxial (see run)
+        self._last = None  # (stations, cu, cl) of the last evaluation, the next one's warm start
         self.final_cold = False  # the last Newton evaluation was cold (it is then the solve at its point)
 
     def run(self, cu, cl, cold: bool = False):
@@ -224,8 +225,9 @@ class CoaxialEvaluator:
             ``(dCTu/dcu, dCQu/dcu, dCTl/dcu, dCQl/dcu, dCTl/dcl, dCQl/dcl)`` [1/rad] (the lower
             rotor's on the upper's basis too; dCTu/dcl = dCQu/dcl = 0 in the one-way coupling).
         """
-        guesses = None if (cold or self.cold) else (self.upper.guess, self.lower.guess)
-        cs = coaxial_stations(self.prep, self.air, cu, cl, self.settings, guesses)
+        previous = None if (cold or self.cold or self._last is None) else self._last
+        cs = coaxial_stations(self.prep, self.air, cu, cl, self.settings, previous)
+        self._last = (cs, cu, cl)
         self.coupling_residual = cs.coupling_residual
         self.rc = cs.wake_contraction
         tu, tl, (dCTl_u, dCQl_u) = cs.totals

@@ -1294,6 +1294,30 @@ def _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_rati
     return rc
 
 
+@njit(cache=True)
+def predicted_inflow(prev, prev_lam_in, dtheta, lam_in, vt_in, with_swirl):
+    """Warm start of a rotor's stations from its previous solution ``prev`` (station rows, or an
+    array with no columns for a cold start: every entry NO_GUESS): the first-order prediction
+    lam + dlam/dtheta dtheta + dlam/dlam_in (lam_in - lam_in,prev) (+ dlam/dvt (vt_in - vt_in,prev)
+    ``with_swirl``) from the implicit-differentiation rows, so that a trim's next evaluation starts
+    within O(step^2) of its answer (the previous inflow alone is often a worse start than Eq. 15).
+    A prediction below half the incoming inflow (the momentum domain) falls back to the previous
+    inflow. Helper of the coaxial passes."""
+    n = lam_in.size
+    guess = np.empty(n)
+    if prev.shape[1] != n:
+        guess[:] = NO_GUESS
+        return guess
+    for j in range(n):
+        g = prev[O_LAM, j] + prev[O_DLAM_DTHETA, j] * dtheta + prev[O_DLAM_DLAMIN, j] * (lam_in[j] - prev_lam_in[j])
+        if with_swirl:
+            g += prev[O_DLAM_DVT, j] * (vt_in[j] - prev[O_VT_IN, j])
+        if not (g == g) or (lam_in[j] > 0.0 and g < 0.5 * lam_in[j]):
+            g = prev[O_LAM, j]
+        guess[j] = g
+    return guess
+
+
 @njit(cache=True, _nrt=False)
 def _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, carry_swirl):
     """What a coaxial pass returns: (r_c, upper (CT, CQ, dCT/dtheta, dCQ/dtheta, stations not
@@ -1309,8 +1333,10 @@ def _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant
 
 @njit(cache=True)
 def coaxial_small_angle(
-    r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u, guess_u,
-    r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, guess_l,
+    r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u,
+    prev_u, prev_lam_in_u, dtheta_u,
+    r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l,
+    prev_l, prev_lam_in_l, dtheta_l,
     tip_loss, root_loss, density, viscosity, sound, climb_ratio, speed_ratio, wake_contraction, variant, separation,
     tol, max_iter, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src,
 ):
@@ -1319,10 +1345,12 @@ def coaxial_small_angle(
     :func:`_slipstream`) and the lower rotor's stations in it; every array written in place, and
     :func:`_pass_totals` returned. One compiled call for what a coaxial solve, a trim evaluation
     and a batch point each do (``bemt.solver.coaxial_stations``, ``sweeps``)."""
+    guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, lam_in_u, False)
     _stations_small_angle(r_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, kinds_u,
                           params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol, max_iter, out_u)
     rc = _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
                      separation, False, lam_in_l, vt_in_l, idx, w, inside, src)
+    guess_l = predicted_inflow(prev_l, prev_lam_in_l, dtheta_l, lam_in_l, vt_in_l, False)
     _stations_small_angle(r_l, sigma_l, theta_l, lam_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, kinds_l,
                           params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol, max_iter, out_l)
     return _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, False)
@@ -1330,19 +1358,23 @@ def coaxial_small_angle(
 
 @njit(cache=True)
 def coaxial_general(
-    r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u, guess_u,
-    r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, guess_l,
+    r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u,
+    prev_u, prev_lam_in_u, dtheta_u,
+    r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l,
+    prev_l, prev_lam_in_l, dtheta_l,
     tip_loss, root_loss, swirl, high_thrust, carry_swirl, density, viscosity, sound, climb_ratio, speed_ratio,
     wake_contraction, variant, separation, tol, max_iter, vt_in_u, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside,
     src,
 ):
     """:func:`coaxial_small_angle` in the general form in phi (:func:`_stations_general`), the
     lower rotor meeting the upper rotor's swirl where ``carry_swirl`` is set."""
+    guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, vt_in_u, False)
     _stations_general(r_u, sigma_u, theta_u, lam_in_u, vt_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, swirl,
                       high_thrust, kinds_u, params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol,
                       max_iter, out_u)
     rc = _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
                      separation, carry_swirl, lam_in_l, vt_in_l, idx, w, inside, src)
+    guess_l = predicted_inflow(prev_l, prev_lam_in_l, dtheta_l, lam_in_l, vt_in_l, carry_swirl)
     _stations_general(r_l, sigma_l, theta_l, lam_in_l, vt_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, swirl,
                       high_thrust, kinds_l, params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol,
                       max_iter, out_l)

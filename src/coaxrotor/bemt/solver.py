@@ -742,7 +742,7 @@ def lower_in_own_units(lam_in: np.ndarray, vt_in: np.ndarray, speed_ratio: float
 
 
 def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u: np.ndarray, theta_l: np.ndarray,
-                 lam_in_u: np.ndarray, settings: BEMTSettings, guess_u=None, guess_l=None):
+                 lam_in_u: np.ndarray, settings: BEMTSettings, previous=None):
     """One pass of the coaxial in one compiled call (``kernels.coaxial_small_angle`` or
     ``kernels.coaxial_general``): the upper rotor's stations at ``lam_in_u``, the slipstream at the
     lower rotor (Eqs. 18-19, or the developed slipstream, as :func:`lower_incoming_inflow` gives it)
@@ -760,8 +760,10 @@ def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u:
         Axial inflow ratio arriving at the upper stations [-].
     settings : BEMTSettings
         Solver options.
-    guess_u, guess_l : numpy.ndarray or None, optional
-        Warm starts per station [-] (None: cold, Eq. 15).
+    previous : tuple or None, optional
+        ``(out_u, lam_in_u, d_theta_u, out_l, lam_in_l, d_theta_l)``: a previous pass's station rows
+        and incoming inflows and the collective changes since [rad], from which the stations start
+        (``kernels.predicted_inflow``, the first-order prediction); None: cold, Eq. 15.
 
     Returns
     -------
@@ -783,13 +785,15 @@ def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u:
     src = np.empty(nl)
     idx = np.empty(nl, dtype=np.int64)
     inside = np.empty(nl, dtype=np.bool_)
-    gu = pu.no_guess if guess_u is None else guess_u
-    gl = pl.no_guess if guess_l is None else guess_l
+    if previous is None:
+        prev_u, prev_in_u, dth_u, prev_l, prev_in_l, dth_l = _NO_PREVIOUS, lam_in_u, 0.0, _NO_PREVIOUS, lam_in_l, 0.0
+    else:
+        prev_u, prev_in_u, dth_u, prev_l, prev_in_l, dth_l = previous
     co = prep.coaxial
     upper = (pu.r, pu.dr, pu.sigma, theta_u, lam_in_u, pu.chord, float(pu.n_blades), pu.root_cutout, pu.kinds,
-             pu.params, pu.blob, air.tip_speed, gu)
+             pu.params, pu.blob, air.tip_speed, prev_u, prev_in_u, float(dth_u))
     lower = (pl.r, pl.dr, pl.sigma, theta_l, pl.chord, float(pl.n_blades), pl.root_cutout, pl.kinds, pl.params, pl.blob,
-             air_l.tip_speed, gl)
+             air_l.tip_speed, prev_l, prev_in_l, float(dth_l))
     if form == K.FORM_SMALL_ANGLE:
         rc, *totals = K.coaxial_small_angle(*upper, *lower, tip, root, air.density, air.viscosity, air.sound, air.climb_ratio,
                                    air.lower_speed_ratio, co.wake_contraction, variant, co.separation / co.radius,
@@ -801,6 +805,9 @@ def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u:
                                co.separation / co.radius, settings.tolerance, settings.max_iterations, pu.zeros, out_u,
                                out_l, lam_in_l, vt_in_l, idx, w, inside, src)
     return out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc, totals
+
+
+_NO_PREVIOUS = np.empty((K.N_OUT, 0))  # (writable, as the station rows it stands in for: one kernel type)
 
 
 def solve_coaxial(coaxial, operating: OperatingPoint, collective_upper: float, collective_lower: float,
@@ -882,7 +889,7 @@ class CoaxialStations:
         self.totals = totals
 
 
-def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None) -> CoaxialStations:
+def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, previous=None) -> CoaxialStations:
     """Station solutions of both rotors at fixed collectives: the upper rotor, then the lower rotor
     in the upper slipstream (axial and, with swirl, tangential). ``chain`` holds the slipstream's
     interpolation data for the trim Jacobian. With ``upper_inflow="isolated"`` one pass; with
@@ -900,9 +907,10 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
         Lower-rotor collective [rad].
     settings : BEMTSettings
         Solver options.
-    guesses : tuple or None, optional
-        ``(upper, lower)`` starting inflow ratios per station [-] (either may be None; default None:
-        both start cold).
+    previous : tuple or None, optional
+        ``(stations, collective_upper, collective_lower)`` of an earlier evaluation (a
+        :class:`CoaxialStations` and its collectives [rad]), from which both rotors' stations
+        start by first-order prediction; default None: both start cold, as :func:`solve_coaxial`.
 
     Returns
     -------
@@ -912,7 +920,10 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
     """
     th_u = cu + prep.upper.twist
     th_l = cl_ + prep.lower.twist
-    g_u, g_l = (None, None) if guesses is None else guesses
+    prev = None
+    if previous is not None:
+        cs0, cu0, cl0 = previous
+        prev = (cs0.out_u, cs0.lam_in_u, cu - cu0, cs0.out_l, cs0.lam_in_l, cl_ - cl0)
     lam_in_u = np.full(prep.upper.r.size, air.climb_ratio)
     mutual = settings.upper_inflow == "lower-induced"
     G = prep.lower_to_upper() if mutual else None
@@ -924,10 +935,10 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, guesses=None
     while True:
         n_pass += 1
         out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc, totals = coaxial_pass(prep, air, air_l, th_u, th_l,
-                                                                                    lam_in_u, settings, g_u, g_l)
+                                                                                    lam_in_u, settings, prev)
         if not mutual:
             break
-        g_u, g_l = out_u[K.O_LAM], out_l[K.O_LAM]
+        prev = (out_u, lam_in_u, 0.0, out_l, lam_in_l, 0.0)
         # the lower rotor's induced inflow (its own units) in the upper rotor's units: times s
         target = air.climb_ratio + G @ ((out_l[K.O_LAM] - lam_in_l) * s)
         delta = target - lam_in_u
