@@ -134,7 +134,8 @@ def main(argv=None):
     for k, v in fig.items():
         unit = "solves/s" if "per_s" in k else "us"
         print(f"  {k:28s} {v:12.1f} {unit}")
-    print("floors: single_solve_us <= 50, coaxial_trim_us <= 1000, batch_coaxial_per_s >= 20000")
+    print("floors (issue 10): single_solve_us <= 40, single_solve_swirl_us <= 2 x single_solve_us, "
+          "coaxial_trim_us <= 400, batch_coaxial_per_s >= 55000; *_table within 2x of these")
     return 0
 
 

@@ -84,7 +84,6 @@ class RotorEvaluator:
         self.prep = prep
         self.air = air
         self.settings = settings
-        self.guess = None
         self.cold = False  # True: every evaluation starts its stations cold, exactly as solve_rotor does
         self.out = None
         self.lam_in = None
@@ -102,7 +101,8 @@ class RotorEvaluator:
         lam_in : numpy.ndarray
             Axial inflow ratio arriving at each station, lambda_in [-] (Omega R units).
         cold : bool, optional
-            Start the stations cold (default False: from the previous inflow).
+            Start the stations cold (default False: from the previous evaluation, predicted to first
+            order, ``kernels.predicted_inflow``).
 
         Returns
         -------
@@ -110,7 +110,11 @@ class RotorEvaluator:
             (CT, CQ, dCT/dtheta_0, dCQ/dtheta_0) [-, -, 1/rad, 1/rad], as :meth:`load`.
         """
         theta = collective + self.prep.twist
-        guess = None if (cold or self.cold) else self.guess
+        guess = None
+        if not (cold or self.cold) and self.out is not None:
+            # the first-order prediction from the last evaluation (as the coaxial passes start)
+            guess = K.predicted_inflow(self.out, self.lam_in, float(collective - self.collective),
+                                       np.ascontiguousarray(lam_in, dtype=np.float64), self.prep.zeros, False)
         out = solve_stations(self.prep, self.air, theta, lam_in, self.settings, guess)
         return self.load(collective, lam_in, out)
 
@@ -152,7 +156,6 @@ class RotorEvaluator:
         tuple of float
             CT, CQ [-] and their total derivatives with respect to the collective [1/rad].
         """
-        self.guess = out[K.O_LAM].copy()
         self.out, self.lam_in, self.theta, self.collective = out, lam_in, collective + self.prep.twist, collective
         CT, CQ, dCT, dCQ, self.n_not_converged = totals
         return CT, CQ, dCT, dCQ

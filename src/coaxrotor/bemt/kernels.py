@@ -1201,10 +1201,26 @@ def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r
 @njit(cache=True)
 def lower_incoming_into(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r_root_upper, wake_contraction,
                         variant, separation, carry_swirl, lam_in, vt_in, idx, w, inside, src):
-    """:func:`lower_incoming` written into the caller's arrays ``lam_in``, ``vt_in``, ``idx``, ``w``,
-    ``inside`` and ``src`` (one entry per lower station, every entry set); returns r_c. Serves
-    :func:`lower_incoming` and the coaxial passes (:func:`coaxial_small_angle`,
-    :func:`coaxial_general`), which take no arrays back to Python.
+    """:func:`lower_incoming` (Eqs. 18-19) written into the caller's arrays (one entry per lower
+    station, every entry set). Serves :func:`lower_incoming` and the coaxial passes
+    (:func:`coaxial_small_angle`, :func:`coaxial_general`), which take no arrays back to Python.
+
+    Parameters
+    ----------
+    r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r_root_upper, wake_contraction, variant, separation, carry_swirl
+        As :func:`lower_incoming`.
+    lam_in, vt_in, w, src : numpy.ndarray
+        Filled: incoming axial and tangential velocity [-], interpolation weight [-], source radius
+        on the upper rotor [-] (NaN outside the slipstream).
+    idx : numpy.ndarray of int64
+        Filled: the upper station below each lower station's streamtube point.
+    inside : numpy.ndarray of bool
+        Filled: whether the lower station is inside the slipstream.
+
+    Returns
+    -------
+    float
+        The contraction r_c used [-].
     """
     n = r_lower.size
     vt_in[:n] = 0.0
@@ -1277,8 +1293,8 @@ def _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_rati
                 separation, carry_swirl, lam_in_l, vt_in_l, idx, w, inside, src):
     """The velocities arriving at the lower rotor (:func:`lower_incoming_into`) from the upper
     rotor's station rows ``out_u`` (its induced inflow lam - lam_in,u and its swirl a' r), in the
-    lower rotor's own units (divided by ``speed_ratio`` s = Omega_l / Omega_u); returns r_c. Helper
-    of the coaxial passes."""
+    lower rotor's own units (divided by ``speed_ratio`` s = Omega_l / Omega_u); returns r_c (Eqs.
+    18-19). Helper of :func:`coaxial_small_angle` and :func:`coaxial_general`."""
     nu = r_u.size
     lam_iu = np.empty(nu)
     ut_u = np.empty(nu)
@@ -1302,7 +1318,28 @@ def predicted_inflow(prev, prev_lam_in, dtheta, lam_in, vt_in, with_swirl):
     ``with_swirl``) from the implicit-differentiation rows, so that a trim's next evaluation starts
     within O(step^2) of its answer (the previous inflow alone is often a worse start than Eq. 15).
     A prediction below half the incoming inflow (the momentum domain) falls back to the previous
-    inflow. Helper of the coaxial passes."""
+    inflow. Serves :func:`coaxial_small_angle`, :func:`coaxial_general` and the single-rotor trim.
+
+    Parameters
+    ----------
+    prev : numpy.ndarray
+        The previous station rows (N_OUT, n), or shape (N_OUT, 0) for none.
+    prev_lam_in : numpy.ndarray
+        The axial inflow that arrived at each station then [-].
+    dtheta : float
+        The change of pitch since [rad].
+    lam_in : numpy.ndarray
+        The axial inflow arriving now [-].
+    vt_in : numpy.ndarray
+        The tangential velocity arriving now [-] (read only ``with_swirl``).
+    with_swirl : bool
+        Include the change of the incoming swirl.
+
+    Returns
+    -------
+    numpy.ndarray
+        The starting inflow ratio per station [-] (NO_GUESS: start cold).
+    """
     n = lam_in.size
     guess = np.empty(n)
     if prev.shape[1] != n:
@@ -1344,7 +1381,44 @@ def coaxial_small_angle(
     (:func:`_stations_small_angle`), the slipstream at the lower rotor (Eqs. 18-19,
     :func:`_slipstream`) and the lower rotor's stations in it; every array written in place, and
     :func:`_pass_totals` returned. One compiled call for what a coaxial solve, a trim evaluation
-    and a batch point each do (``bemt.solver.coaxial_stations``, ``sweeps``)."""
+    and a batch point each do (``bemt.solver.coaxial_stations``, ``sweeps``).
+
+    Parameters
+    ----------
+    r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u : numpy.ndarray
+        The upper rotor per station: r/R, width [-], solidity [-], pitch [rad], incoming axial
+        inflow [-] and chord [m].
+    nb_u, root_u : float
+        Its number of blades and root cutout r_0/R [-].
+    kinds_u, params_u, blob_u
+        Its packed sections (``coaxrotor.airfoils.base``).
+    tip_speed_u : float
+        Its tip speed [m/s].
+    prev_u, prev_lam_in_u, dtheta_u
+        Its warm start (:func:`predicted_inflow`; ``prev_u`` with no columns: cold).
+    r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, prev_l, prev_lam_in_l, dtheta_l
+        The same for the lower rotor (in its own units).
+    tip_loss, root_loss : int
+        LOSS_* codes.
+    density, viscosity, sound : float
+        Air density [kg/m^3], viscosity [Pa s], speed of sound [m/s].
+    climb_ratio, speed_ratio : float
+        lambda_inf on the upper rotor's tip speed [-] and s = Omega_l / Omega_u [-].
+    wake_contraction, variant, separation
+        r_c [-], the SLIP_* mapping and the rotor spacing over R [-] (:func:`lower_incoming`).
+    tol, max_iter : float, int
+        The stations' tolerance and iteration limit.
+    out_u, out_l : numpy.ndarray
+        (N_OUT, n) station rows, written.
+    lam_in_l, vt_in_l, idx, w, inside, src : numpy.ndarray
+        The slipstream at the lower rotor, written (:func:`lower_incoming_into`).
+
+    Returns
+    -------
+    tuple
+        :func:`_pass_totals`: r_c, both rotors' totals with their collective derivatives and
+        d(CT_l, CQ_l)/d(theta_u).
+    """
     guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, lam_in_u, False)
     _stations_small_angle(r_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, kinds_u,
                           params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol, max_iter, out_u)
@@ -1366,8 +1440,33 @@ def coaxial_general(
     wake_contraction, variant, separation, tol, max_iter, vt_in_u, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside,
     src,
 ):
-    """:func:`coaxial_small_angle` in the general form in phi (:func:`_stations_general`), the
-    lower rotor meeting the upper rotor's swirl where ``carry_swirl`` is set."""
+    """:func:`coaxial_small_angle` in the general form in phi (:func:`_stations_general`, Eqs. 9-12
+    through phi), the lower rotor meeting the upper rotor's swirl where ``carry_swirl`` is set.
+
+    Parameters
+    ----------
+    r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u, prev_u, prev_lam_in_u, dtheta_u
+        The upper rotor, as :func:`coaxial_small_angle`.
+    r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l, prev_l, prev_lam_in_l, dtheta_l
+        The lower rotor, as :func:`coaxial_small_angle`.
+    tip_loss, root_loss, density, viscosity, sound, climb_ratio, speed_ratio, wake_contraction, variant, separation, tol, max_iter
+        As :func:`coaxial_small_angle`.
+    swirl : bool
+        Solve the swirl (the torque balance).
+    high_thrust : int
+        HT_NONE or HT_BUHL.
+    carry_swirl : bool
+        The upper rotor's swirl reaches the lower rotor.
+    vt_in_u : numpy.ndarray
+        Tangential velocity arriving at the upper stations [-] (zeros).
+    out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src : numpy.ndarray
+        Written, as :func:`coaxial_small_angle`.
+
+    Returns
+    -------
+    tuple
+        :func:`_pass_totals`.
+    """
     guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, vt_in_u, False)
     _stations_general(r_u, sigma_u, theta_u, lam_in_u, vt_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, swirl,
                       high_thrust, kinds_u, params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol,
