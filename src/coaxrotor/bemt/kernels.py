@@ -382,30 +382,35 @@ def _linear_lift(kind, params):
 @njit(cache=True, _nrt=False)
 def _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params):
     """Start of the station iteration: Eq. 15 with the section's linear lift (:func:`_linear_lift`),
-    F = 1 then F at that inflow (the paper's first two tip-loss iterations)."""
+    F = 1 then F at that inflow (the paper's first two tip-loss iterations; the first is
+    :func:`_first_estimate`)."""
+    _lam, F = _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params)
     cla, alpha_0 = _linear_lift(kind, params)
-    th0 = theta - alpha_0
-    lam = _eq15_linear(r, sigma, th0, lam_in, cla, 1.0)
-    F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
-    return _eq15_linear(r, sigma, th0, lam_in, cla, max(F, 0.05))
+    return _eq15_linear(r, sigma, theta - alpha_0, lam_in, cla, F)
 
 
 @njit(cache=True, _nrt=False)
-def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, blob, reynolds, mach, has_bracket, brk,
-                            blend):
+def _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params):
+    """The first estimate of :func:`_initial_inflow` and :func:`_initial_inflow_tangent`: Eq. 15 with the section's linear lift
+    (:func:`_linear_lift`) at F = 1, and F there (Eqs. 9-10). Returns (lam, F)."""
+    cla, alpha_0 = _linear_lift(kind, params)
+    lam = _eq15_linear(r, sigma, theta - alpha_0, lam_in, cla, 1.0)
+    F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
+    return lam, max(F, 0.05)
+
+
+@njit(cache=True, _nrt=False)
+def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam, F, cl_g, dcl_g):
     """:func:`_initial_inflow` for a tabulated (nonlinear) lift curve in the small-angle form: after
-    the first estimate, the lift is replaced by its tangent at that estimate's angle of attack (the
-    secant through the zero-lift angle near stall), so Eq. 15 solves the lift-linearised annulus
-    exactly; then F at that inflow and Eq. 15 once more. Returns (lam, blend)."""
+    the first estimate (``lam``, ``F`` of :func:`_first_estimate`), the lift is replaced by its
+    tangent at that estimate's angle of attack (``cl_g``, ``dcl_g``: the section there, which the
+    caller evaluates through :func:`station_residual`; the secant through the zero-lift angle near
+    stall), so Eq. 15 solves the lift-linearised annulus exactly; then F at that inflow and Eq. 15
+    once more. Returns lam."""
     cla, alpha_0 = _linear_lift(kind, params)
     th0 = theta - alpha_0
     alpha0 = theta - th0
-    lam = _eq15_linear(r, sigma, th0, lam_in, cla, 1.0)
-    F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
-    F = max(F, 0.05)
     a_g = theta - lam / r
-    cl_g, _cd, dcl_g, _dd, blend = section_eval_blended(kind, params, blob, a_g, reynolds, mach, has_bracket, brk,
-                                                        blend)
     if dcl_g > 0.2 * cla and dcl_g < 2.0 * cla:
         cla = dcl_g
         th0 = theta - (a_g - cl_g / dcl_g)
@@ -415,7 +420,7 @@ def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, blob, 
             cla = sec
     lam = _eq15_linear(r, sigma, th0, lam_in, cla, F)
     F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
-    return _eq15_linear(r, sigma, th0, lam_in, cla, max(F, 0.05)), blend
+    return _eq15_linear(r, sigma, th0, lam_in, cla, max(F, 0.05))
 
 
 @njit(cache=True, _nrt=False, fastmath=VALUE_SAFE_FASTMATH)
@@ -437,9 +442,13 @@ def _solve_small_angle(
         lam = lam_guess
     else:
         if kind != 0:
-            lam, blend = _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, blob,
-                                                 density * r * tip_speed * chord / viscosity, r * tip_speed / sound,
-                                                 has_bracket, brk, blend)
+            lam1, F1 = _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params)
+            # the section at the first estimate (as the iteration evaluates it; its blend carries on)
+            est = station_residual(lam1, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE, tip_form,
+                                   root_form, kind, params, blob, tip_speed, density, viscosity, sound, has_bracket,
+                                   brk, blend)
+            blend = est[16]
+            lam = _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam1, F1, est[8], est[10])
         else:
             lam = _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params)
         if lam < lam_min:
@@ -1106,6 +1115,22 @@ def development_factor(z):
     return 1.0 + z / math.sqrt(z * z + 1.0)
 
 
+@njit(cache=True, _nrt=False, inline="always")
+def _search_left(a, x):
+    """``numpy.searchsorted(a, x)`` (side "left") on the sorted array ``a`` by bisection; helper of
+    :func:`_interp_upper` and :func:`lower_incoming_into` (numba's generic searchsorted compiles
+    for seconds)."""
+    lo = 0
+    hi = a.size
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if a[mid] < x:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
 @njit(cache=True, _nrt=False)
 def _interp_upper(r_upper, values, ru):
     """Linear interpolation of ``values`` on the upper stations ``r_upper`` at ``ru`` (clamped at the
@@ -1121,7 +1146,7 @@ def _interp_upper(r_upper, values, ru):
         k = nu - 2
         t = 1.0
     else:
-        k = np.searchsorted(r_upper, ru) - 1
+        k = _search_left(r_upper, ru) - 1
         t = (ru - r_upper[k]) / (r_upper[k + 1] - r_upper[k])
     return values[k] * (1.0 - t) + values[k + 1] * t, k, t
 
@@ -1223,11 +1248,12 @@ def lower_incoming_into(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upp
         The contraction r_c used [-].
     """
     n = r_lower.size
-    vt_in[:n] = 0.0
-    idx[:n] = 0
-    w[:n] = 0.0
-    inside[:n] = False
-    src[:n] = np.nan
+    for j in range(n):
+        vt_in[j] = 0.0
+        idx[j] = 0
+        w[j] = 0.0
+        inside[j] = False
+        src[j] = np.nan
     nu = r_upper.size
     rc = wake_contraction
     kappa = 1.0
@@ -1261,7 +1287,7 @@ def lower_incoming_into(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upp
             if rl * rl < rl2[0]:
                 continue
             # the upper radius of this streamtube: the map r_l^2 -> r_u^2 is piecewise linear
-            m = np.searchsorted(rl2, rl * rl) - 1
+            m = _search_left(rl2, rl * rl) - 1
             m = min(max(m, 0), nu - 1)
             t2 = (rl * rl - rl2[m]) / (rl2[m + 1] - rl2[m]) if rl2[m + 1] > rl2[m] else 0.0
             ru = math.sqrt(ru2[m] + t2 * (ru2[m + 1] - ru2[m]))
@@ -1343,7 +1369,8 @@ def predicted_inflow(prev, prev_lam_in, dtheta, lam_in, vt_in, with_swirl):
     n = lam_in.size
     guess = np.empty(n)
     if prev.shape[1] != n:
-        guess[:] = NO_GUESS
+        for j in range(n):
+            guess[j] = NO_GUESS
         return guess
     for j in range(n):
         g = prev[O_LAM, j] + prev[O_DLAM_DTHETA, j] * dtheta + prev[O_DLAM_DLAMIN, j] * (lam_in[j] - prev_lam_in[j])
