@@ -691,8 +691,12 @@ SERIAL_SUM_KERNELS = {
     "lamb-oseen": _sum_lamb_oseen_serial,
 }
 #: below this many segment-point interactions one thread is used: starting a parallel region (and
-#: waiting for its slowest thread on a shared machine) costs more than such a sum
-PARALLEL_THRESHOLD = 2_000_000
+#: waiting for its slowest thread on a shared machine) costs more than such a sum. Measured on the
+#: 2-core development machine (benchmarks/bench_fvm.py's biot_savart_rate, median of 21 sums,
+#: serial against parallel): 1.75x faster in parallel at 200 x 200 = 40,000 interactions, 1.96-1.99x
+#: from 300 x 300 up; the quick coaxial hover trim took 3.75 s instead of 5.87 s with the former
+#: threshold of 2,000,000, with bit-identical CT and CP (each point's sum runs on one thread)
+PARALLEL_THRESHOLD = 40_000
 
 
 @njit(fastmath=False, cache=True)
