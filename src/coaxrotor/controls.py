@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 from scipy.optimize import brentq
@@ -32,8 +32,7 @@ from scipy.optimize import brentq
 RELATIVE_TOLERANCE = 1e-10  # the trims' default on scaled residuals (the paper: 0.05%)
 
 
-@dataclass(frozen=True)
-class ControlResiduals:
+class ControlResiduals(NamedTuple):
     """One evaluation of a trim: residuals, their Jacobian and how to judge them.
 
     Parameters

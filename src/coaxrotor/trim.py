@@ -137,7 +137,7 @@ class RotorEvaluator:
         """
         return self.adopt(collective, lam_in, out, K.rotor_totals_with_derivatives(out, self.prep.dr))
 
-    def adopt(self, collective, lam_in, out, totals):
+    def adopt(self, collective, lam_in, out, totals, theta=None):
         """:meth:`load` with the totals already integrated (a coaxial pass returns them).
 
         Parameters
@@ -150,13 +150,16 @@ class RotorEvaluator:
             The station rows.
         totals : tuple
             ``kernels.rotor_totals_with_derivatives(out, dr)``.
+        theta : numpy.ndarray or None, optional
+            The blade pitch of that solution [rad] (default None: collective + twist).
 
         Returns
         -------
         tuple of float
             CT, CQ [-] and their total derivatives with respect to the collective [1/rad].
         """
-        self.out, self.lam_in, self.theta, self.collective = out, lam_in, collective + self.prep.twist, collective
+        self.out, self.lam_in, self.collective = out, lam_in, collective
+        self.theta = collective + self.prep.twist if theta is None else theta
         CT, CQ, dCT, dCQ, self.n_not_converged = totals
         return CT, CQ, dCT, dCQ
 
@@ -234,8 +237,8 @@ class CoaxialEvaluator:
         self.coupling_residual = cs.coupling_residual
         self.rc = cs.wake_contraction
         tu, tl, (dCTl_u, dCQl_u) = cs.totals
-        CTu, CQu, dCTu, dCQu = self.upper.adopt(cu, cs.lam_in_u, cs.out_u, tu)
-        CTl, CQl, dCTl_l, dCQl_l = self.lower.adopt(cl, cs.lam_in_l, cs.out_l, tl)
+        CTu, CQu, dCTu, dCQu = self.upper.adopt(cu, cs.lam_in_u, cs.out_u, tu, cs.theta_u)
+        CTl, CQl, dCTl_l, dCQl_l = self.lower.adopt(cl, cs.lam_in_l, cs.out_l, tl, cs.theta_l)
         s = self.speed_ratio
         if s != 1.0:  # the lower rotor's own coefficients on the upper's basis (the chain rule through
             # its incoming velocities, which are 1/s of the upper's units, brings one 1/s)

@@ -878,15 +878,18 @@ class CoaxialStations:
         one pass), stored as ``coupling_residual``.
     totals : list
         The last pass's totals and collective derivatives (:func:`coaxial_pass`).
+    theta_u, theta_l : numpy.ndarray
+        Blade pitch per station of each rotor [rad] (collective + twist).
     """
 
     __slots__ = ("out_u", "lam_in_u", "out_l", "lam_in_l", "vt_in_l", "chain", "wake_contraction", "n_passes",
-                 "coupling_residual", "totals")
+                 "coupling_residual", "totals", "theta_u", "theta_l")
 
-    def __init__(self, out_u, lam_in_u, out_l, lam_in_l, vt_in_l, chain, wake_contraction, n_passes, resid, totals):
+    def __init__(self, out_u, lam_in_u, out_l, lam_in_l, vt_in_l, chain, wake_contraction, n_passes, resid, totals,
+                 theta_u, theta_l):
         self.out_u, self.lam_in_u, self.out_l, self.lam_in_l, self.vt_in_l = out_u, lam_in_u, out_l, lam_in_l, vt_in_l
         self.chain, self.wake_contraction, self.n_passes, self.coupling_residual = chain, wake_contraction, n_passes, resid
-        self.totals = totals
+        self.totals, self.theta_u, self.theta_l = totals, theta_u, theta_l
 
 
 def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, previous=None) -> CoaxialStations:
@@ -924,7 +927,8 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, previous=Non
     if previous is not None:
         cs0, cu0, cl0 = previous
         prev = (cs0.out_u, cs0.lam_in_u, cu - cu0, cs0.out_l, cs0.lam_in_l, cl_ - cl0)
-    lam_in_u = np.full(prep.upper.r.size, air.climb_ratio)
+    lam_in_u = np.empty(prep.upper.r.size)
+    lam_in_u.fill(air.climb_ratio)
     mutual = settings.upper_inflow == "lower-induced"
     G = prep.lower_to_upper() if mutual else None
     air_l = air.for_lower()
@@ -955,7 +959,7 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, previous=Non
         prev_delta, prev_omega = delta, omega
         lam_in_u = lam_in_u + omega * delta
     return CoaxialStations(out_u, lam_in_u, out_l, lam_in_l, vt_in_l, (idx, w, inside), float(rc), n_pass, resid,
-                           totals)
+                           totals, th_u, th_l)
 
 
 def with_energy_check(up: RotorResult, lo: RotorResult, message: str, converged: bool) -> tuple[str, bool]:
@@ -990,10 +994,8 @@ def with_energy_check(up: RotorResult, lo: RotorResult, message: str, converged:
 def _coaxial_from_angles(prep, air, cu, cl_, settings, trim=None, **kw) -> CoaxialResult:
     cs = coaxial_stations(prep, air, cu, cl_, settings)
     n_pass, resid = cs.n_passes, cs.coupling_residual
-    th_u = cu + prep.upper.twist
-    th_l = cl_ + prep.lower.twist
-    up = rotor_result(prep.upper, air, cu, th_u, cs.lam_in_u, cs.out_u)
-    lo = rotor_result(prep.lower, air.for_lower(), cl_, th_l, cs.lam_in_l, cs.out_l)
+    up = rotor_result(prep.upper, air, cu, cs.theta_u, cs.lam_in_u, cs.out_u, owned=True)
+    lo = rotor_result(prep.lower, air.for_lower(), cl_, cs.theta_l, cs.lam_in_l, cs.out_l, owned=True)
     coupled = resid <= 1e-10
     converged = kw.pop("converged", up.converged and lo.converged and coupled)
     message = kw.pop("message", None)
