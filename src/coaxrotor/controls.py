@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable, NamedTuple
+from typing import Callable
 
 import numpy as np
 from scipy.optimize import brentq
@@ -32,7 +32,8 @@ from scipy.optimize import brentq
 RELATIVE_TOLERANCE = 1e-10  # the trims' default on scaled residuals (the paper: 0.05%)
 
 
-class ControlResiduals(NamedTuple):
+@dataclass(frozen=True)
+class ControlResiduals:
     """One evaluation of a trim: residuals, their Jacobian and how to judge them.
 
     Parameters
