@@ -176,9 +176,9 @@ class RotorEvaluator:
 class CoaxialEvaluator:
     """Coupled evaluation of both rotors with totals and collective derivatives.
 
-    The derivatives are exact for the paper's one-way coupling; with ``upper_inflow=
-    "lower-induced"`` the lower-to-upper coupling term is left out of the Jacobian (Newton then
-    converges linearly; the bracketing fallback does not need derivatives).
+    The derivatives are exact for the paper's one-way coupling. With ``upper_inflow=
+    "lower-induced"`` the rotor-rotor fixed point is differentiated too (:func:`_mutual_terms`,
+    axial and swirl parts; checked against central differences in ``tests/unit/test_trim.py``).
 
     Totals and derivatives are on the upper rotor's basis: where the lower rotor turns at
     s = ``air.lower_speed_ratio`` times the upper's, its thrust and torque coefficients (its own
@@ -228,8 +228,9 @@ class CoaxialEvaluator:
         -------
         tuple
             ``(CTu, CQu, CTl, CQl)`` [-] on the upper rotor's basis, and the derivatives
-            ``(dCTu/dcu, dCQu/dcu, dCTl/dcu, dCQl/dcu, dCTl/dcl, dCQl/dcl)`` [1/rad] (the lower
-            rotor's on the upper's basis too; dCTu/dcl = dCQu/dcl = 0 in the one-way coupling).
+            ``(dCTu/dcu, dCQu/dcu, dCTl/dcu, dCQl/dcu, dCTl/dcl, dCQl/dcl, dCTu/dcl, dCQu/dcl)``
+            [1/rad] (the lower rotor's on the upper's basis too; dCTu/dcl = dCQu/dcl = 0 in the
+            one-way coupling).
         """
         previous = None if (cold or self.cold or self._last is None) else self._last
         cs = coaxial_stations(self.prep, self.air, cu, cl, self.settings, previous)
@@ -245,7 +246,13 @@ class CoaxialEvaluator:
             s2 = s * s
             CTl, CQl, dCTl_l, dCQl_l = CTl * s2, CQl * s2, dCTl_l * s2, dCQl_l * s2
             dCTl_u, dCQl_u = dCTl_u * s, dCQl_u * s
-        return (CTu, CQu, CTl, CQl), (dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l)
+        dCTu_l = dCQu_l = 0.0
+        if self.mutual:
+            codes = self.settings._codes
+            m = _mutual_terms(self.prep, cs, s, codes[4], codes[6])
+            dCTu, dCQu, dCTl_u, dCQl_u = dCTu + m[0], dCQu + m[1], dCTl_u + m[2], dCQl_u + m[3]
+            dCTl_l, dCQl_l, dCTu_l, dCQu_l = dCTl_l + m[6], dCQl_l + m[7], m[4], m[5]
+        return (CTu, CQu, CTl, CQl), (dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l, dCTu_l, dCQu_l)
 
     def stations_ok(self):
         """Returns True where every station of both rotors converged and so did the rotor-rotor coupling."""
@@ -282,6 +289,101 @@ class CoaxialEvaluator:
             upper=up, lower=lo, wake_contraction=self.rc, lower_inflow_model=self.settings.lower_inflow,
             converged=ok, message=message, n_iterations=trim.n_iterations, residual=trim.residual, trim=trim,
         )
+
+
+def _slipstream_matrix(prep: PreparedCoaxial, chain, wake_contraction: float, variant: int) -> np.ndarray:
+    """M, (n lower, n upper): the change of the axial inflow arriving at the lower stations per
+    change of the upper rotor's induced inflow, both in the upper rotor's units, as
+    ``kernels.lower_incoming`` maps it (Eqs. 18-19; the developed slipstream's contraction held)."""
+    pu = prep.upper
+    nu, nl = pu.r.size, prep.lower.r.size
+    idx, w, inside = chain
+    M = np.zeros((nl, nu))
+    j = np.flatnonzero(inside)
+    if variant == K.SLIP_DISK_AVERAGE:
+        M[j, :] = 2.0 * pu.r * pu.dr / wake_contraction**2
+        return M
+    fac = K.development_factor(prep.coaxial.separation / prep.coaxial.radius) if variant == K.SLIP_DEVELOPED \
+        else 1.0 / wake_contraction**2
+    k = idx[j]
+    np.add.at(M, (j, k), (1.0 - w[j]) * fac)
+    np.add.at(M, (j, np.minimum(k + 1, nu - 1)), w[j] * fac)
+    return M
+
+
+def _swirl_matrix(prep: PreparedCoaxial, chain, variant: int) -> np.ndarray:
+    """Mv, (n lower, n upper): the change of the tangential velocity arriving at the lower stations
+    per change of the upper rotor's swirl u_t at the disk, upper rotor's units: vt_in = 2 u_t(r_u)
+    r_u / r_l along each streamtube (``kernels.lower_incoming``, as ``lower_wrt_upper_collective``
+    differentiates it)."""
+    pu, pl = prep.upper, prep.lower
+    nu, nl = pu.r.size, pl.r.size
+    idx, w, inside = chain
+    Mv = np.zeros((nl, nu))
+    j = np.flatnonzero(inside)
+    k = idx[j]
+    k1 = np.minimum(k + 1, nu - 1)
+    ru = pl.r[j] if variant == K.SLIP_SAME_RADIUS else pu.r[k] * (1.0 - w[j]) + pu.r[k1] * w[j]
+    fac = 2.0 * ru / pl.r[j]
+    np.add.at(Mv, (j, k), (1.0 - w[j]) * fac)
+    np.add.at(Mv, (j, k1), w[j] * fac)
+    return Mv
+
+
+def _mutual_terms(prep: PreparedCoaxial, cs, speed_ratio: float, variant: int, carry_swirl: bool):
+    """The mutual coupling's share of the coaxial trim Jacobian (``upper_inflow="lower-induced"``).
+
+    The upper rotor's incoming inflow is the fixed point x = lambda_inf + s G lambda_i,l(x, theta_u,
+    theta_l) (G: ``PreparedCoaxial.lower_to_upper``, lambda_i,l the lower rotor's induced inflow in
+    its own units, s the speed ratio). Differentiated: (I - A) dx = G D_l M Th_u dtheta_u +
+    s G Th_l dtheta_l with A = G D_l M D_u, D_u = diag(dlam_u/dlam_in - 1),
+    D_l = diag(dlam_l/dlam_in - 1), M the slipstream map (:func:`_slipstream_matrix`) and Th the
+    stations' dlam/dtheta (all from the implicit-differentiation rows of the final pass). With the
+    upper swirl carried (``carry_swirl``) the lower rotor meets vt_in = (1/s) Mv u_t,u
+    (:func:`_swirl_matrix`), so A gains G V_l Mv U_u and the upper collective's right-hand side
+    G V_l Mv dut_u/dtheta (V_l = diag(dlam_l/dvt), U_u = diag(du_t,u/dlam_in)). The totals then
+    move with dx: the upper rotor directly, the lower through its slipstream, (1/s) M D_u dx and
+    (1/s) Mv U_u dx.
+
+    Returns
+    -------
+    tuple of float
+        Added to (dCTu/dcu, dCQu/dcu, dCTl/dcu, dCQl/dcu) and (dCTu/dcl, dCQu/dcl, dCTl/dcl,
+        dCQl/dcl), on the upper rotor's basis [1/rad].
+    """
+    pu, pl = prep.upper, prep.lower
+    ou, ol = cs.out_u, cs.out_l
+    s = speed_ratio
+    G = prep.lower_to_upper()
+    M = _slipstream_matrix(prep, cs.chain, cs.wake_contraction, variant)
+    du = ou[K.O_DLAM_DLAMIN] - 1.0
+    dl = ol[K.O_DLAM_DLAMIN] - 1.0
+    GDlM = G @ (dl[:, None] * M)
+    a = np.eye(pu.r.size) - GDlM * du[None, :]
+    rhs_u = GDlM @ ou[K.O_DLAM_DTHETA]
+    if carry_swirl:
+        Mv = _swirl_matrix(prep, cs.chain, variant)
+        uu = ou[K.O_DUT_DLAMIN]
+        GVlMv = G @ (ol[K.O_DLAM_DVT][:, None] * Mv)
+        a -= GVlMv * uu[None, :]
+        rhs_u = rhs_u + GVlMv @ ou[K.O_DUT_DTHETA]
+    rhs = np.column_stack([rhs_u, s * (G @ ol[K.O_DLAM_DTHETA])])
+    try:
+        dx = np.linalg.solve(a, rhs)  # (n upper, 2): dx/dtheta_u, dx/dtheta_l
+    except np.linalg.LinAlgError:
+        return (0.0,) * 8
+    wu, wl = pu.dr, pl.dr
+    # the lower rotor's incoming inflow (its units) moves by (1/s) M D_u dx; its coefficients are
+    # taken to the upper's basis by s^2 (as CoaxialEvaluator.run does): s M D_u dx overall
+    dlin = s * (M @ (du[:, None] * dx))
+    dvt = s * (Mv @ (uu[:, None] * dx)) if carry_swirl else np.zeros_like(dlin)
+    out = []
+    for c in (0, 1):
+        out += [float(np.sum(ou[K.O_DCT_DLAMIN] * dx[:, c] * wu)), float(np.sum(ou[K.O_DCQ_DLAMIN] * dx[:, c] * wu)),
+                float(np.sum((ol[K.O_DCT_DLAMIN] * dlin[:, c] + ol[K.O_DCT_DVT] * dvt[:, c]) * wl)),
+                float(np.sum((ol[K.O_DCQ_DLAMIN] * dlin[:, c] + ol[K.O_DCQ_DVT] * dvt[:, c]) * wl))]
+    # (dCTu, dCQu, dCTl, dCQl)/dcu, then /dcl reordered as (dCTu, dCQu)/dcl, (dCTl, dCQl)/dcl
+    return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7]
 
 
 def _initial_collective(prep: PreparedRotor, CT: float, climb_ratio: float, inflow_factor: float = 1.0) -> float:
@@ -482,16 +584,16 @@ def _cold_check(ev: "CoaxialEvaluator", target, mode, x, bounds, scale, res):
 
 def _coaxial_residuals(totals, derivs, target, mode, scale):
     CTu, CQu, CTl, CQl = totals
-    dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l = derivs
+    dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l, dCTu_l, dCQu_l = derivs
     if mode == "torque-balance":
         qscale = max(abs(CQu), abs(CQl), 1e-12)
         g = (CTu + CTl - target, CQu - CQl)
-        J = ((dCTu + dCTl_u, dCTl_l), (dCQu - dCQl_u, -dCQl_l))
+        J = ((dCTu + dCTl_u, dCTu_l + dCTl_l), (dCQu - dCQl_u, dCQu_l - dCQl_l))
         res = max(abs(g[0]) / scale, abs(g[1]) / qscale)
     else:
         half = 0.5 * target
         g = (CTu - half, CTl - half)
-        J = ((dCTu, 0.0), (dCTl_u, dCTl_l))
+        J = ((dCTu, dCTu_l), (dCTl_u, dCTl_l))
         res = max(abs(g[0]), abs(g[1])) / scale
     return g, J, res
 

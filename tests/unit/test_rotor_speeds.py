@@ -122,14 +122,14 @@ def test_trim_jacobian_matches_central_differences_at_unequal_speeds(settings):
     ev.cold = True
     cu, cl = math.radians(11.0), math.radians(12.0)
     _, d = ev.run(cu, cl)
-    dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l = d
+    dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l, dCTu_l, dCQu_l = d
     h = 1e-6
     (p_u, _), (m_u, _) = ev.run(cu + h, cl), ev.run(cu - h, cl)
     (p_l, _), (m_l, _) = ev.run(cu, cl + h), ev.run(cu, cl - h)
     fd_u = [(a - b) / (2 * h) for a, b in zip(p_u, m_u)]
     fd_l = [(a - b) / (2 * h) for a, b in zip(p_l, m_l)]
     np.testing.assert_allclose([dCTu, dCQu, dCTl_u, dCQl_u], fd_u, rtol=2e-5, atol=1e-9)
-    np.testing.assert_allclose([dCTl_l, dCQl_l], fd_l[2:], rtol=2e-5, atol=1e-9)
+    np.testing.assert_allclose([dCTu_l, dCQu_l, dCTl_l, dCQl_l], fd_l, rtol=2e-5, atol=1e-9)
     # and the totals are the result's, on the upper rotor's basis
     totals, _ = ev.run(cu, cl)
     res = solve_coaxial(coax, air_op := op(4500.0, 1.2, climb=1.0), cu, cl, settings)

@@ -55,7 +55,7 @@ def test_jacobian_matches_finite_differences():
     h = 1e-6
     fu = ev.run(x[0] + h, x[1])[0]
     fl = ev.run(x[0], x[1] + h)[0]
-    dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l = d
+    dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l, dCTu_l, dCQu_l = d
     fd_u = [(a - b) / h for a, b in zip(fu, f0)]
     fd_l = [(a - b) / h for a, b in zip(fl, f0)]
     assert dCTu == pytest.approx(fd_u[0], rel=1e-4)
@@ -64,6 +64,55 @@ def test_jacobian_matches_finite_differences():
     assert dCQl_u == pytest.approx(fd_u[3], rel=1e-3)
     assert dCTl_l == pytest.approx(fd_l[2], rel=1e-4)
     assert dCQl_l == pytest.approx(fd_l[3], rel=1e-4)
+    assert dCTu_l == 0.0 and dCQu_l == 0.0  # one-way coupling: the upper rotor does not see the lower
+
+
+MUTUAL = [
+    dict(upper_inflow="lower-induced"),
+    dict(upper_inflow="lower-induced", lower_inflow="disk-average"),
+    dict(upper_inflow="lower-induced", lower_inflow="same-radius", form="general", swirl=True),
+    dict(upper_inflow="lower-induced", lower_inflow="developed", form="general", swirl=True),
+    dict(upper_inflow="lower-induced", form="general", swirl=True),
+]
+
+
+@pytest.mark.parametrize("kw", MUTUAL, ids=["small-angle", "disk-average", "same-radius-swirl", "developed-swirl",
+                                            "streamtube-swirl"])
+def test_mutual_coupling_jacobian_matches_central_differences(kw):
+    """With upper_inflow="lower-induced" the trim Jacobian differentiates the rotor-rotor fixed
+    point (trim._mutual_terms, axial and swirl parts): all eight derivatives within 2e-6 (1e-5 for the
+    developed slipstream) of
+    central differences of cold evaluations (the stations' own tolerance limits the differences;
+    the one-way terms alone miss by up to 1e-2)."""
+    st = BEMTSettings(n_stations=40, **kw)
+    prep = prepare_coaxial(coax(twist=lambda r: -0.1 * r), st)
+    ev = CoaxialEvaluator(prep, RotorAir(OP, R), st)
+    x = (0.15, 0.16)
+    _, d = ev.run(*x, cold=True)
+    h = 1e-6
+    fd = []
+    for step in ((h, 0.0), (0.0, h)):
+        plus = ev.run(x[0] + step[0], x[1] + step[1], cold=True)[0]
+        minus = ev.run(x[0] - step[0], x[1] - step[1], cold=True)[0]
+        fd.append([(a - b) / (2 * h) for a, b in zip(plus, minus)])
+    analytic_u = d[0:4]  # (CTu, CQu, CTl, CQl) / d collective_upper
+    analytic_l = (d[6], d[7], d[4], d[5])  # the same / d collective_lower
+    # the developed slipstream's contraction is held in the Jacobian (its dependence on the loading
+    # is left out, second order): a few 1e-6 there
+    rel = 1e-5 if kw.get("lower_inflow") == "developed" else 2e-6
+    for a, f in zip(analytic_u + analytic_l, fd[0] + fd[1]):
+        assert a == pytest.approx(f, rel=rel, abs=1e-12)
+    assert abs(d[6]) > 1e-6  # the upper rotor does see the lower rotor's collective
+
+
+def test_mutual_coupling_trim_converges_quadratically():
+    """The exact mutual Jacobian: a lower-induced torque-balance trim in as few Newton evaluations
+    as the one-way model (4 here; without the mutual terms Newton converged linearly, 11)."""
+    st = BEMTSettings(upper_inflow="lower-induced")
+    res = trim_coaxial(coax(twist=lambda r: -0.1 * r), OP, 0.005, "torque-balance", st)
+    assert res.converged and res.trim.method == "newton"
+    assert res.trim.n_iterations <= 5
+    assert res.trim.residual <= 1e-10
 
 
 def test_stall_limited_trim_is_a_reported_outcome():

@@ -646,10 +646,16 @@ class PreparedCoaxial:
             G, shape (n upper stations, n lower stations) [-]: the upper rotor's added inflow is
             G @ lambda_i,lower (both in the upper rotor's Omega R units).
         """
+        cached = self.__dict__.get("_lower_to_upper")
+        if cached is not None:
+            return cached
         from .interference import lower_to_upper_influence
 
         edges = np.concatenate([[self.lower.r[0] - 0.5 * self.lower.dr[0]], self.lower.r + 0.5 * self.lower.dr])
-        return lower_to_upper_influence(self.upper.r, edges, self.coaxial.separation / self.coaxial.radius)
+        G = lower_to_upper_influence(self.upper.r, edges, self.coaxial.separation / self.coaxial.radius)
+        G.setflags(write=False)
+        object.__setattr__(self, "_lower_to_upper", G)  # (made once: the stations and separation are fixed)
+        return G
 
 
 def prepare_coaxial(coaxial, settings: BEMTSettings = BEMTSettings()) -> PreparedCoaxial:

@@ -115,10 +115,10 @@ def torque_balanced(coaxial, operating: OperatingPoint, mean_collective: float,
 
     def evaluate(d):
         count[0] += 1
-        (CTu, CQu, CTl, CQl), (dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l) = ev.run(mean_collective + d,
-                                                                                  mean_collective - d)
+        (CTu, CQu, CTl, CQl), (dCTu, dCQu, dCTl_u, dCQl_u, dCTl_l, dCQl_l, dCTu_l, dCQu_l) = ev.run(
+            mean_collective + d, mean_collective - d)
         q = max(abs(CQu), abs(CQl), 1e-300)
-        return (CQu - CQl) / q, (dCQu - dCQl_u + dCQl_l) / q
+        return (CQu - CQl) / q, (dCQu - dCQu_l - dCQl_u + dCQl_l) / q
 
     lim = MAX_DIFFERENTIAL
     sol = solve_scalar(evaluate, min(max(delta_guess, -lim), lim), -lim, lim, max_step=math.radians(3.0),
