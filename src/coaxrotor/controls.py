@@ -109,26 +109,23 @@ def newton_step(values, jacobian, max_step: float = math.inf):
         The step s (n,), or None where J is singular or not finite.
     """
     if type(values) is tuple and len(values) == 2 and type(jacobian) is tuple:
-        # the coaxial trims' case (two residuals, a nested-tuple Jacobian), without conversions
-        (a, b), (c, d) = jacobian
+        # the coaxial trims' case (two residuals, a nested-tuple Jacobian): no conversions
         g = values
+        (a, b), (c, d) = jacobian
         n = 2
     else:
         g = [float(v) for v in np.ravel(values)] if isinstance(values, np.ndarray) else [float(v) for v in values]
         n = len(g)
-        a = None
-    if n == 2 and a is not None:
-        det = a * d - b * c
-        if not math.isfinite(det) or abs(det) < 1e-30:
-            return None
-        s = [-(d * g[0] - b * g[1]) / det, -(a * g[1] - c * g[0]) / det]
-    elif n == 1:
-        d = float(np.ravel(jacobian)[0]) if isinstance(jacobian, np.ndarray) else float(_flat(jacobian)[0])
+        if n <= 2:
+            flat = [float(v) for v in (np.ravel(jacobian) if isinstance(jacobian, np.ndarray) else _flat(jacobian))]
+            if n == 2:
+                a, b, c, d = flat
+    if n == 1:
+        d = flat[0]
         if not math.isfinite(d) or d == 0.0:
             return None
         s = [-g[0] / d]
     elif n == 2:
-        a, b, c, d = (float(v) for v in (np.ravel(jacobian) if isinstance(jacobian, np.ndarray) else _flat(jacobian)))
         det = a * d - b * c
         if not math.isfinite(det) or abs(det) < 1e-30:
             return None

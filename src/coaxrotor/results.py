@@ -252,19 +252,11 @@ class RotorResult(_StationRows, Dimensional):
     incoming_swirl: np.ndarray | None = None  # tangential velocity arriving (Omega R units; lower rotor)
 
     @classmethod
-    def assemble(cls, **values) -> "RotorResult":
-        """Build from already validated solver output: every field given by keyword, set at once
-        (a frozen dataclass' __init__ sets 36 fields one by one, a fifth of a solve's time).
-
-        Returns a :class:`RotorResult` equal to ``RotorResult(**values)``; ``values`` must name
-        every field (the class parameters).
-        """
-        return _assemble(cls, values)
-
-    @classmethod
     def from_rows(cls, rows: np.ndarray, row_index: dict, values: dict) -> "RotorResult":
-        """:meth:`assemble` with the per-station fields named in ``row_index`` (field -> row of
-        ``rows``) read from the read-only station array ``rows`` on first access (no copies).
+        """Build from already validated solver output without the dataclass' per-field __init__ (a
+        frozen dataclass sets its 36 fields one by one, a fifth of a solve's time): the
+        per-station fields named in ``row_index`` (field -> row of ``rows``) are read from the
+        read-only station array ``rows`` on first access (no copies).
 
         Parameters
         ----------

@@ -107,7 +107,7 @@ class RotorEvaluator:
         Returns
         -------
         tuple of float
-            (CT, CQ, dCT/dtheta_0, dCQ/dtheta_0) [-, -, 1/rad, 1/rad], as :meth:`load`.
+            (CT, CQ, dCT/dtheta_0, dCQ/dtheta_0) [-, -, 1/rad, 1/rad], as :meth:`adopt`.
         """
         theta = collective + self.prep.twist
         guess = None
@@ -116,29 +116,11 @@ class RotorEvaluator:
             guess = K.predicted_inflow(self.out, self.lam_in, float(collective - self.collective),
                                        np.ascontiguousarray(lam_in, dtype=np.float64), self.prep.zeros, False)
         out = solve_stations(self.prep, self.air, theta, lam_in, self.settings, guess)
-        return self.load(collective, lam_in, out)
+        return self.adopt(collective, lam_in, out, K.rotor_totals_with_derivatives(out, self.prep.dr), theta)
 
-    def load(self, collective, lam_in, out):
-        """Adopt a station solution as the evaluator's current state (the next warm start).
-
-        Parameters
-        ----------
-        collective : float
-            Collective theta_0 [rad] of that solution.
-        lam_in : numpy.ndarray
-            Axial inflow ratio arriving at each station [-].
-        out : numpy.ndarray
-            The station rows (``kernels.O_*``) of :func:`~coaxrotor.bemt.solver.solve_stations`.
-
-        Returns
-        -------
-        tuple of float
-            CT, CQ [-] and their total derivatives with respect to the collective [1/rad].
-        """
-        return self.adopt(collective, lam_in, out, K.rotor_totals_with_derivatives(out, self.prep.dr))
-
-    def adopt(self, collective, lam_in, out, totals, theta=None):
-        """:meth:`load` with the totals already integrated (a coaxial pass returns them).
+    def adopt(self, collective, lam_in, out, totals, theta):
+        """Adopt a station solution as the evaluator's current state (the next warm start), with its
+        totals integrated (``kernels.rotor_totals_with_derivatives``; a coaxial pass returns them).
 
         Parameters
         ----------
@@ -150,16 +132,15 @@ class RotorEvaluator:
             The station rows.
         totals : tuple
             ``kernels.rotor_totals_with_derivatives(out, dr)``.
-        theta : numpy.ndarray or None, optional
-            The blade pitch of that solution [rad] (default None: collective + twist).
+        theta : numpy.ndarray
+            The blade pitch of that solution [rad] (collective + twist).
 
         Returns
         -------
         tuple of float
             CT, CQ [-] and their total derivatives with respect to the collective [1/rad].
         """
-        self.out, self.lam_in, self.collective = out, lam_in, collective
-        self.theta = collective + self.prep.twist if theta is None else theta
+        self.out, self.lam_in, self.collective, self.theta = out, lam_in, collective, theta
         CT, CQ, dCT, dCQ, self.n_not_converged = totals
         return CT, CQ, dCT, dCQ
 

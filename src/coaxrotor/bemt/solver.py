@@ -720,39 +720,13 @@ def lower_incoming_inflow(prep: PreparedCoaxial, upper_out: np.ndarray, climb_ra
     )
 
 
-def lower_in_own_units(lam_in: np.ndarray, vt_in: np.ndarray, speed_ratio: float):
-    """The velocities arriving at the lower rotor (upper rotor's Omega R units, from
-    :func:`lower_incoming_inflow`) in the lower rotor's own units, for a lower rotor turning at
-    ``speed_ratio`` s = Omega_l / Omega_u times the upper's: both divided by s (unchanged at s = 1).
-    The slipstream mapping is linear in these velocities, so the chain-rule derivatives of the trims
-    scale by 1/s too.
-
-    Parameters
-    ----------
-    lam_in : numpy.ndarray
-        Axial velocity arriving at the lower stations [-], upper rotor's Omega R units.
-    vt_in : numpy.ndarray
-        Tangential velocity arriving at the lower stations [-], upper rotor's Omega R units.
-    speed_ratio : float
-        s = Omega_l / Omega_u [-].
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        ``(lam_in / s, vt_in / s)`` [-] in the lower rotor's Omega_l R units (the inputs themselves
-        at s = 1).
-    """
-    if speed_ratio == 1.0:
-        return lam_in, vt_in
-    return lam_in / speed_ratio, vt_in / speed_ratio
-
-
 def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u: np.ndarray, theta_l: np.ndarray,
                  lam_in_u: np.ndarray, settings: BEMTSettings, previous=None):
     """One pass of the coaxial in one compiled call (``kernels.coaxial_small_angle`` or
     ``kernels.coaxial_general``): the upper rotor's stations at ``lam_in_u``, the slipstream at the
     lower rotor (Eqs. 18-19, or the developed slipstream, as :func:`lower_incoming_inflow` gives it)
-    and the lower rotor's stations in it (its own units, :func:`lower_in_own_units`).
+    and the lower rotor's stations in it (in its own units: the velocities divided by the speed ratio
+    s = Omega_l / Omega_u).
 
     Parameters
     ----------
