@@ -3,7 +3,7 @@
 import math
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from coaxrotor.fvm.backend import CPUBackend
@@ -32,6 +32,10 @@ def test_kernel_is_finite_linear_and_reverses_with_the_segment(p, a, b, g, rc, m
 @settings(max_examples=40, deadline=None)
 @given(p=vec, a=vec, b=vec, shift=vec, rc=st.floats(0.0, 0.5), angle=st.floats(0, 2 * math.pi))
 def test_kernel_is_invariant_under_rigid_motion(p, a, b, shift, rc, angle):
+    # a point on the line of an uncored (or nearly uncored) filament is a singularity of the law (its value is
+    # round-off of 0 / 0 and depends on the frame; hypothesis found p at the midpoint of A B, rc = 0)
+    h = np.linalg.norm(np.cross(p - a, b - a)) / max(np.linalg.norm(b - a), 1e-12)
+    assume(rc > 1e-6 or h > 1e-6)
     c, s = math.cos(angle), math.sin(angle)
     rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     v = BACKEND.induced_velocity(p[None], a[None], b[None], 1.0, rc)[0]
