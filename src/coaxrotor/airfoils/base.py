@@ -151,7 +151,8 @@ def pack_sections(compiled: list[CompiledSection]) -> tuple[np.ndarray, np.ndarr
     Returns
     -------
     tuple of numpy.ndarray
-        ``(kind[n], params[n, N_PARAMS], blob)``.
+        ``(kind[n], params[n, N_PARAMS], blob)``; the kinds are int8 where every station is analytic
+        (the kernels then compile without the table code, ``kernels.analytic_only_kind``), else int64.
     """
     n = len(compiled)
     kinds = np.empty(n, dtype=np.int64)
@@ -170,6 +171,9 @@ def pack_sections(compiled: list[CompiledSection]) -> tuple[np.ndarray, np.ndarr
                 total += c.blob.size
             params[i, P_TAB_OFFSET] = seen[key] + c.params[P_TAB_OFFSET]
     if not pieces:
+        # every station analytic: the kinds as int8, the type from which the kernels compile without
+        # the table code (kernels.analytic_only_kind)
+        kinds = kinds.astype(np.int8)
         blob = np.zeros(1)
     elif len(pieces) == 1:
         blob = pieces[0]  # one shared table (e.g. a thickness family): no copy

@@ -20,8 +20,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
-
+from numba import njit, types
+from numba.extending import overload
 
 from .base import (
     KIND_ANALYTIC,
@@ -944,18 +944,7 @@ def section_eval_blended(kind, params, blob, alpha, reynolds, mach, has_bracket,
         (cl, cd, dcl/dalpha, dcd/dalpha, blend): coefficients [-], derivatives [1/rad] and the
         blend of the interval evaluated (``NO_BLEND`` where none applies), for the next call.
     """
-    if has_bracket:
-        if blend[0] <= alpha < blend[0] + blend[1]:
-            cl, cd, dcl, dcd = blend_eval(blend, alpha)
-            return cl, cd, dcl, dcd, blend
-        b = table_blend(params, blob, alpha, brk)
-        if b[0] <= alpha < b[0] + b[1]:
-            cl, cd, dcl, dcd = blend_eval(b, alpha)
-            return cl, cd, dcl, dcd, b
-        cl, cd, _, dcl, dcd = table_interp(params, blob, alpha, brk, False)
-        return cl, cd, dcl, dcd, NO_BLEND
-    cl, cd, dcl, dcd = section_eval(kind, params, blob, alpha, reynolds, mach)
-    return cl, cd, dcl, dcd, NO_BLEND
+    return _blended_by_kind(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend)
 
 
 @njit(cache=True, _nrt=False)
@@ -1016,9 +1005,7 @@ def section_bracket(kind, params, blob, reynolds, mach):
     tuple
         (False, ``NO_BRACKET``) for an analytic section, else (True, :func:`table_bracket`).
     """
-    if kind == KIND_ANALYTIC:
-        return False, NO_BRACKET
-    return True, table_bracket(params, blob, reynolds, mach)
+    return _bracket_by_kind(kind, params, blob, reynolds, mach)
 
 
 @njit(cache=True, _nrt=False)
@@ -1084,9 +1071,7 @@ def section_eval(kind, params, blob, alpha, reynolds, mach):
     tuple of float
         (cl, cd, dcl/dalpha, dcd/dalpha): coefficients [-] and derivatives [1/rad].
     """
-    if kind == KIND_ANALYTIC:
-        return analytic_eval(params, alpha, reynolds, mach)
-    return table_eval(params, blob, alpha, reynolds, mach)
+    return _eval_by_kind(kind, params, blob, alpha, reynolds, mach)
 
 
 @njit(cache=True, _nrt=False)
@@ -1268,3 +1253,109 @@ def post_stall_moment_many(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn, cm)
     """
     for i in range(a.size):
         cm[i] = post_stall_moment(a[i], cl[i], cd[i], ap, cmp_, clp, cdp, an, cmn, cln, cdn)
+
+
+# ------------------------------------------------------------------------------------------------
+# the section kind's type chooses the code compiled (first contact: an analytic-only rotor compiles
+# no table code)
+# ------------------------------------------------------------------------------------------------
+def analytic_only_kind(kind_type) -> bool:
+    """Whether a section kind of numba type ``kind_type`` can only be analytic (used by the overloads
+    below, which serve :func:`section_eval`, :func:`section_bracket` and :func:`section_eval_blended`):
+    ``base.pack_sections``
+    stores the kinds of stations that are all analytic as int8 (tables make them int64), so the
+    kernels compiled for such a rotor leave out the table code (about 4.5 s of compilation on a
+    2-core machine, issue 14's first contact). Both types run the same source; the choice is made
+    while numba types the call (:func:`section_eval`, :func:`section_bracket`,
+    :func:`section_eval_blended`).
+
+    Parameters
+    ----------
+    kind_type : numba.types.Type
+        The numba type of a section kind.
+
+    Returns
+    -------
+    bool
+        True for an int8 kind (analytic sections only).
+    """
+    return isinstance(kind_type, types.Integer) and kind_type.bitwidth == 8
+
+
+# compiled as functions of their own (inlined, numba's IR check warns about the inlined callees'
+# variables), with the station kernels' value-safe fast-math flags and no reference counting
+_OVERLOAD_OPTIONS = {"fastmath": {"nnan", "ninf", "nsz"}, "_nrt": False}
+
+
+def _eval_by_kind(kind, params, blob, alpha, reynolds, mach):
+    """:func:`section_eval`'s dispatch on the kind; serves :func:`section_eval` (compiled code only;
+    the implementation is chosen by :func:`analytic_only_kind`)."""
+    raise NotImplementedError("compiled code only")
+
+
+def _bracket_by_kind(kind, params, blob, reynolds, mach):
+    """The dispatch on the kind that serves :func:`section_bracket` (compiled code only)."""
+    raise NotImplementedError("compiled code only")
+
+
+def _blended_by_kind(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
+    """The dispatch on the kind that serves :func:`section_eval_blended` (compiled code only)."""
+    raise NotImplementedError("compiled code only")
+
+
+@overload(_eval_by_kind, jit_options=_OVERLOAD_OPTIONS)
+def _eval_by_kind_typed(kind, params, blob, alpha, reynolds, mach):
+    """Typing of :func:`_eval_by_kind` (serves :func:`section_eval`): the analytic model alone for an
+    int8 kind, else the analytic model or the table by the kind's value."""
+    if analytic_only_kind(kind):
+        def analytic(kind, params, blob, alpha, reynolds, mach):
+            return analytic_eval(params, alpha, reynolds, mach)
+        return analytic
+
+    def any_kind(kind, params, blob, alpha, reynolds, mach):
+        if kind == KIND_ANALYTIC:
+            return analytic_eval(params, alpha, reynolds, mach)
+        return table_eval(params, blob, alpha, reynolds, mach)
+    return any_kind
+
+
+@overload(_bracket_by_kind, jit_options=_OVERLOAD_OPTIONS)
+def _bracket_by_kind_typed(kind, params, blob, reynolds, mach):
+    """Typing of :func:`_bracket_by_kind` (serves :func:`section_bracket`): no bracket for an int8
+    kind, else a table's (Re, M) bracket where the kind is a table."""
+    if analytic_only_kind(kind):
+        def analytic(kind, params, blob, reynolds, mach):
+            return False, NO_BRACKET
+        return analytic
+
+    def any_kind(kind, params, blob, reynolds, mach):
+        if kind == KIND_ANALYTIC:
+            return False, NO_BRACKET
+        return True, table_bracket(params, blob, reynolds, mach)
+    return any_kind
+
+
+@overload(_blended_by_kind, jit_options=_OVERLOAD_OPTIONS)
+def _blended_by_kind_typed(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
+    """Typing of :func:`_blended_by_kind` (serves :func:`section_eval_blended`): the analytic model
+    alone for an int8 kind, else the blended table interval or the section by its kind."""
+    if analytic_only_kind(kind):
+        def analytic(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
+            cl, cd, dcl, dcd = analytic_eval(params, alpha, reynolds, mach)
+            return cl, cd, dcl, dcd, NO_BLEND
+        return analytic
+
+    def any_kind(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
+        if has_bracket:
+            if blend[0] <= alpha < blend[0] + blend[1]:
+                cl, cd, dcl, dcd = blend_eval(blend, alpha)
+                return cl, cd, dcl, dcd, blend
+            b = table_blend(params, blob, alpha, brk)
+            if b[0] <= alpha < b[0] + b[1]:
+                cl, cd, dcl, dcd = blend_eval(b, alpha)
+                return cl, cd, dcl, dcd, b
+            cl, cd, _, dcl, dcd = table_interp(params, blob, alpha, brk, False)
+            return cl, cd, dcl, dcd, NO_BLEND
+        cl, cd, dcl, dcd = section_eval(kind, params, blob, alpha, reynolds, mach)
+        return cl, cd, dcl, dcd, NO_BLEND
+    return any_kind
