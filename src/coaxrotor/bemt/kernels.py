@@ -381,32 +381,62 @@ def _linear_lift(kind, params):
 
 @njit(cache=True, _nrt=False)
 def _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params):
-    """Start of the station iteration: Eq. 15 with the section's linear lift (:func:`_linear_lift`),
-    F = 1 then F at that inflow (the paper's first two tip-loss iterations; the first is
-    :func:`_first_estimate`)."""
-    _lam, F = _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params)
+    """Start of the station iteration: Eq. 15 with the section's linear lift (:func:`_linear_lift`)
+    at F = 1 (:func:`_first_estimate`), then one Newton step on lam = Eq15(F(lam)) from there.
+
+    The paper's next tip-loss iteration, lam_e = Eq15(F(lam_1)), falls short where F changes fast
+    with the inflow (the tip annuli: F falls as the inflow rises, so F(lam_1) > F(lam) and
+    lam_e < lam). The Newton step uses the slope dEq15/dF dF/dlam at lam_1, which both evaluations
+    give without another loss factor: lam = lam_1 + (lam_e - lam_1) / (1 - dEq15/dF dF/dlam), past
+    lam_e (the fixed point alone where 1 - dEq15/dF dF/dlam is not in (0.1, 1])."""
+    lam1, F, dF = _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params)
     cla, alpha_0 = _linear_lift(kind, params)
-    return _eq15_linear(r, sigma, theta - alpha_0, lam_in, cla, F)
+    return _eq15_newton(r, sigma, theta - alpha_0, lam_in, cla, lam1, F, dF)
+
+
+@njit(cache=True, _nrt=False)
+def _eq15_newton(r, sigma, th0, lam_in, cla, lam1, F, dF):
+    """One Newton step on g(lam) = lam - Eq15(F(lam)) (Eq. 15 with the incoming inflow, Eq. 18) from
+    ``lam1``, where the loss factor is F and dF/dlam is ``dF``; the fixed-point value Eq15(F)
+    where the slope is not usable (lam_in where Eq. 15 has no real root). Helper of
+    :func:`_initial_inflow` and :func:`_initial_inflow_tangent`."""
+    a16 = sigma * cla / (16.0 * F)
+    s = a16 - 0.5 * lam_in
+    q = sigma * cla * th0 * r / (8.0 * F)
+    disc = s * s + q
+    if disc <= 0.0:
+        return lam_in
+    root = math.sqrt(disc)
+    lam_e = root - s
+    # d Eq15 / dF at fixed lam_in: s and q are both proportional to 1/F
+    dlam_dF = (a16 / F) * (1.0 - s / root) - q / (2.0 * F * root)
+    slope = 1.0 - dlam_dF * dF
+    if slope > 0.1 and slope <= 1.0:
+        return lam1 + (lam_e - lam1) / slope
+    return lam_e
 
 
 @njit(cache=True, _nrt=False)
 def _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params):
     """The first estimate of :func:`_initial_inflow` and :func:`_initial_inflow_tangent`: Eq. 15 with the section's linear lift
-    (:func:`_linear_lift`) at F = 1, and F there (Eqs. 9-10). Returns (lam, F)."""
+    (:func:`_linear_lift`) at F = 1, and F there (Eqs. 9-10). Returns (lam, F, dF/dlam) (F at least
+    0.05, dF/dlam 0 where it is held there)."""
     cla, alpha_0 = _linear_lift(kind, params)
     lam = _eq15_linear(r, sigma, theta - alpha_0, lam_in, cla, 1.0)
-    F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
-    return lam, max(F, 0.05)
+    F, dF_dphi = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
+    if F < 0.05:
+        return lam, 0.05, 0.0
+    return lam, F, dF_dphi / r
 
 
 @njit(cache=True, _nrt=False)
-def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam, F, cl_g, dcl_g):
+def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam, F, dF, cl_g, dcl_g):
     """:func:`_initial_inflow` for a tabulated (nonlinear) lift curve in the small-angle form: after
-    the first estimate (``lam``, ``F`` of :func:`_first_estimate`), the lift is replaced by its
-    tangent at that estimate's angle of attack (``cl_g``, ``dcl_g``: the section there, which the
-    caller evaluates through :func:`station_residual`; the secant through the zero-lift angle near
-    stall), so Eq. 15 solves the lift-linearised annulus exactly; then F at that inflow and Eq. 15
-    once more. Returns lam."""
+    the first estimate (``lam``, ``F``, ``dF`` = dF/dlam of :func:`_first_estimate`), the lift is
+    replaced by its tangent at that estimate's angle of attack (``cl_g``, ``dcl_g``: the section
+    there, which the caller evaluates through :func:`station_residual`; the secant through the
+    zero-lift angle near stall), so Eq. 15 solves the lift-linearised annulus exactly, and the loss
+    factor's change with the inflow is taken by the Newton step of :func:`_eq15_newton`. Returns lam."""
     cla, alpha_0 = _linear_lift(kind, params)
     th0 = theta - alpha_0
     alpha0 = theta - th0
@@ -418,9 +448,7 @@ def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam, F
         sec = cl_g / (a_g - alpha0)
         if sec > 0.2 * cla and sec < 2.0 * cla:
             cla = sec
-    lam = _eq15_linear(r, sigma, th0, lam_in, cla, F)
-    F, _d = loss_factor(k_tip, lam / r, LOSS_PRANDTL)
-    return _eq15_linear(r, sigma, th0, lam_in, cla, max(F, 0.05))
+    return _eq15_newton(r, sigma, th0, lam_in, cla, lam, F, dF)
 
 
 @njit(cache=True, _nrt=False, fastmath=VALUE_SAFE_FASTMATH)
@@ -442,13 +470,13 @@ def _solve_small_angle(
         lam = lam_guess
     else:
         if kind != 0:
-            lam1, F1 = _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params)
+            lam1, F1, dF1 = _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params)
             # the section at the first estimate (as the iteration evaluates it; its blend carries on)
             est = station_residual(lam1, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE, tip_form,
                                    root_form, kind, params, blob, tip_speed, density, viscosity, sound, has_bracket,
                                    brk, blend)
             blend = est[16]
-            lam = _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam1, F1, est[8], est[10])
+            lam = _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam1, F1, dF1, est[8], est[10])
         else:
             lam = _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params)
         if lam < lam_min:
