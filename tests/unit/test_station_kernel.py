@@ -224,3 +224,55 @@ def test_hover_and_reverse_flow_are_solved():
     assert pos.converged and pos.CT > 0
     assert neg.converged and neg.CT < 0
     assert np.any(neg.station_state == K.STATE_REVERSE)
+
+
+def test_small_angle_start_takes_a_newton_step_on_the_tip_loss_iteration():
+    """The start of the small-angle iteration (kernels._initial_inflow): Eq. 15 at F = 1, then one
+    Newton step on lambda = Eq15(F(lambda)). At the tip annuli it lands closer to the root than the
+    paper's fixed-point step Eq15(F(lambda_1)), and the stations need fewer residual evaluations
+    (1.64 per annulus with the fixed-point start at 8 deg, Harrington rotor 1, 100 stations)."""
+    from coaxrotor.cases import harrington as H
+
+    st = BEMTSettings(n_stations=100)
+    prep = prepare_rotor(H.harrington_rotor(1, "paper").upper, st)
+    op = H.operating_point(500)
+    air = RotorAir(op, prep.radius)
+    theta = math.radians(8.0) + prep.twist
+    out = solve_stations(prep, air, theta, np.zeros(prep.r.size), st)
+    closer = 0
+    tip = np.flatnonzero(prep.r > 0.85)
+    for j in tip:
+        r, sigma = prep.r[j], prep.sigma[j]
+        k_tip, _ = K._loss_constants(r, float(prep.n_blades), prep.root_cutout, K.LOSS_PRANDTL, K.LOSS_NONE)
+        lam1, F1, _dF = K._first_estimate(r, sigma, theta[j], 0.0, k_tip, prep.kinds[j], prep.params[j])
+        fixed_point = K._eq15_linear(r, sigma, theta[j], 0.0, 2.0 * math.pi, F1)
+        start = K._initial_inflow(r, sigma, theta[j], 0.0, k_tip, prep.kinds[j], prep.params[j])
+        closer += abs(start - out[K.O_LAM, j]) < 0.5 * abs(fixed_point - out[K.O_LAM, j])
+    assert closer == tip.size
+    mean_evaluations = float(out[K.O_ITER].mean())
+    print(f"\nresidual evaluations per annulus, Harrington rotor 1 at 8 deg: {mean_evaluations:.2f}")
+    assert mean_evaluations <= 1.45
+
+
+def test_analytic_rotors_compile_without_table_code_and_agree_with_the_full_code():
+    """An all-analytic rotor packs its section kinds as int8, from which the kernels compile without
+    the table code (airfoils.kernels.analytic_only_kind); with the kinds as int64 (the full code,
+    as a rotor with a table gets it) every station row is the same to the last bit."""
+    import dataclasses
+
+    from coaxrotor.airfoils import naca0012
+    from coaxrotor.cases import harrington as H
+
+    st = BEMTSettings(n_stations=40)
+    prep = prepare_rotor(H.harrington_rotor(1, "paper").upper, st)
+    assert prep.kinds.dtype == np.int8
+    assert prepare_rotor(H.harrington_rotor(1, "paper", section=naca0012()).upper, st).kinds.dtype == np.int64
+    full = dataclasses.replace(prep, kinds=prep.kinds.astype(np.int64))
+    op = H.operating_point(500)
+    air = RotorAir(op, prep.radius)
+    for form in ("small-angle", "general"):
+        s = dataclasses.replace(st, form=form, swirl=form == "general")
+        theta = math.radians(9.0) + prep.twist
+        a = solve_stations(prep, air, theta, np.zeros(prep.r.size), s)
+        b = solve_stations(full, air, theta, np.zeros(prep.r.size), s)
+        assert np.array_equal(a, b, equal_nan=True), form

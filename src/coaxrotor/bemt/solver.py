@@ -754,37 +754,48 @@ def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u:
         collective derivatives, ``[(CT, CQ, dCT, dCQ, n not converged) upper, the same lower (own
         units), (dCT_l, dCQ_l)/dtheta_u]`` (``kernels._pass_totals``).
     """
-    pu, pl = prep.upper, prep.lower
     form, tip, root, swirl, variant, high_thrust, carry = settings._codes
-    nl = pl.r.size
-    out_u = np.empty((K.N_OUT, pu.r.size))
+    static = prep.__dict__.get("_pass_arguments")
+    if static is None:
+        static = _pass_arguments(prep)
+    (u_geometry, u_sections, l_geometry, l_sections, nu, nl, rc0, spacing, zeros_u) = static
+    out_u = np.empty((K.N_OUT, nu))
     out_l = np.empty((K.N_OUT, nl))
-    lam_in_l = np.empty(nl)
-    vt_in_l = np.empty(nl)
-    w = np.empty(nl)
-    src = np.empty(nl)
+    # the lower rotor's slipstream arrays: four float rows of one block, and the index and mask
+    block = np.empty((4, nl))
+    lam_in_l, vt_in_l, w, src = block
     idx = np.empty(nl, dtype=np.int64)
     inside = np.empty(nl, dtype=np.bool_)
     if previous is None:
         prev_u, prev_in_u, dth_u, prev_l, prev_in_l, dth_l = _NO_PREVIOUS, lam_in_u, 0.0, _NO_PREVIOUS, lam_in_l, 0.0
     else:
         prev_u, prev_in_u, dth_u, prev_l, prev_in_l, dth_l = previous
-    co = prep.coaxial
-    upper = (pu.r, pu.dr, pu.sigma, theta_u, lam_in_u, pu.chord, float(pu.n_blades), pu.root_cutout, pu.kinds,
-             pu.params, pu.blob, air.tip_speed, prev_u, prev_in_u, float(dth_u))
-    lower = (pl.r, pl.dr, pl.sigma, theta_l, pl.chord, float(pl.n_blades), pl.root_cutout, pl.kinds, pl.params, pl.blob,
-             air_l.tip_speed, prev_l, prev_in_l, float(dth_l))
     if form == K.FORM_SMALL_ANGLE:
-        rc, *totals = K.coaxial_small_angle(*upper, *lower, tip, root, air.density, air.viscosity, air.sound, air.climb_ratio,
-                                   air.lower_speed_ratio, co.wake_contraction, variant, co.separation / co.radius,
-                                   settings.tolerance, settings.max_iterations, out_u, out_l, lam_in_l, vt_in_l, idx, w,
-                                   inside, src)
+        rc, *totals = K.coaxial_small_angle(
+            *u_geometry, theta_u, lam_in_u, *u_sections, air.tip_speed, prev_u, prev_in_u, float(dth_u),
+            *l_geometry, theta_l, *l_sections, air_l.tip_speed, prev_l, prev_in_l, float(dth_l),
+            tip, root, air.density, air.viscosity, air.sound, air.climb_ratio, air.lower_speed_ratio, rc0, variant,
+            spacing, settings.tolerance, settings.max_iterations, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src)
     else:
-        rc, *totals = K.coaxial_general(*upper, *lower, tip, root, swirl != 0, high_thrust, carry, air.density, air.viscosity,
-                               air.sound, air.climb_ratio, air.lower_speed_ratio, co.wake_contraction, variant,
-                               co.separation / co.radius, settings.tolerance, settings.max_iterations, pu.zeros, out_u,
-                               out_l, lam_in_l, vt_in_l, idx, w, inside, src)
+        rc, *totals = K.coaxial_general(
+            *u_geometry, theta_u, lam_in_u, *u_sections, air.tip_speed, prev_u, prev_in_u, float(dth_u),
+            *l_geometry, theta_l, *l_sections, air_l.tip_speed, prev_l, prev_in_l, float(dth_l),
+            tip, root, swirl != 0, high_thrust, carry, air.density, air.viscosity, air.sound, air.climb_ratio,
+            air.lower_speed_ratio, rc0, variant, spacing, settings.tolerance, settings.max_iterations, zeros_u, out_u,
+            out_l, lam_in_l, vt_in_l, idx, w, inside, src)
     return out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc, totals
+
+
+def _pass_arguments(prep: PreparedCoaxial) -> tuple:
+    """The arguments of :func:`coaxial_pass`'s kernel call that depend on the prepared coaxial alone,
+    made once per prepared coaxial (a trim evaluates it several times)."""
+    pu, pl = prep.upper, prep.lower
+    co = prep.coaxial
+    static = ((pu.r, pu.dr, pu.sigma), (pu.chord, float(pu.n_blades), pu.root_cutout, pu.kinds, pu.params, pu.blob),
+              (pl.r, pl.dr, pl.sigma), (pl.chord, float(pl.n_blades), pl.root_cutout, pl.kinds, pl.params, pl.blob),
+              pu.r.size, pl.r.size, co.wake_contraction, co.separation / co.radius, pu.zeros)
+    object.__setattr__(prep, "_pass_arguments", static)
+    return static
 
 
 _NO_PREVIOUS = np.empty((K.N_OUT, 0))  # (writable, as the station rows it stands in for: one kernel type)
