@@ -5,8 +5,9 @@
     python benchmarks/bench_fvm.py --quick    # smaller problems (a smoke test)
 
 Keys: ``biot_savart_interactions_per_s`` (segment-point interactions per second of the compiled
-CPU kernel, Vatistas core, double precision, median of repeated sums of N points x N segments),
-``biot_savart_single_thread_per_s``, ``coaxial_hover_trim_s`` (wall time of ``trim_fvm`` for
+CPU kernel, Vatistas core, in the default ``FVMSettings.precision``, median of repeated sums of N
+points x N segments; ``biot_savart_double_per_s`` and ``biot_savart_float32_per_s`` give both
+precisions), ``biot_savart_single_thread_per_s`` (one thread, the default precision), ``coaxial_hover_trim_s`` (wall time of ``trim_fvm`` for
 Harrington coaxial rotor 1 at system CT = 0.004 with torque balance: 2 x 2 blades, tip and root
 vortices, 10 revolutions of FREE wake, 10 deg steps), ``coaxial_hover_trim_default_s`` (the same
 with the default settings: 6 free + 4 far-wake revolutions), their convergence flags and revolution
@@ -30,15 +31,21 @@ import numpy as np
 from coaxrotor.fvm import FVMSettings, kernels, trim_fvm
 
 
-def biot_savart_rate(n: int, repeats: int, serial: bool = False) -> float:
+def biot_savart_rate(n: int, repeats: int, serial: bool = False, precision: str = "double") -> float:
     rng = np.random.default_rng(0)
     pts = np.ascontiguousarray(rng.uniform(-1, 1, (3, n)))
     a = np.ascontiguousarray(rng.uniform(-1, 1, (3, n)))
     b = np.ascontiguousarray(a + 0.05 * rng.normal(size=(3, n)))
     g = rng.normal(size=n) / (4 * math.pi)
     p = kernels.core_parameter("vatistas", np.sum((b - a) ** 2, axis=0), np.full(n, 0.01))
-    out = [np.empty(n) for _ in range(3)]
-    fn = (kernels.SERIAL_SUM_KERNELS if serial else kernels.SUM_KERNELS)["vatistas"]
+    if precision == "single":  # the kernels of FVMSettings(precision="single")
+        pts, a, b = (np.ascontiguousarray(v, dtype=np.float32) for v in (pts, a, b))
+        g, p = g.astype(np.float32), p.astype(np.float32)
+        out = [np.empty(n, dtype=np.float32) for _ in range(3)]
+        fn = kernels.SINGLE_SUM_KERNELS["vatistas"][1 if serial else 0]
+    else:
+        out = [np.empty(n) for _ in range(3)]
+        fn = (kernels.SERIAL_SUM_KERNELS if serial else kernels.SUM_KERNELS)["vatistas"]
     fn(*pts, *a, *b, g, p, *out)  # compile / load
     times = []
     for _ in range(repeats):
@@ -64,9 +71,13 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="smaller problems")
     args = ap.parse_args(argv)
     n = 3000 if args.quick else 8000
-    rate = biot_savart_rate(n, 3 if args.quick else 7)
-    rate1 = biot_savart_rate(n // 2, 3)
+    default_precision = FVMSettings().precision
+    rates = {prec: biot_savart_rate(n, 3 if args.quick else 7, precision=prec) for prec in ("double", "single")}
+    rate = rates[default_precision]
+    rate1 = biot_savart_rate(n // 2, 3, serial=True, precision=default_precision)
     out = dict(biot_savart_interactions_per_s=rate, biot_savart_single_thread_per_s=rate1,
+               biot_savart_precision=default_precision, biot_savart_double_per_s=rates["double"],
+               biot_savart_float32_per_s=rates["single"],
                biot_savart_points=n, wide_vectors=bool(kernels.WIDE_VECTORS),
                cpu_count=os.cpu_count(), numba_threads=numba.get_num_threads())
     if not args.quick:
@@ -85,8 +96,9 @@ def main(argv=None) -> int:
     if args.json:
         print(json.dumps(out))
         return 0
-    print(f"Biot-Savart (Vatistas core, float64), {n} points x {n} segments, {out['numba_threads']} threads: "
-          f"{rate:.3g} interactions/s (one thread: {rate1:.3g}/s; 512-bit vectors requested: {out['wide_vectors']})")
+    print(f"Biot-Savart (Vatistas core, the default precision: {default_precision}), {n} points x {n} segments, "
+          f"{out['numba_threads']} threads: {rate:.3g} interactions/s (one thread: {rate1:.3g}/s; 512-bit vectors "
+          f"requested: {out['wide_vectors']}); float64 {rates['double']:.3g}/s, float32 {rates['single']:.3g}/s")
     print(f"Trimmed coaxial hover, Harrington rotor 1, CT = 0.004, torque balance "
           f"({'quick settings' if args.quick else '10 deg steps, 10 free revolutions of wake'}): {t:.1f} s, "
           f"{sol.n_iterations} revolutions, converged {sol.converged}, CP = {sol.CP:.4e}, "

@@ -77,6 +77,49 @@ def test_serial_and_parallel_kernels_agree():
     assert np.allclose(np.array(out_p), np.array(out_s), rtol=1e-12, atol=1e-14)
 
 
+def test_single_precision_rsqrt_is_at_float32_round_off():
+    from numba import njit
+
+    x = np.logspace(-36, 36, 20001).astype(np.float32)
+
+    @njit
+    def many(v):
+        out = np.empty_like(v)
+        for i in range(v.size):
+            out[i] = kernels.rsqrt_single(v[i])
+        return out
+
+    got = many(x)
+    assert got.dtype == np.float32
+    rel = np.abs(got.astype(np.float64) * np.sqrt(x.astype(np.float64)) - 1.0)
+    assert rel.max() < 3e-7
+
+
+@pytest.mark.parametrize("length_scale", [1e-3, 1.0, 1e3])
+def test_single_precision_sum_agrees_with_double_at_every_length_scale(length_scale):
+    """precision="single" (float32 Vatistas sums on lengths scaled to order one) against the double
+    sum: a helical filament with points scattered about it, at three length scales (a millimetre
+    wake's core parameter, a length^8, would underflow float32 unscaled)."""
+    rng = np.random.default_rng(5)
+    m = 2000
+    t = np.linspace(0.0, 12.0 * np.pi, m + 1)
+    nodes = np.stack([np.cos(t), np.sin(t), -0.04 * t]) * length_scale
+    a, b = np.ascontiguousarray(nodes[:, :-1]), np.ascontiguousarray(nodes[:, 1:])
+    pts = np.ascontiguousarray(0.5 * (a + b) + rng.normal(0.0, 0.03, a.shape) * length_scale)
+    g = np.full(m, 5.0) * length_scale
+    rc = np.full(m, 0.02 * length_scale)
+    ref = BACKEND.induced_velocity_soa(pts, a, b, g, rc, "vatistas")
+    for n_points in (pts.shape[1], 15):  # the parallel and the serial kernel
+        p = np.ascontiguousarray(pts[:, :n_points])
+        got = BACKEND.induced_velocity_soa(p, a, b, g, rc, "vatistas", precision="single")
+        assert got.dtype == np.float64 and np.all(np.isfinite(got))
+        err = np.max(np.abs(got - ref[:, :n_points])) / np.max(np.abs(ref))
+        assert err < 2e-5, err  # measured 4e-6
+    # the other cores ignore the setting (double precision)
+    same = BACKEND.induced_velocity_soa(pts, a, b, g, rc, "scully", precision="single")
+    assert np.array_equal(same, BACKEND.induced_velocity_soa(pts, a, b, g, rc, "scully"))
+
+
 def test_points_on_the_segment_line_and_nodes_are_finite_and_zero():
     a = np.array([[0.0, 0.0, 0.0]])
     b = np.array([[1.0, 0.0, 0.0]])

@@ -147,8 +147,14 @@ class CPUBackend:
         )
         return np.ascontiguousarray(u.T)
 
-    def induced_velocity_soa(self, points, seg_start, seg_end, gamma, core_radius, core_model="vatistas", out=None):
+    def induced_velocity_soa(self, points, seg_start, seg_end, gamma, core_radius, core_model="vatistas", out=None,
+                             precision="double"):
         """:meth:`induced_velocity` on structure-of-arrays inputs (no transposes), optionally in place.
+
+        With ``precision="single"`` and the Vatistas core the sum runs in float32
+        (``kernels.SINGLE_SUM_KERNELS``) on lengths scaled by the largest coordinate, so that the
+        core parameter (a length^8) stays far from float32's range limits; the result is returned
+        in float64. Other cores run in double precision.
 
         Parameters
         ----------
@@ -166,6 +172,8 @@ class CPUBackend:
             Core model (default ``"vatistas"``).
         out : numpy.ndarray, shape (3, n), optional
             Array to write the result into (allocated when None).
+        precision : {"double", "single"}, optional
+            Arithmetic of the sum (default "double"; ``FVMSettings.precision``).
 
         Returns
         -------
@@ -185,7 +193,23 @@ class CPUBackend:
         p = kernels.core_parameter(core_model, l2, core_radius)
         g = np.asarray(gamma, dtype=np.float64) / (4.0 * math.pi)
         g = np.ascontiguousarray(np.where(_degenerate(seg_start, seg_end, l2, points), 0.0, g))
-        table = kernels.SUM_KERNELS if n * seg_start.shape[1] >= kernels.PARALLEL_THRESHOLD else kernels.SERIAL_SUM_KERNELS
+        parallel = n * seg_start.shape[1] >= kernels.PARALLEL_THRESHOLD
+        if precision == "single" and core_model in kernels.SINGLE_SUM_KERNELS:
+            # lengths in units of L (the largest coordinate): velocity = Gamma/L x (scaled kernel)
+            scale = max(float(np.max(np.abs(points))), float(np.max(np.abs(seg_start))),
+                        float(np.max(np.abs(seg_end))), 1e-30)
+            f32 = lambda v, s: np.ascontiguousarray(v * (1.0 / s), dtype=np.float32)  # noqa: E731
+            u32 = np.empty((3, n), dtype=np.float32)
+            kernel = kernels.SINGLE_SUM_KERNELS[core_model][0 if parallel else 1]
+            kernel(
+                f32(points[0], scale), f32(points[1], scale), f32(points[2], scale),
+                f32(seg_start[0], scale), f32(seg_start[1], scale), f32(seg_start[2], scale),
+                f32(seg_end[0], scale), f32(seg_end[1], scale), f32(seg_end[2], scale),
+                f32(g, scale), f32(p, scale ** 8), u32[0], u32[1], u32[2],
+            )  # fmt: skip
+            out[:] = u32
+            return out
+        table = kernels.SUM_KERNELS if parallel else kernels.SERIAL_SUM_KERNELS
         table[core_model](
             points[0], points[1], points[2],
             seg_start[0], seg_start[1], seg_start[2],

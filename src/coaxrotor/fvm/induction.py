@@ -120,6 +120,7 @@ class WakeInduction:
         out = self.backend.induced_velocity_soa(
             np.ascontiguousarray(points.T), np.ascontiguousarray(starts.T), np.ascontiguousarray(ends.T),
             np.ascontiguousarray(gam), np.ascontiguousarray(cores), self.settings.core_model,
+            precision=self.settings.precision,
         ).T  # fmt: skip
         self.timings["biot_savart"] += time.perf_counter() - t0
         return out

@@ -86,6 +86,28 @@ def _bits_f64(typingctx, x):
 
 
 @intrinsic
+def _f32_bits(typingctx, x):
+    """Reinterpret a float32 as its int32 bit pattern (an LLVM bitcast); helper of :func:`rsqrt_single`."""
+    sig = types.int32(types.float32)
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], _llvm_ir.IntType(32))
+
+    return sig, codegen
+
+
+@intrinsic
+def _bits_f32(typingctx, x):
+    """Reinterpret an int32 bit pattern as a float32 (an LLVM bitcast); helper of :func:`rsqrt_single`."""
+    sig = types.float32(types.int32)
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], _llvm_ir.FloatType())
+
+    return sig, codegen
+
+
+@intrinsic
 def _prefer_wide_vectors_intrinsic(typingctx):
     """Mark the enclosing compiled function with LLVM's "prefer-vector-width"="512".
 
@@ -156,6 +178,132 @@ def rsqrt(x):
     e = 1.0 - x * y * y
     y = y + y * (e * (0.5 + e * 0.375))  # 3rd order: round-off level
     return y
+
+
+_RSQRT_MAGIC32 = np.int32(0x5F375A86)
+_F32_ONE = np.float32(1.0)
+_F32_HALF = np.float32(0.5)
+_F32_3_8 = np.float32(0.375)
+_F32_ZERO = np.float32(0.0)
+_TINY32 = np.float32(1e-37)
+
+
+@njit(inline="always", fastmath=True)
+def rsqrt_single(x):
+    """1/sqrt(x) for a float32 x > 0 without a hardware square root or division: the single-precision
+    magic constant 0x5F375A86 (Lomont 2003), one 3rd-order Householder step and one Newton step
+    (relative error below 1e-7, float32 round-off). Serves the single-precision Vatistas sums.
+
+    Parameters
+    ----------
+    x : numpy.float32
+        Positive, finite argument.
+
+    Returns
+    -------
+    numpy.float32
+        1/sqrt(x).
+    """
+    y = _bits_f32(_RSQRT_MAGIC32 - (_f32_bits(x) >> np.int32(1)))  # relative error < 3.5e-2
+    e = _F32_ONE - x * y * y
+    y = y + y * (e * (_F32_HALF + e * _F32_3_8))  # 3rd order: error ~ (5/16) e^3 < 1.4e-5
+    e = _F32_ONE - x * y * y
+    return y + y * (e * _F32_HALF)  # Newton: round-off level
+
+
+@njit(inline="always", fastmath=True)
+def _vatistas_single_term(x, y, z, ax, ay, az, bx, by, bz, g, p):
+    """One segment's velocity at (x, y, z) in float32: :func:`_segment_geometry` and
+    :func:`_core_vatistas` with float32 constants (helper of the single-precision Vatistas sums).
+    Returns (u, v, w)."""
+    r1x = x - ax
+    r1y = y - ay
+    r1z = z - az
+    r2x = x - bx
+    r2y = y - by
+    r2z = z - bz
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    c2 = cx * cx + cy * cy + cz * cz
+    s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY32
+    s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY32
+    i1 = rsqrt_single(s1)
+    i2 = rsqrt_single(s2)
+    d = r1x * r2x + r1y * r2y + r1z * r2z
+    l1l2 = s1 * i1 * s2 * i2
+    omc = c2 / (l1l2 + d) if d > _F32_ZERO else l1l2 - d
+    f = g * (i1 + i2) * omc * rsqrt_single(c2 * c2 + p + _TINY32)
+    return f * cx, f * cy, f * cz
+
+
+@njit(parallel=True, fastmath=True, error_model="numpy", cache=True)
+def _sum_vatistas_single(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
+    """:func:`_sum_vatistas` in single precision (float32 inputs and sums, lengths scaled to order
+    one by the caller, ``CPUBackend.induced_velocity_soa``), parallel over the points; serves
+    ``FVMSettings(precision="single")``: twice the SIMD lanes of the float64 kernel and a shorter
+    reciprocal square root. Writes into ``ux, uy, uz``.
+
+    Parameters
+    ----------
+    px, py, pz : numpy.ndarray of float32, shape (n,)
+        Target points (scaled).
+    ax, ay, az, bx, by, bz : numpy.ndarray of float32, shape (m,)
+        Segment start and end points (scaled).
+    g : numpy.ndarray of float32, shape (m,)
+        Gamma / (4 pi) (scaled).
+    p : numpy.ndarray of float32, shape (m,)
+        Core parameter of :func:`core_parameter` (scaled).
+    ux, uy, uz : numpy.ndarray of float32, shape (n,)
+        Output: induced velocity (scaled).
+    """
+    n = px.size
+    m = ax.size
+    for i in prange(n):
+        _prefer_wide_vectors()
+        x = px[i]
+        y = py[i]
+        z = pz[i]
+        su = _F32_ZERO
+        sv = _F32_ZERO
+        sw = _F32_ZERO
+        for j in range(m):
+            u, v, w = _vatistas_single_term(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j], g[j], p[j])
+            su += u
+            sv += v
+            sw += w
+        ux[i] = su
+        uy[i] = sv
+        uz[i] = sw
+
+
+@njit(fastmath=True, error_model="numpy", cache=True)
+def _sum_vatistas_single_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
+    """:func:`_sum_vatistas_single` on one thread (small sums, ``PARALLEL_THRESHOLD``); serves
+    ``CPUBackend.induced_velocity_soa``.
+
+    Parameters
+    ----------
+    px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz : numpy.ndarray of float32
+        As :func:`_sum_vatistas_single`.
+    """
+    n = px.size
+    m = ax.size
+    for i in range(n):
+        x = px[i]
+        y = py[i]
+        z = pz[i]
+        su = _F32_ZERO
+        sv = _F32_ZERO
+        sw = _F32_ZERO
+        for j in range(m):
+            u, v, w = _vatistas_single_term(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j], g[j], p[j])
+            su += u
+            sv += v
+            sw += w
+        ux[i] = su
+        uy[i] = sv
+        uz[i] = sw
 
 
 @njit(inline="always", fastmath=True)
@@ -684,6 +832,9 @@ SUM_KERNELS = {
     "rankine": _sum_rankine,
     "lamb-oseen": _sum_lamb_oseen,
 }
+#: single-precision sums (``FVMSettings(precision="single")``): the Vatistas core only, the
+#: default; the other cores run in double precision whatever the setting
+SINGLE_SUM_KERNELS = {"vatistas": (_sum_vatistas_single, _sum_vatistas_single_serial)}
 SERIAL_SUM_KERNELS = {
     "vatistas": _sum_vatistas_serial,
     "scully": _sum_scully_serial,

@@ -13,6 +13,7 @@ from .integrators import DEFAULT_PC2B_CONSTANT, INTEGRATORS, MARCHING_FRAMES
 
 ROOT_VORTEX_MODELS = ("centroid", "root", "none")
 NEAR_WAKE_MODELS = ("prescribed", "free")
+PRECISIONS = ("double", "single")
 
 
 @dataclass(frozen=True)
@@ -116,6 +117,12 @@ class FVMSettings:
         vortex radius is reported as the wake contraction; None: the coaxial separation, or 0.2 R
         for a single rotor.
     backend : Biot-Savart backend name (``coaxrotor.fvm.backend``; "cpu").
+    precision : arithmetic of the wake's Biot-Savart sums, "single" (default: float32 sums with the
+        Vatistas core, twice as fast; a sum's error is about 4e-6 of the largest velocity) or
+        "double". The blade influence matrices stay in double precision, and the other cores run in
+        double whatever this says. Chosen by comparison (docs/fvm.md, "Single precision"): on the
+        default Harrington rotor 1 coaxial hover the system CP moves by 0.3 %, less than the
+        double-precision run itself moves between its 21st and 30th revolution (0.7 %).
     keep_wake : store the final wake geometry in the result (default True).
     """
 
@@ -155,6 +162,7 @@ class FVMSettings:
     collective_limits: tuple[float, float] = (math.radians(-10.0), math.radians(40.0))
     contraction_plane_distance: float | None = None
     backend: str = "cpu"
+    precision: str = "single"
     keep_wake: bool = True
 
     def __post_init__(self):
@@ -207,6 +215,7 @@ class FVMSettings:
         if self.contraction_plane_distance is not None:
             positive("contraction_plane_distance", self.contraction_plane_distance)
         choice("backend", self.backend, tuple(BACKENDS))
+        choice("precision", self.precision, PRECISIONS)
         for name in ("far_wake_coarsening", "n_panels", "trailed_filaments", "averaging_revolutions",
                      "circulation_iterations"):  # whole numbers given as 4.0 (case files) are stored as int
             object.__setattr__(self, name, int(getattr(self, name)))
