@@ -107,6 +107,12 @@ def _degenerate(seg_start, seg_end, l2, points):
     return l2 <= (1e-9 * scale) ** 2 + 1e-300
 
 
+def _scaled_single(values: np.ndarray, scale: float) -> np.ndarray:
+    """``values / scale`` as a C-contiguous float32 array (rows of a (3, n) array stay rows); helper of
+    :meth:`CPUBackend.induced_velocity_soa` in single precision."""
+    return np.ascontiguousarray(values * (1.0 / scale), dtype=np.float32)
+
+
 class CPUBackend:
     """Numba kernels (:mod:`coaxrotor.fvm.kernels`), parallel over target points."""
 
@@ -198,14 +204,11 @@ class CPUBackend:
             # lengths in units of L (the largest coordinate): velocity = Gamma/L x (scaled kernel)
             scale = max(float(np.max(np.abs(points))), float(np.max(np.abs(seg_start))),
                         float(np.max(np.abs(seg_end))), 1e-30)
-            f32 = lambda v, s: np.ascontiguousarray(v * (1.0 / s), dtype=np.float32)  # noqa: E731
             u32 = np.empty((3, n), dtype=np.float32)
             kernel = kernels.SINGLE_SUM_KERNELS[core_model][0 if parallel else 1]
             kernel(
-                f32(points[0], scale), f32(points[1], scale), f32(points[2], scale),
-                f32(seg_start[0], scale), f32(seg_start[1], scale), f32(seg_start[2], scale),
-                f32(seg_end[0], scale), f32(seg_end[1], scale), f32(seg_end[2], scale),
-                f32(g, scale), f32(p, scale ** 8), u32[0], u32[1], u32[2],
+                *_scaled_single(points, scale), *_scaled_single(seg_start, scale), *_scaled_single(seg_end, scale),
+                _scaled_single(g, scale), _scaled_single(p, scale ** 8), u32[0], u32[1], u32[2],
             )  # fmt: skip
             out[:] = u32
             return out
