@@ -63,48 +63,32 @@ _TINY = 1e-300
 
 
 # --- bit casts (LLVM bitcast, vectorisable) -------------------------------------------------
-@intrinsic
-def _f64_bits(typingctx, x):
-    """Reinterpret a float64 as its int64 bit pattern (an LLVM bitcast); helper of :func:`rsqrt`."""
-    sig = types.int64(types.float64)
+def _bitcast(source, target, llvm_type, doc):
+    """An intrinsic that reinterprets a ``source`` scalar as the ``target`` type of the same width
+    (an LLVM bitcast to ``llvm_type()``); helper of :func:`rsqrt` and :func:`rsqrt_single`, whose
+    bit casts it makes."""
 
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], _llvm_ir.IntType(64))
+    @intrinsic
+    def cast(typingctx, x):
+        sig = target(source)
 
-    return sig, codegen
+        def codegen(context, builder, signature, args):
+            return builder.bitcast(args[0], llvm_type())
 
+        return sig, codegen
 
-@intrinsic
-def _bits_f64(typingctx, x):
-    """Reinterpret an int64 bit pattern as a float64 (an LLVM bitcast); helper of :func:`rsqrt`."""
-    sig = types.float64(types.int64)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], _llvm_ir.DoubleType())
-
-    return sig, codegen
+    cast.__doc__ = doc
+    return cast
 
 
-@intrinsic
-def _f32_bits(typingctx, x):
-    """Reinterpret a float32 as its int32 bit pattern (an LLVM bitcast); helper of :func:`rsqrt_single`."""
-    sig = types.int32(types.float32)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], _llvm_ir.IntType(32))
-
-    return sig, codegen
-
-
-@intrinsic
-def _bits_f32(typingctx, x):
-    """Reinterpret an int32 bit pattern as a float32 (an LLVM bitcast); helper of :func:`rsqrt_single`."""
-    sig = types.float32(types.int32)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], _llvm_ir.FloatType())
-
-    return sig, codegen
+_f64_bits = _bitcast(types.float64, types.int64, lambda: _llvm_ir.IntType(64),
+                     "Reinterpret a float64 as its int64 bit pattern; helper of :func:`rsqrt`.")
+_bits_f64 = _bitcast(types.int64, types.float64, lambda: _llvm_ir.DoubleType(),
+                     "Reinterpret an int64 bit pattern as a float64; helper of :func:`rsqrt`.")
+_f32_bits = _bitcast(types.float32, types.int32, lambda: _llvm_ir.IntType(32),
+                     "Reinterpret a float32 as its int32 bit pattern; helper of :func:`rsqrt_single`.")
+_bits_f32 = _bitcast(types.int32, types.float32, lambda: _llvm_ir.FloatType(),
+                     "Reinterpret an int32 bit pattern as a float32; helper of :func:`rsqrt_single`.")
 
 
 @intrinsic
@@ -237,6 +221,22 @@ def _vatistas_single_term(x, y, z, ax, ay, az, bx, by, bz, g, p):
     return f * cx, f * cy, f * cz
 
 
+@njit(inline="always", fastmath=True)
+def _vatistas_single_point(x, y, z, ax, ay, az, bx, by, bz, g, p):
+    """The float32 velocity sum at one point over every segment (:func:`_vatistas_single_term`);
+    helper of :func:`_sum_vatistas_single` and :func:`_sum_vatistas_single_serial`. Returns
+    (u, v, w)."""
+    su = _F32_ZERO
+    sv = _F32_ZERO
+    sw = _F32_ZERO
+    for j in range(ax.size):
+        u, v, w = _vatistas_single_term(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j], g[j], p[j])
+        su += u
+        sv += v
+        sw += w
+    return su, sv, sw
+
+
 @njit(parallel=True, fastmath=True, error_model="numpy", cache=True)
 def _sum_vatistas_single(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
     """:func:`_sum_vatistas` in single precision (float32 inputs and sums, lengths scaled to order
@@ -257,24 +257,9 @@ def _sum_vatistas_single(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
     ux, uy, uz : numpy.ndarray of float32, shape (n,)
         Output: induced velocity (scaled).
     """
-    n = px.size
-    m = ax.size
-    for i in prange(n):
+    for i in prange(px.size):
         _prefer_wide_vectors()
-        x = px[i]
-        y = py[i]
-        z = pz[i]
-        su = _F32_ZERO
-        sv = _F32_ZERO
-        sw = _F32_ZERO
-        for j in range(m):
-            u, v, w = _vatistas_single_term(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j], g[j], p[j])
-            su += u
-            sv += v
-            sw += w
-        ux[i] = su
-        uy[i] = sv
-        uz[i] = sw
+        ux[i], uy[i], uz[i] = _vatistas_single_point(px[i], py[i], pz[i], ax, ay, az, bx, by, bz, g, p)
 
 
 @njit(fastmath=True, error_model="numpy", cache=True)
@@ -287,23 +272,8 @@ def _sum_vatistas_single_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy
     px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz : numpy.ndarray of float32
         As :func:`_sum_vatistas_single`.
     """
-    n = px.size
-    m = ax.size
-    for i in range(n):
-        x = px[i]
-        y = py[i]
-        z = pz[i]
-        su = _F32_ZERO
-        sv = _F32_ZERO
-        sw = _F32_ZERO
-        for j in range(m):
-            u, v, w = _vatistas_single_term(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j], g[j], p[j])
-            su += u
-            sv += v
-            sw += w
-        ux[i] = su
-        uy[i] = sv
-        uz[i] = sw
+    for i in range(px.size):
+        ux[i], uy[i], uz[i] = _vatistas_single_point(px[i], py[i], pz[i], ax, ay, az, bx, by, bz, g, p)
 
 
 @njit(inline="always", fastmath=True)
