@@ -1282,8 +1282,11 @@ def analytic_only_kind(kind_type) -> bool:
     return isinstance(kind_type, types.Integer) and kind_type.bitwidth == 8
 
 
-# compiled as functions of their own (inlined, numba's IR check warns about the inlined callees'
-# variables), with the station kernels' value-safe fast-math flags and no reference counting
+# the overload of section_eval is compiled as a function of its own, with the station kernels'
+# value-safe fast-math flags and no reference counting: inlined into the general-form station
+# kernel, numba's IR check warns about the inlined callees' variables. The overloads of
+# section_bracket and section_eval_blended (the small-angle form's hot path) are inlined: a call
+# per evaluation cost the station loop about 15 %.
 _OVERLOAD_OPTIONS = {"fastmath": {"nnan", "ninf", "nsz"}, "_nrt": False}
 
 
@@ -1319,7 +1322,7 @@ def _eval_by_kind_typed(kind, params, blob, alpha, reynolds, mach):
     return any_kind
 
 
-@overload(_bracket_by_kind, jit_options=_OVERLOAD_OPTIONS)
+@overload(_bracket_by_kind, inline="always")
 def _bracket_by_kind_typed(kind, params, blob, reynolds, mach):
     """Typing of :func:`_bracket_by_kind` (serves :func:`section_bracket`): no bracket for an int8
     kind, else a table's (Re, M) bracket where the kind is a table."""
@@ -1335,7 +1338,7 @@ def _bracket_by_kind_typed(kind, params, blob, reynolds, mach):
     return any_kind
 
 
-@overload(_blended_by_kind, jit_options=_OVERLOAD_OPTIONS)
+@overload(_blended_by_kind, inline="always")
 def _blended_by_kind_typed(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
     """Typing of :func:`_blended_by_kind` (serves :func:`section_eval_blended`): the analytic model
     alone for an int8 kind, else the blended table interval or the section by its kind."""
@@ -1356,6 +1359,9 @@ def _blended_by_kind_typed(kind, params, blob, alpha, reynolds, mach, has_bracke
                 return cl, cd, dcl, dcd, b
             cl, cd, _, dcl, dcd = table_interp(params, blob, alpha, brk, False)
             return cl, cd, dcl, dcd, NO_BLEND
-        cl, cd, dcl, dcd = section_eval(kind, params, blob, alpha, reynolds, mach)
+        if kind == KIND_ANALYTIC:
+            cl, cd, dcl, dcd = analytic_eval(params, alpha, reynolds, mach)
+        else:
+            cl, cd, dcl, dcd = table_eval(params, blob, alpha, reynolds, mach)
         return cl, cd, dcl, dcd, NO_BLEND
     return any_kind
