@@ -1071,7 +1071,9 @@ def section_eval(kind, params, blob, alpha, reynolds, mach):
     tuple of float
         (cl, cd, dcl/dalpha, dcd/dalpha): coefficients [-] and derivatives [1/rad].
     """
-    return _eval_by_kind(kind, params, blob, alpha, reynolds, mach)
+    if kind == KIND_ANALYTIC:
+        return analytic_eval(params, alpha, reynolds, mach)
+    return table_eval(params, blob, alpha, reynolds, mach)
 
 
 @njit(cache=True, _nrt=False)
@@ -1261,13 +1263,14 @@ def post_stall_moment_many(a, cl, cd, ap, cmp_, clp, cdp, an, cmn, cln, cdn, cm)
 # ------------------------------------------------------------------------------------------------
 def analytic_only_kind(kind_type) -> bool:
     """Whether a section kind of numba type ``kind_type`` can only be analytic (used by the overloads
-    below, which serve :func:`section_eval`, :func:`section_bracket` and :func:`section_eval_blended`):
-    ``base.pack_sections``
-    stores the kinds of stations that are all analytic as int8 (tables make them int64), so the
-    kernels compiled for such a rotor leave out the table code (about 4.5 s of compilation on a
-    2-core machine, issue 14's first contact). Both types run the same source; the choice is made
-    while numba types the call (:func:`section_eval`, :func:`section_bracket`,
-    :func:`section_eval_blended`).
+    below, which serve :func:`section_bracket` and :func:`section_eval_blended`, the small-angle
+    BEMT's section calls): ``base.pack_sections`` stores the kinds of stations that are all
+    analytic as int8 (tables make them int64), so the small-angle kernels compiled for such a rotor
+    leave out the table code (about 4.5 s of compilation on a 2-core machine, issue 14's first
+    contact). Both types run the same source; the choice is made while numba types the call.
+    :func:`section_eval` (the general form, the free wake) dispatches on the kind's value and
+    compiles the table code for either type: routed through an overload it was either a call per
+    evaluation (the general-form solve 10 % slower) or, inlined, tripped numba's IR check.
 
     Parameters
     ----------
@@ -1282,20 +1285,6 @@ def analytic_only_kind(kind_type) -> bool:
     return isinstance(kind_type, types.Integer) and kind_type.bitwidth == 8
 
 
-# the overload of section_eval is compiled as a function of its own, with the station kernels'
-# value-safe fast-math flags and no reference counting: inlined into the general-form station
-# kernel, numba's IR check warns about the inlined callees' variables. The overloads of
-# section_bracket and section_eval_blended (the small-angle form's hot path) are inlined: a call
-# per evaluation cost the station loop about 15 %.
-_OVERLOAD_OPTIONS = {"fastmath": {"nnan", "ninf", "nsz"}, "_nrt": False}
-
-
-def _eval_by_kind(kind, params, blob, alpha, reynolds, mach):
-    """:func:`section_eval`'s dispatch on the kind; serves :func:`section_eval` (compiled code only;
-    the implementation is chosen by :func:`analytic_only_kind`)."""
-    raise NotImplementedError("compiled code only")
-
-
 def _bracket_by_kind(kind, params, blob, reynolds, mach):
     """The dispatch on the kind that serves :func:`section_bracket` (compiled code only)."""
     raise NotImplementedError("compiled code only")
@@ -1304,22 +1293,6 @@ def _bracket_by_kind(kind, params, blob, reynolds, mach):
 def _blended_by_kind(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
     """The dispatch on the kind that serves :func:`section_eval_blended` (compiled code only)."""
     raise NotImplementedError("compiled code only")
-
-
-@overload(_eval_by_kind, jit_options=_OVERLOAD_OPTIONS)
-def _eval_by_kind_typed(kind, params, blob, alpha, reynolds, mach):
-    """Typing of :func:`_eval_by_kind` (serves :func:`section_eval`): the analytic model alone for an
-    int8 kind, else the analytic model or the table by the kind's value."""
-    if analytic_only_kind(kind):
-        def analytic(kind, params, blob, alpha, reynolds, mach):
-            return analytic_eval(params, alpha, reynolds, mach)
-        return analytic
-
-    def any_kind(kind, params, blob, alpha, reynolds, mach):
-        if kind == KIND_ANALYTIC:
-            return analytic_eval(params, alpha, reynolds, mach)
-        return table_eval(params, blob, alpha, reynolds, mach)
-    return any_kind
 
 
 @overload(_bracket_by_kind, inline="always")
