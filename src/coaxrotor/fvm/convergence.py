@@ -19,7 +19,8 @@ Parameters (``levels`` defaults in :data:`DEFAULT_LEVELS`): any :class:`FVMSetti
 * ``free_wake_revolutions``: the far wake's length is kept (``wake_revolutions`` moves with it);
 * ``far_wake_revolutions``: the far wake's length, the free wake kept;
 * ``core_model``: the core models in turn (a model comparison, not a refinement);
-* ``squire_coefficient``: the core growth (Squire's a1).
+* ``squire_coefficient``: the core growth (Squire's a1);
+* ``precision``: the Biot-Savart sums in double, then single precision (the default's check).
 
 Every level is run with ``min_revolutions`` left to the settings (by default the wake's
 flush-through time), so a longer wake is also marched longer. Cases (:data:`CASES`):
@@ -55,6 +56,7 @@ DEFAULT_LEVELS = {
     "free_wake_revolutions": (2.0, 4.0, 6.0, 8.0),
     "far_wake_revolutions": (0.0, 2.0, 4.0, 8.0),
     "core_model": ("vatistas", "scully", "lamb-oseen", "rankine"),
+    "precision": ("double", "single"),
     "squire_coefficient": (2.0e-5, 6.5e-5, 2.0e-4),
     "core_age_offset": (15.0, 30.0, 60.0),
     "n_panels": (8, 12, 16, 24),
