@@ -20,18 +20,23 @@ from coaxrotor.fvm.filaments import curvature_self_induction
 BACKEND = CPUBackend()
 
 
-def test_rsqrt_matches_numpy_over_the_double_range():
-    x = np.logspace(-300, 300, 20001)
+def _elementwise(fn):
+    """A compiled loop applying the compiled scalar function ``fn`` to every element of an array."""
     from numba import njit
 
     @njit
     def many(v):
         out = np.empty_like(v)
         for i in range(v.size):
-            out[i] = kernels.rsqrt(v[i])
+            out[i] = fn(v[i])
         return out
 
-    rel = np.abs(many(x) * np.sqrt(x) - 1.0)
+    return many
+
+
+def test_rsqrt_matches_numpy_over_the_double_range():
+    x = np.logspace(-300, 300, 20001)
+    rel = np.abs(_elementwise(kernels.rsqrt)(x) * np.sqrt(x) - 1.0)
     assert rel.max() < 1e-15
 
 
@@ -78,18 +83,8 @@ def test_serial_and_parallel_kernels_agree():
 
 
 def test_single_precision_rsqrt_is_at_float32_round_off():
-    from numba import njit
-
     x = np.logspace(-36, 36, 20001).astype(np.float32)
-
-    @njit
-    def many(v):
-        out = np.empty_like(v)
-        for i in range(v.size):
-            out[i] = kernels.rsqrt_single(v[i])
-        return out
-
-    got = many(x)
+    got = _elementwise(kernels.rsqrt_single)(x)
     assert got.dtype == np.float32
     rel = np.abs(got.astype(np.float64) * np.sqrt(x.astype(np.float64)) - 1.0)
     assert rel.max() < 3e-7
