@@ -1332,9 +1332,6 @@ def _blended_by_kind_typed(kind, params, blob, alpha, reynolds, mach, has_bracke
                 return cl, cd, dcl, dcd, b
             cl, cd, _, dcl, dcd = table_interp(params, blob, alpha, brk, False)
             return cl, cd, dcl, dcd, NO_BLEND
-        if kind == KIND_ANALYTIC:
-            cl, cd, dcl, dcd = analytic_eval(params, alpha, reynolds, mach)
-        else:
-            cl, cd, dcl, dcd = table_eval(params, blob, alpha, reynolds, mach)
+        cl, cd, dcl, dcd = section_eval(kind, params, blob, alpha, reynolds, mach)
         return cl, cd, dcl, dcd, NO_BLEND
     return any_kind
