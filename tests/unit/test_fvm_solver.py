@@ -113,6 +113,31 @@ def test_single_rotor_trim_meets_the_target():
     assert res.rotor.collective > math.radians(5.0)
 
 
+def test_periodicity_compares_whole_averaging_windows():
+    """With loads averaged over A revolutions, a plain solve compares the mean of the last A
+    revolutions with the mean of the A before them: it cannot stop before 2 A revolutions, even
+    with a tolerance every run meets."""
+    for n_avg, first_stop in ((1, 2), (2, 4), (3, 6)):
+        st = FAST.replace(averaging_revolutions=n_avg, min_revolutions=1.0, max_revolutions=8.0, convergence_tolerance=1.0)
+        res = solve_fvm(Rotor(BLADE), OP, THETA, st)
+        assert res.converged and res.n_iterations == first_stop, (n_avg, res.message)
+        assert res.CT == pytest.approx(float(np.mean(res.rotor.CT_history[-n_avg:])), rel=2e-2)
+
+
+def test_trim_converges_on_the_averaged_loads_it_reports():
+    """The trim's residual is taken over the averaging window, and the window that meets it follows
+    the last control update by more than the settling revolutions; the reported loads (the mean
+    over that window) therefore meet the target as well."""
+    st = FAST.replace(max_revolutions=16.0, averaging_revolutions=2)
+    texts = []
+    res = trim_fvm(Rotor(BLADE), OP, 0.004, st, initial_collectives=math.radians(4.0),
+                   progress=lambda f, t: texts.append(t))
+    assert res.converged, res.message
+    assert any("over 2 revolutions" in t for t in texts)
+    assert res.CT == pytest.approx(0.004, rel=2.0 * st.trim_tolerance)
+    assert float(np.mean(res.rotor.CT_history[-2:])) == pytest.approx(0.004, rel=st.trim_tolerance)
+
+
 def test_unreachable_trim_is_reported_not_raised():
     st = FAST.replace(max_revolutions=8.0, collective_limits=(math.radians(-2.0), math.radians(6.0)))
     res = trim_fvm(Rotor(BLADE), OP, 0.02, st)
@@ -150,7 +175,7 @@ def test_minimum_revolutions_follow_the_wake_length():
     st = FVMSettings()
     assert st.min_revolutions is None
     assert st.effective_min_revolutions == math.ceil(st.wake_revolutions) + st.averaging_revolutions
-    assert FVMSettings(wake_revolutions=14.0).effective_min_revolutions == 15.0
+    assert FVMSettings(wake_revolutions=14.0).effective_min_revolutions == 14.0 + st.averaging_revolutions
     assert FVMSettings(min_revolutions=3.0).effective_min_revolutions == 3.0
     assert FVMSettings(max_revolutions=5.0).effective_min_revolutions == 5.0
 

@@ -11,7 +11,10 @@ From the shell::
     python -m coaxrotor.fvm.convergence trailed_filaments --case harrington-2-coaxial --levels 1 2 4 8
     python -m coaxrotor.fvm.convergence periodicity --case harrington-1-coaxial [--climb-ratio 0.05]
 
-(``periodicity``: :func:`periodicity_check`, the default stopping rule against a run twice as long.)
+    python -m coaxrotor.fvm.convergence averaging --case harrington-1-coaxial --revolutions 64
+
+(``periodicity``: :func:`periodicity_check`, the default stopping rule against a run twice as long;
+``averaging``: :func:`averaging_study`, the averaging window A replayed on one long march.)
 
 Parameters (``levels`` defaults in :data:`DEFAULT_LEVELS`): any :class:`FVMSettings` field, plus
 
@@ -253,6 +256,128 @@ def periodicity_check(case: str = "harrington-1-coaxial", thrust: float | None =
     return out
 
 
+def window_stop(histories: Sequence[np.ndarray], n_avg: int, tolerance: float, n_min: int) -> int | None:
+    """The revolution at which :func:`~coaxrotor.fvm.solver.solve_fvm`'s stopping rule stops a
+    march whose per-revolution CT of each rotor is ``histories`` (serves :func:`averaging_study`).
+
+    The rule: from revolution max(``n_min``, 2 ``n_avg``) on, stop when every rotor's CT averaged
+    over the last ``n_avg`` revolutions differs from its average over the ``n_avg`` before by less
+    than ``tolerance`` (relative).
+
+    Parameters
+    ----------
+    histories : sequence of numpy.ndarray
+        Each rotor's revolution-averaged CT, revolution 1 first.
+    n_avg : int
+        Revolutions per window (``averaging_revolutions``).
+    tolerance : float
+        ``convergence_tolerance`` [-].
+    n_min : int
+        ``effective_min_revolutions``.
+
+    Returns
+    -------
+    int or None
+        The stopping revolution (1-based), or None if the histories end first.
+    """
+    n_total = min(h.size for h in histories)
+    for n in range(max(n_min, 2 * n_avg), n_total + 1):
+        change = max(abs(h[n - n_avg:n].mean() - h[n - 2 * n_avg:n - n_avg].mean()) / max(abs(h[n - n_avg:n].mean()), 1e-6)
+                     for h in histories)  # fmt: skip
+        if change < tolerance:
+            return n
+    return None
+
+
+def averaging_study(levels: Sequence[int] = (1, 2, 3, 4, 5, 6, 8), case: str = "harrington-1-coaxial",
+                    thrust: float | None = None, settings: FVMSettings | None = None, collectives=None,
+                    revolutions: int = 64, climb_ratio: float = 0.0,
+                    printer: Callable[[str], None] | None = print) -> list[dict]:  # fmt: skip
+    """The averaging window A (``averaging_revolutions``) and its stopping rule, from one long march.
+
+    At fixed collectives the march does not depend on A (A only decides when a run stops and which
+    revolutions it averages), so one march of ``revolutions`` revolutions replays the stopping rule
+    exactly for every A (:func:`window_stop`, with ``min_revolutions`` = wake length + A), and for
+    the same run with its minimum doubled. Each level prints where the run stops, its CT and CP
+    (the mean over its last A revolutions) against the mean of the whole march after the wake's
+    flush-through time, and against the doubled run.
+
+    Parameters
+    ----------
+    levels : sequence of int, optional
+        The window lengths A tried [revolutions].
+    case : str, optional
+        A key of :data:`CASES` (default ``"harrington-1-coaxial"``).
+    thrust : float, optional
+        System CT [-] of the collectives' estimate (default: the case's first thrust).
+    settings : FVMSettings, optional
+        The base settings (default ``FVMSettings()``); its ``convergence_tolerance`` is the rule's.
+    collectives : float or tuple of float, optional
+        Fixed collectives [rad] (default: the uniform-inflow estimate for ``thrust``).
+    revolutions : int, optional
+        Length of the march [revolutions] (default 64).
+    climb_ratio : float, optional
+        lambda_inf = V / (Omega R) [-] (default 0, hover).
+    printer : callable or None, optional
+        Called with each line of output (default ``print``; None: silent).
+
+    Returns
+    -------
+    list of dict
+        One per A: level, stop and stop_doubled (revolutions or None), CT, CP (of the run),
+        dCT_long, dCP_long (relative to the long-run mean), dCT_doubled, dCP_doubled (NaN where a
+        run does not stop within the march).
+    """
+    system, op, thrusts = case_system(case, climb_ratio)
+    target = float(thrust) if thrust is not None else thrusts[0]
+    base = settings if settings is not None else FVMSettings()
+    if collectives is None:
+        collectives = _collective_guess(system, op, target)
+    st = base.replace(min_revolutions=float(revolutions), max_revolutions=float(revolutions))
+    t0 = time.perf_counter()
+    sol = solve_fvm(system, op, collectives, st)
+    ct_rot = [np.asarray(r.CT_history) for r in sol.rotors]
+    ct = np.sum(ct_rot, axis=0)
+    cp = np.sum([np.asarray(r.CQ_history) for r in sol.rotors], axis=0)
+    flush = int(math.ceil(base.wake_revolutions))
+    long_ct, long_cp = float(ct[flush:].mean()), float(cp[flush:].mean())
+    if printer is not None:
+        printer(f"averaging window: {case}, {f'climb ratio {climb_ratio:g}' if climb_ratio else 'hover'}, fixed "
+                f"collectives {np.round(np.degrees(np.atleast_1d(collectives)), 3).tolist()} deg, one march of "
+                f"{ct.size} revolutions ({time.perf_counter() - t0:.0f} s; {sol.message})")
+        printer(f"  revolution to revolution after {flush}: CT wanders by {ct[flush:].std() / long_ct:.2%}, CP by "
+                f"{cp[flush:].std() / long_cp:.2%} (standard deviation); mean CT {long_ct:.6f}, CP {long_cp:.6e}")
+    rows = []
+    for n_avg in levels:
+        n_avg = int(n_avg)
+        n_min = flush + n_avg
+        stop = window_stop(ct_rot, n_avg, base.convergence_tolerance, n_min)
+        stop2 = window_stop(ct_rot, n_avg, base.convergence_tolerance, 2 * n_min)
+        row = dict(level=n_avg, stop=stop, stop_doubled=stop2, CT=float("nan"), CP=float("nan"), dCT_long=float("nan"),
+                   dCP_long=float("nan"), dCT_doubled=float("nan"), dCP_doubled=float("nan"))  # fmt: skip
+        if stop is not None:
+            row["CT"], row["CP"] = float(ct[stop - n_avg:stop].mean()), float(cp[stop - n_avg:stop].mean())
+            row["dCT_long"], row["dCP_long"] = row["CT"] / long_ct - 1.0, row["CP"] / long_cp - 1.0
+            if stop2 is not None:
+                row["dCT_doubled"] = float(ct[stop2 - n_avg:stop2].mean()) / row["CT"] - 1.0
+                row["dCP_doubled"] = float(cp[stop2 - n_avg:stop2].mean()) / row["CP"] - 1.0
+        rows.append(row)
+    if printer is not None:
+        printer(f"| A | stops at | CT | CP | CT to long-run mean | CP to long-run mean | doubled run stops at | "
+                f"CT to doubled | CP to doubled |")
+        printer("|---|---|---|---|---|---|---|---|---|")
+
+        def pct(v):
+            return "" if math.isnan(v) else f"{100 * v:+.2f} %"
+
+        for r in rows:
+            printer(f"| {r['level']} | {r['stop'] or 'not within the march'} | "
+                    + (f"{r['CT']:.6f} | {r['CP']:.4e} | " if r["stop"] else " | | ")
+                    + f"{pct(r['dCT_long'])} | {pct(r['dCP_long'])} | {r['stop_doubled'] or '-'} | "
+                    f"{pct(r['dCT_doubled'])} | {pct(r['dCP_doubled'])} |")
+    return rows
+
+
 def format_table(parameter: str, rows: list[dict], mode: str = "fixed") -> list[str]:
     """Return a Markdown table of a study's rows.
 
@@ -304,7 +429,7 @@ def conv_number(text: str):
 
 
 def main(argv=None):
-    """The command line ``python -m coaxrotor.fvm.convergence PARAMETER|periodicity [options]``.
+    """The command line ``python -m coaxrotor.fvm.convergence PARAMETER|periodicity|averaging [options]``.
 
     Parameters
     ----------
@@ -321,6 +446,7 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="start from FVMSettings.quick()")
     ap.add_argument("--set", nargs="*", default=(), metavar="FIELD=VALUE", help="base settings changes")
     ap.add_argument("--climb-ratio", type=float, default=0.0)
+    ap.add_argument("--revolutions", type=int, default=64, help="length of the march of the averaging study")
     a = ap.parse_args(argv)
     levels = None if a.levels is None else [conv_number(x) for x in a.levels]
     base = FVMSettings.quick() if a.quick else FVMSettings()
@@ -336,6 +462,8 @@ def main(argv=None):
         coll = coll[0] if len(coll) == 1 else coll
     if a.parameter == "periodicity":
         periodicity_check(a.case, a.thrust, a.mode, base, a.climb_ratio, coll)
+    elif a.parameter == "averaging":
+        averaging_study(levels or (1, 2, 3, 4, 5, 6, 8), a.case, a.thrust, base, coll, a.revolutions, a.climb_ratio)
     else:
         convergence_study(a.parameter, levels, a.case, a.thrust, a.mode, base, coll, climb_ratio=a.climb_ratio)
 

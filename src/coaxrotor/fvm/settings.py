@@ -88,9 +88,14 @@ class FVMSettings:
         to bias the loads (``effective_min_revolutions``). A number overrides it (the quick preset
         uses 3, which is not periodic to 0.5 %).
     max_revolutions : the most revolutions a solve (or each trim target) may take (default 40).
-    convergence_tolerance : a plain solve stops when every rotor's revolution-averaged CT changes by
-        less than this fraction between consecutive revolutions (default 2e-3).
-    averaging_revolutions : revolutions averaged for the reported loads (default 1).
+    averaging_revolutions : A, the revolutions averaged for the reported loads and for the trim's
+        residuals (default 4). A coaxial free wake is not periodic: at the defaults its revolution
+        averages wander by 0.5 % in CT and 1.2 % in the torque imbalance, slowly (over 5-10
+        revolutions), so one revolution's loads are a sample, not the answer (docs/fvm.md,
+        "Periodicity": A = 4 with the tolerance below reproduces a run twice as long within 0.2 %).
+    convergence_tolerance : a plain solve stops when every rotor's CT averaged over the last A
+        revolutions differs by less than this fraction from its average over the A revolutions
+        before (default 5e-3; so never before 2 A revolutions).
     circulation_iterations, circulation_tolerance, circulation_relaxation : the circulation
         (decambering) iteration that couples the Weissinger-L solution to the section data; the
         tolerance is on |cl_section - cl_circulation| (default 30, 1e-4, 1.0).
@@ -101,8 +106,9 @@ class FVMSettings:
         target CT, torque imbalance over the mean rotor CQ; default 3e-3: a free wake is not exactly
         periodic, its revolution averages wander by a few tenths of a percent).
     trim_thrust_floor, trim_torque_floor : absolute tolerances on CT and on CQ_u - CQ_l below which
-        a residual counts as met whatever the relative tolerance says (defaults 1.5e-5 and 1e-6, the
-        size of the revolution-to-revolution wander of the loads at low thrust).
+        a residual counts as met whatever the relative tolerance says (defaults 1.5e-5 and 2e-6: the
+        wander of A-revolution averages; on Harrington rotor 1 coaxial at CT 0.004 the 4-revolution
+        means of CT wander by 1.3e-5 (one standard deviation) and of CQ_u - CQ_l by 1.1e-6).
     trim_start_revolution : revolutions simulated before the first control update (default 2).
     trim_settle_revolutions : revolutions the wake is left to settle after a control update before
         the next one (default 1).
@@ -147,14 +153,14 @@ class FVMSettings:
     marching_frame: str = "rotating"
     min_revolutions: float | None = None
     max_revolutions: float = 40.0
-    convergence_tolerance: float = 2e-3
-    averaging_revolutions: int = 1
+    convergence_tolerance: float = 5e-3
+    averaging_revolutions: int = 4
     circulation_iterations: int = 30
     circulation_tolerance: float = 1e-4
     circulation_relaxation: float = 1.0
     trim_tolerance: float = 3e-3
     trim_thrust_floor: float = 1.5e-5
-    trim_torque_floor: float = 1e-6
+    trim_torque_floor: float = 2e-6
     trim_start_revolution: float = 2.0
     trim_settle_revolutions: float = 1.0
     jacobian_step: float = math.radians(0.25)
@@ -238,7 +244,8 @@ class FVMSettings:
         """Coarse settings for fast figures and tests, NOT converged: 15 deg steps, 6 revolutions
         of wake (4 free), 12 panels, 2 trailed filaments per blade (the default 4; see the
         convergence tables in docs/fvm.md: 2 filaments give about 20 % less thrust at fixed pitch
-        on Harrington rotor 2), at least 3 revolutions (not the wake's flush-through time).
+        on Harrington rotor 2), at least 3 revolutions (not the wake's flush-through time), the loads of the last
+        revolution alone (not averaged).
 
         Parameters
         ----------
@@ -258,6 +265,7 @@ class FVMSettings:
             n_panels=12,
             min_revolutions=3.0,
             max_revolutions=24.0,
+            averaging_revolutions=1,
             convergence_tolerance=4e-3,
             trim_tolerance=5e-3,
         )

@@ -74,6 +74,10 @@ Progress = Callable[[float, str], None]
 #: a revolution-averaged |CT| above this (or a marker speed above DIVERGED_SPEED_RATIO tip speeds)
 #: marks a diverged wake
 DIVERGED_CT = 1.0
+# a trim residual below this many trim tolerances, measured over fewer revolutions than the
+# averaging window, may be the free wake's revolution-to-revolution wander: the trim averages
+# more revolutions before it updates the collectives on it (_trim_loop)
+TRIM_WANDER_FACTOR = 3.0
 
 
 def _entries(system, collectives) -> tuple[list[RotorEntry], tuple[float, ...]]:
@@ -176,6 +180,14 @@ class _March:
         self.state = self.state.replace(far_wake_speed=v_far)
         return tot
 
+    def window_totals(self, n: int, skip: int = 0):
+        """Per-rotor (CT, CQ) averaged over ``n`` revolutions, ending ``skip`` revolutions before the
+        last one (every revolution has the same number of levels, so this is the mean over the levels)."""
+        end = len(self.revolution_totals) - skip
+        window = self.revolution_totals[max(0, end - n):end]
+        return [(float(np.mean([t[i][0] for t in window])), float(np.mean([t[i][1] for t in window])))
+                for i in range(len(window[0]))]
+
     def finish(self):
         """Accept and record the last level (its corrected geometry has not been evaluated yet)."""
         accepted = self.problem.derivative(self.state, True)
@@ -255,10 +267,12 @@ def solve_fvm(rotor, operating: OperatingPoint, collectives, settings: FVMSettin
               progress: Progress | None = None) -> FVMSolution:  # fmt: skip
     """Free-vortex wake solution at fixed collective pitch.
 
-    The wake is marched from a prescribed helix until every rotor's revolution-averaged CT changes
-    by less than ``settings.convergence_tolerance`` (relative) between consecutive revolutions,
-    after at least ``min_revolutions`` and at most ``max_revolutions``. A wake that diverges gives
-    ``converged=False`` with the reason, never an exception.
+    The wake is marched from a prescribed helix until every rotor's CT averaged over the last
+    ``settings.averaging_revolutions`` (A) revolutions differs by less than
+    ``settings.convergence_tolerance`` (relative) from its average over the A revolutions before
+    (the free wake of a coaxial wanders slowly from revolution to revolution; one revolution is a
+    sample of it), after at least ``effective_min_revolutions`` and at most ``max_revolutions``.
+    A wake that diverges gives ``converged=False`` with the reason, never an exception.
 
     Parameters
     ----------
@@ -295,11 +309,12 @@ def solve_fvm(rotor, operating: OperatingPoint, collectives, settings: FVMSettin
         n_min = int(math.ceil(settings.effective_min_revolutions))
         change = float("inf")
         converged = False
+        n_avg = settings.averaging_revolutions
         for rev in range(1, n_max + 1):
             tot = march.revolution()
-            if rev >= 2:
-                prev = march.revolution_totals[-2]
-                change = max(abs(t[0] - q[0]) / max(abs(t[0]), 1e-6) for t, q in zip(tot, prev))
+            if rev >= 2 * n_avg:  # the last averaging window against the one before it
+                last, prev = march.window_totals(n_avg), march.window_totals(n_avg, skip=n_avg)
+                change = max(abs(t[0] - q[0]) / max(abs(t[0]), 1e-6) for t, q in zip(last, prev))
             if progress is not None:
                 progress(rev / n_max, f"revolution {rev}: CT = {sum(t[0] for t in tot):.5f}, change {change:.2e}")
             if rev >= n_min and change < settings.convergence_tolerance:
@@ -326,13 +341,17 @@ def trim_fvm(rotor, operating: OperatingPoint, target_CT: float, settings: FVMSe
     CQ_u = CQ_l (the paper's trim: "requirements for torque balance CQu - CQl = 0 at a net system
     thrust CTu + CTl = CW were imposed by finding a trim Jacobian and iterating the controls").
 
-    After ``trim_start_revolution`` revolutions, and then every ``trim_settle_revolutions``, the
-    revolution-averaged residuals F = (CT - target, CQ_u - CQ_l) update the collectives by a Newton
-    step theta <- theta - J^-1 F, limited to ``max_collective_step``. J is the frozen-wake Jacobian
-    (blade circulation re-solved with perturbed collectives, wake and filament strengths fixed),
-    which over-estimates the slope (the inflow does not respond), so the steps are under-relaxed.
-    Converged when both residuals are within ``trim_tolerance`` (relative to the target CT and to the
-    mean rotor CQ) on a revolution that does not follow an update directly. A target outside
+    After ``trim_start_revolution`` revolutions, and then at most every ``trim_settle_revolutions``,
+    the residuals F = (CT - target, CQ_u - CQ_l) of the loads averaged over the revolutions flown
+    since the last update (at most ``averaging_revolutions``, A) update the collectives by a Newton
+    step theta <- theta - J^-1 F, limited to ``max_collective_step``; a residual within a few
+    tolerances over fewer than A revolutions waits for more (it may be the wake's wander). J is the
+    frozen-wake Jacobian (blade circulation re-solved with perturbed collectives, wake and filament
+    strengths fixed), which over-estimates the slope (the inflow does not respond), so the steps are
+    under-relaxed. Converged when both residuals are within ``trim_tolerance`` (relative to the
+    target CT and to the mean rotor CQ, with the absolute floors ``trim_thrust_floor`` and
+    ``trim_torque_floor``) over A revolutions that all follow the last update by more than
+    ``trim_settle_revolutions``: the window the result reports. A target outside
     ``collective_limits``, a wake that diverges or ``max_revolutions`` give converged=False with
     the reason (and the loads of the last revolution, never NaN unless the wake diverged before the
     first revolution).
@@ -412,6 +431,7 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
     for n_target, target in enumerate(targets):
         t0 = time.perf_counter()
         rev0 = len(march.revolution_totals)
+        moved = False
         if n_target > 0 and jac is not None:
             theta = march.collectives
             f = _trim_residual(march.revolution_totals[-1], target, coax)
@@ -419,6 +439,7 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
             if step is not None:
                 lo, hi = settings.collective_limits
                 march.set_collectives(np.clip(theta + step, lo, hi))
+                moved = True
 
         def report(fraction, text, n_target=n_target):
             if progress is not None:
@@ -426,7 +447,7 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
 
         try:
             converged, message, residual, n_updates, jac = _trim_loop(
-                problem, march, target, settings, coax, report, first=(n_target == 0), jac=jac
+                problem, march, target, settings, coax, report, first=(n_target == 0), jac=jac, moved=moved
             )
             march.finish()
         except WakeDiverged as exc:
@@ -442,38 +463,57 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
     return out
 
 
-def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=None):
-    """March and update the collectives until the target is met; see :func:`trim_fvm`."""
+def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=None, moved=False):
+    """March and update the collectives until the target is met; see :func:`trim_fvm`.
+
+    The residual is taken from the loads averaged over the revolutions flown since the last
+    control update, at most ``averaging_revolutions`` of them (the window the result reports).
+    Converged when that average is within ``trim_tolerance`` over ``averaging_revolutions``
+    revolutions that all follow the last update by more than ``trim_settle_revolutions``. A
+    residual within ``TRIM_WANDER_FACTOR`` tolerances measured over a shorter window may be the
+    wake's revolution-to-revolution wander, so the march averages more revolutions before it acts
+    on it; a larger residual updates the collectives at once. ``moved``: the collectives were just
+    changed (a sweep's extrapolation to this target), so the first revolutions are a transient.
+    """
     lo, hi = settings.collective_limits
     n_updates = 0
-    last_update_rev = -10**9
+    settle = max(1, int(round(settings.trim_settle_revolutions)))
+    # revolutions of this target flown before the current collectives were set (none to settle
+    # from at the start of a march, whose transient effective_min_revolutions covers)
+    last_update_rev = 0 if moved else -settle
     residual = float("inf")
     n_max = int(math.ceil(settings.max_revolutions))
-    settle = max(1, int(round(settings.trim_settle_revolutions)))
+    n_avg = settings.averaging_revolutions
     start_rev = int(math.ceil(settings.trim_start_revolution)) if first else 1
     # a trimmed result must be periodic too: the first target converges only once the starting
     # wake has been flushed (settings.effective_min_revolutions)
     n_min = int(math.ceil(settings.effective_min_revolutions)) if first else 1
+    tol = settings.trim_tolerance
     for rev in range(1, n_max + 1):
         tot = march.revolution()
         ct = sum(t[0] for t in tot)
-        f = _trim_residual(tot, target, coax)
-        cq_ref = max(np.mean([abs(t[1]) for t in tot]), 1e-8)
+        since_update = rev - last_update_rev  # revolutions flown at the current collectives
+        n_window = min(n_avg, since_update, rev)
+        window = march.window_totals(n_window)
+        f = _trim_residual(window, target, coax)
+        cq_ref = max(np.mean([abs(t[1]) for t in window]), 1e-8)
         # relative residuals, with absolute floors at the level the revolution averages of a free
         # wake wander by (a residual below its floor counts as met)
-        tol = settings.trim_tolerance
         ct_scale = max(target, settings.trim_thrust_floor / tol)
         cq_scale = max(cq_ref, settings.trim_torque_floor / tol)
         scaled = np.array([f[0] / ct_scale] + ([f[1] / cq_scale] if coax else []))
         residual = float(np.max(np.abs(scaled)))
-        report(rev / n_max, f"revolution {rev}: CT = {ct:.5f} (target {target:.5f}), residual {residual:.2e}")
-        # the revolution right after an update carries its transient; converge on later ones
-        clean = rev > last_update_rev + settle
-        if residual < settings.trim_tolerance and rev >= start_rev:
+        report(rev / n_max, f"revolution {rev}: CT = {ct:.5f} (target {target:.5f}), residual {residual:.2e}"
+               + (f" over {n_window} revolutions" if n_avg > 1 else ""))
+        # revolutions right after an update carry its transient; converge on a window of later ones
+        clean = since_update - settle >= n_avg
+        if rev < start_rev:
+            continue
+        if residual < tol:
             if clean and rev >= n_min:
                 return True, f"trimmed to {residual:.1e} after {rev} revolutions and {n_updates} control updates", residual, n_updates, jac
             continue
-        if rev < start_rev or rev - last_update_rev < settle:
+        if since_update < settle or (since_update < n_avg and residual < TRIM_WANDER_FACTOR * tol):
             continue
         theta = march.collectives
         if jac is None or n_updates % 4 == 0:
