@@ -414,7 +414,7 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
         raise InputError("target_CT", targets, "positive thrust coefficients")
     coax = isinstance(rotor, CoaxialRotor)
     if initial_collectives is None:
-        initial_collectives = _collective_guess(rotor, operating, targets[0])
+        initial_collectives = _trim_start(rotor, operating, targets[0])
         # a guess outside the trim's own limits (an extreme target) starts at the nearest limit
         lo_hi = (settings if isinstance(settings, FVMSettings) else FVMSettings()).collective_limits
         initial_collectives = (tuple(float(np.clip(c, *lo_hi)) for c in initial_collectives)
@@ -554,6 +554,29 @@ def _frozen_jacobian(problem: RotorWakeProblem, march: _March, theta, step, coax
         pert = problem.instantaneous_totals(state, th)
         cols.append((_trim_residual(pert, 0.0, coax) - _trim_residual(base, 0.0, coax)) / step)
     return np.array(cols).T
+
+
+def _trim_start(rotor, operating, target):
+    """The collective(s) [rad] a free-wake trim starts from: the BEMT trimmed to the same target
+    (the paper's settings; a coaxial with torque balance), which carries the inflow's response to
+    the collective that the frozen-wake Jacobian lacks, so the march starts near its answer
+    instead of from a momentum estimate that can be degrees off (on Harrington rotor 2 at
+    CT = 0.001 it gave negative thrust). Where the BEMT trim fails, the uniform-inflow estimate
+    (:func:`_collective_guess`)."""
+    from ..trim import trim_coaxial, trim_rotor
+
+    try:
+        if isinstance(rotor, CoaxialRotor):
+            res = trim_coaxial(rotor, operating, target, "torque-balance")
+            if res.converged:
+                return (float(res.upper.collective), float(res.lower.collective))
+        else:
+            res = trim_rotor(rotor, operating, target)
+            if res.converged:
+                return float(res.collective)
+    except InputError:
+        pass
+    return _collective_guess(rotor, operating, target)
 
 
 def _collective_guess(rotor, operating, target):
