@@ -252,3 +252,13 @@ def test_settings_from_a_case_table():
         FVMSettings.from_mapping({"azimuth_stepp": 0.1})
     with pytest.raises(InputError):
         FVMSettings.from_mapping({"azimuth_step": 0.1, "azimuth_step_deg": 5.0})
+
+
+def test_a_trim_stopped_by_the_revolution_limit_says_why():
+    """A trim whose last window met the tolerance but followed an update too closely is not
+    converged, and its message says so instead of quoting a residual below the tolerance alone."""
+    st = FAST.replace(max_revolutions=3.0, min_revolutions=1.0, averaging_revolutions=3, trim_tolerance=0.5)
+    res = trim_fvm(Rotor(BLADE), OP, 0.004, st, initial_collectives=math.radians(4.0))
+    assert not res.converged
+    assert "not converged after 3 revolutions" in res.message
+    assert ("within the tolerance" in res.message) == (res.residual < st.trim_tolerance), res.message

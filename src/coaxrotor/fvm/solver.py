@@ -532,7 +532,12 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
         march.set_collectives(new)
         n_updates += 1
         last_update_rev = rev
-    return False, f"trim not converged after {n_max} revolutions (residual {residual:.2e})", residual, n_updates, jac
+    if residual < tol:  # met on the last window, but that window was too short or too early
+        why = (f"residual {residual:.2e} within the tolerance {tol:g}, but only {max(0, since_update - settle)} "
+               f"revolution(s) flown since the last control update had settled, where {n_avg} are averaged")
+    else:
+        why = f"residual {residual:.2e} above the tolerance {tol:g}"
+    return False, f"trim not converged after {n_max} revolutions ({why})", residual, n_updates, jac
 
 
 def _trim_residual(tot, target, coax):
