@@ -17,6 +17,7 @@ from coaxrotor.fvm import FVMSettings, trim_sweep_fvm
 
 SETS = {  # (rotor number, configuration, rotors running)
     "rotor 1 coaxial": (1, "coaxial", "upper+lower"),
+    "rotor 1 upper": (1, "single", "upper only"),
     "rotor 1 single": (1, "single", "lower only"),
     "rotor 2 coaxial": (2, "coaxial", "upper+lower"),
     "rotor 2 single": (2, "single", "lower only"),
@@ -26,7 +27,7 @@ SETS = {  # (rotor number, configuration, rotors running)
 def _compare(name, settings, every=None, min_ct=0.0012):
     number, config, running = SETS[name]
     co = harrington_rotor(number, "best")
-    system = co if config == "coaxial" else co.lower
+    system = co if config == "coaxial" else (co.upper if running == "upper only" else co.lower)
     pts = sorted(
         (m for m in usable_measurements(number) if m.configuration == config and m.rotors_running == running
          and m.CT > min_ct), key=lambda m: m.CT)  # fmt: skip
@@ -47,7 +48,7 @@ def _compare(name, settings, every=None, min_ct=0.0012):
     return rms, sols
 
 
-@pytest.mark.parametrize("name,limit", [("rotor 1 coaxial", 0.08), ("rotor 1 single", 0.08),
+@pytest.mark.parametrize("name,limit", [("rotor 1 coaxial", 0.08), ("rotor 1 upper", 0.08), ("rotor 1 single", 0.08),
                                         ("rotor 2 coaxial", 0.15), ("rotor 2 single", 0.08)])  # fmt: skip
 def test_ct_cp_quick(name, limit):
     rms, sols = _compare(name, FVMSettings.quick(), every=3)
@@ -55,7 +56,7 @@ def test_ct_cp_quick(name, limit):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name,limit", [("rotor 1 coaxial", 0.07), ("rotor 1 single", 0.07),
+@pytest.mark.parametrize("name,limit", [("rotor 1 coaxial", 0.07), ("rotor 1 upper", 0.05), ("rotor 1 single", 0.07),
                                         ("rotor 2 coaxial", 0.15), ("rotor 2 single", 0.07)])  # fmt: skip
 def test_ct_cp_full(name, limit):
     rms, _ = _compare(name, FVMSettings(), min_ct=0.0008)
