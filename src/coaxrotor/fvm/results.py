@@ -2,8 +2,8 @@
 
 Conventions (docs/theory.md): every coefficient uses ONE rotor's disk area A = pi R^2 and its tip
 speed Omega R; CT = T / (rho A (Omega R)^2), CQ = Q / (rho A (Omega R)^2 R), CP = CQ in coefficient
-form. Spanwise distributions are per unit r = y/R and are time averages over the last revolution
-(``averaging_revolutions`` of the settings) and over the blades of each rotor.
+form. Spanwise distributions are per unit r = y/R and are time averages over the last
+``averaging_revolutions`` revolutions of the settings (4 by default) and over the blades of each rotor.
 """
 
 from __future__ import annotations
@@ -74,7 +74,7 @@ class WakeGeometry:
 
 @dataclass(frozen=True)
 class FVMRotorResult:
-    """One rotor of a free-vortex-wake solution (time averaged over the last revolution).
+    """One rotor of a free-vortex-wake solution (time averaged over the last ``averaging_revolutions``).
 
     Parameters
     ----------

@@ -353,7 +353,7 @@ def trim_fvm(rotor, operating: OperatingPoint, target_CT: float, settings: FVMSe
     ``trim_torque_floor``) over A revolutions that all follow the last update by more than
     ``trim_settle_revolutions``: the window the result reports. A target outside
     ``collective_limits``, a wake that diverges or ``max_revolutions`` give converged=False with
-    the reason (and the loads of the last revolution, never NaN unless the wake diverged before the
+    the reason (and the loads of the last averaging window, never NaN unless the wake diverged before the
     first revolution).
 
     Parameters
