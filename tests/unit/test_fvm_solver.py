@@ -262,3 +262,12 @@ def test_a_trim_stopped_by_the_revolution_limit_says_why():
     assert not res.converged
     assert "not converged after 3 revolutions" in res.message
     assert ("within the tolerance" in res.message) == (res.residual < st.trim_tolerance), res.message
+
+
+def test_a_run_shorter_than_two_windows_reports_a_finite_change():
+    """max_revolutions below two averaging windows: not converged, and the residual is the change
+    between the shorter windows that fit (a number, not inf), with the reason in the message."""
+    res = solve_fvm(Rotor(BLADE), OP, THETA, FAST.replace(averaging_revolutions=4, min_revolutions=1.0,
+                                                          max_revolutions=3.0))  # fmt: skip
+    assert not res.converged and math.isfinite(res.residual)
+    assert "8 revolutions are needed" in res.message, res.message

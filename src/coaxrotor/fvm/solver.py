@@ -323,10 +323,19 @@ def solve_fvm(rotor, operating: OperatingPoint, collectives, settings: FVMSettin
         march.finish()
     except WakeDiverged as exc:
         return _failed(problem, settings, f"wake diverged: {exc}", march=march)
+    n_revs = len(march.revolution_totals)
+    short = ""
+    if not converged and not math.isfinite(change) and n_revs >= 2:
+        # fewer revolutions than two averaging windows: the change between the shorter windows that
+        # fit, so that the residual is a number (the run cannot have converged)
+        k = min(n_avg, n_revs // 2)
+        last, prev = march.window_totals(k), march.window_totals(k, skip=k)
+        change = max(abs(t[0] - q[0]) / max(abs(t[0]), 1e-6) for t, q in zip(last, prev))
+        short = f", over {k}-revolution windows: {2 * n_avg} revolutions are needed to compare two averaging windows"
     message = (
-        f"periodic to {change:.1e} after {len(march.revolution_totals)} revolutions"
+        f"periodic to {change:.1e} after {n_revs} revolutions"
         if converged
-        else f"not periodic after {len(march.revolution_totals)} revolutions (last CT change {change:.2e})"
+        else f"not periodic after {n_revs} revolutions (last CT change {change:.2e}{short})"
     )
     if progress is not None:
         progress(1.0, message)
