@@ -43,7 +43,7 @@ import numpy as np
 
 from .._validation import InputError, choice
 from .settings import FVMSettings
-from .solver import _collective_guess, solve_fvm, trim_fvm
+from .solver import _collective_guess, solve_fvm, trim_fvm, window_change
 
 #: case name -> (Harrington rotor number, coaxial?, tip speed [ft/s], default system thrusts)
 CASES = {
@@ -282,9 +282,7 @@ def window_stop(histories: Sequence[np.ndarray], n_avg: int, tolerance: float, n
     """
     n_total = min(h.size for h in histories)
     for n in range(max(n_min, 2 * n_avg), n_total + 1):
-        change = max(abs(h[n - n_avg:n].mean() - h[n - 2 * n_avg:n - n_avg].mean()) / max(abs(h[n - n_avg:n].mean()), 1e-6)
-                     for h in histories)  # fmt: skip
-        if change < tolerance:
+        if window_change(histories, n_avg, end=n) < tolerance:
             return n
     return None
 

@@ -180,19 +180,49 @@ class _March:
         self.state = self.state.replace(far_wake_speed=v_far)
         return tot
 
-    def window_totals(self, n: int, skip: int = 0):
-        """Per-rotor (CT, CQ) averaged over ``n`` revolutions, ending ``skip`` revolutions before the
-        last one (every revolution has the same number of levels, so this is the mean over the levels)."""
-        end = len(self.revolution_totals) - skip
-        window = self.revolution_totals[max(0, end - n):end]
+    def window_totals(self, n: int):
+        """Per-rotor (CT, CQ) averaged over the last ``n`` revolutions (every revolution has the same
+        number of levels, so this is the mean over the levels)."""
+        window = self.revolution_totals[-n:]
         return [(float(np.mean([t[i][0] for t in window])), float(np.mean([t[i][1] for t in window])))
                 for i in range(len(window[0]))]
+
+    def ct_histories(self) -> list[np.ndarray]:
+        """Each rotor's revolution-averaged CT, revolution 1 first."""
+        return [np.array([t[i][0] for t in self.revolution_totals]) for i in range(len(self.problem.entries))]
 
     def finish(self):
         """Accept and record the last level (its corrected geometry has not been evaluated yet)."""
         accepted = self.problem.derivative(self.state, True)
         self.state = accepted.state
         self._record(accepted)
+
+
+def window_change(histories: Sequence[np.ndarray], n_avg: int, end: int | None = None) -> float:
+    """The periodicity measure of :func:`solve_fvm`: the largest relative difference, over the
+    rotors, between CT averaged over the ``n_avg`` revolutions ending at revolution ``end`` and
+    over the ``n_avg`` before them (``end`` None: the last revolution; needs ``end`` >= 2 ``n_avg``).
+
+    Parameters
+    ----------
+    histories : sequence of numpy.ndarray
+        Each rotor's revolution-averaged CT, revolution 1 first.
+    n_avg : int
+        Revolutions per window.
+    end : int, optional
+        The last revolution of the later window (1-based).
+
+    Returns
+    -------
+    float
+        The relative change [-].
+    """
+    out = 0.0
+    for h in histories:
+        e = h.size if end is None else end
+        last, prev = h[e - n_avg:e].mean(), h[e - 2 * n_avg:e - n_avg].mean()
+        out = max(out, abs(last - prev) / max(abs(last), 1e-6))
+    return float(out)
 
 
 def _solution(march: _March, converged, message, residual, target_CT=None, n_updates=0, t_start=None,
@@ -313,8 +343,7 @@ def solve_fvm(rotor, operating: OperatingPoint, collectives, settings: FVMSettin
         for rev in range(1, n_max + 1):
             tot = march.revolution()
             if rev >= 2 * n_avg:  # the last averaging window against the one before it
-                last, prev = march.window_totals(n_avg), march.window_totals(n_avg, skip=n_avg)
-                change = max(abs(t[0] - q[0]) / max(abs(t[0]), 1e-6) for t, q in zip(last, prev))
+                change = window_change(march.ct_histories(), n_avg)
             if progress is not None:
                 progress(rev / n_max, f"revolution {rev}: CT = {sum(t[0] for t in tot):.5f}, change {change:.2e}")
             if rev >= n_min and change < settings.convergence_tolerance:
@@ -329,8 +358,7 @@ def solve_fvm(rotor, operating: OperatingPoint, collectives, settings: FVMSettin
         # fewer revolutions than two averaging windows: the change between the shorter windows that
         # fit, so that the residual is a number (the run cannot have converged)
         k = min(n_avg, n_revs // 2)
-        last, prev = march.window_totals(k), march.window_totals(k, skip=k)
-        change = max(abs(t[0] - q[0]) / max(abs(t[0]), 1e-6) for t, q in zip(last, prev))
+        change = window_change(march.ct_histories(), k)
         short = f", over {k}-revolution windows: {2 * n_avg} revolutions are needed to compare two averaging windows"
     message = (
         f"periodic to {change:.1e} after {n_revs} revolutions"
@@ -574,9 +602,8 @@ def _trim_start(rotor, operating, target):
     """The collective(s) [rad] a free-wake trim starts from: the BEMT trimmed to the same target
     (the paper's settings; a coaxial with torque balance), which carries the inflow's response to
     the collective that the frozen-wake Jacobian lacks, so the march starts near its answer
-    instead of from a momentum estimate that can be degrees off (on Harrington rotor 2 at
-    CT = 0.001 it gave negative thrust). Where the BEMT trim fails, the uniform-inflow estimate
-    (:func:`_collective_guess`)."""
+    (on the quick reproduce sweeps: 150 trim revolutions instead of 166). Where the BEMT trim
+    fails, the uniform-inflow estimate (:func:`_collective_guess`)."""
     from ..trim import trim_coaxial, trim_rotor
 
     try:
