@@ -70,9 +70,16 @@ annulus); ``STATE_NOT_CONVERGED``. A station never returns NaN for a physical im
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 from numba import njit
+from numba.core.errors import NumbaIRAssumptionWarning
+
+# Numba's internal check of the IR it inlines (inline="always" of the section overloads) reports
+# variables of the inlined closures as out of scope: a pedantic note about Numba's own IR, not a
+# fault of the compiled code (the inlined and called kernels agree bit for bit, tests/unit)
+warnings.filterwarnings("ignore", message=r"variable '.*' is not in scope", category=NumbaIRAssumptionWarning)
 
 # (NO_BRACKET also serves design.kernels' calls of station_residual)
 from ..airfoils.kernels import NO_BLEND, NO_BRACKET, section_bracket, section_eval, section_eval_blended
@@ -336,6 +343,13 @@ def station_residual(
 
 NO_GUESS = -1e300
 
+# station_residual inlined where the small-angle iteration calls it (:func:`_solve_small_angle`):
+# the station's Reynolds and Mach numbers and 1/r are then hoisted out of the iteration and the
+# residual state stays in registers, a quarter of a rotor solve (benchmarks/bench_bemt.py); the
+# same function, not a copy (inlined in Numba IR, never compiled on its own, hence no cache)
+_station_residual_inlined = njit(cache=False, _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)(
+    getattr(station_residual, "py_func", station_residual))
+
 
 @njit(cache=True, _nrt=False, inline="always")
 def _taylor_step(res, step, lam, r, sigma, lam_in):
@@ -486,9 +500,9 @@ def _solve_small_angle(
     state = STATE_NORMAL
     converged = False
     it = 0
-    res = station_residual(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE, tip_form,
-                           root_form, kind, params, blob, tip_speed, density, viscosity, sound, has_bracket, brk,
-                           blend)
+    res = _station_residual_inlined(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE, tip_form,
+                                    root_form, kind, params, blob, tip_speed, density, viscosity, sound, has_bracket,
+                                    brk, blend)
     # once a Newton step is tiny (|R| <= 1e-2 sqrt(tol) scale, so the step's own error ~ R^2 is far
     # below tol), take it without another section evaluation: the state moves by its first-order
     # Taylor update (exact to O(step^2); see _taylor_step)
@@ -529,9 +543,9 @@ def _solve_small_angle(
             converged = True
             break
         lam = lam_new
-        res = station_residual(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE, tip_form,
-                               root_form, kind, params, blob, tip_speed, density, viscosity, sound, has_bracket,
-                               brk, res[16])
+        res = _station_residual_inlined(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE,
+                                        tip_form, root_form, kind, params, blob, tip_speed, density, viscosity, sound,
+                                        has_bracket, brk, res[16])
     if state == STATE_NORMAL:
         if not converged:
             state = STATE_NOT_CONVERGED
@@ -716,10 +730,35 @@ def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root
     R_p = c * G + s * G_p - q * (-s * (1.0 + kp) + c * kp_p)
     R_t = s * G_t - q * c * kp_t
     return (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M,
-            kp, region)
+            kp, region, dF)
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def _phi_state_step(st, step, phi, cl_lnw, cd_lnw):
+    """The state of :func:`phi_state` at ``phi`` moved to phi + step to first order (the values
+    linear in the step, their derivatives kept): exact to O(step^2), which the caller makes
+    negligible. Helper of ``_solve_general`` (its last Newton step, as :func:`_taylor_step` is of
+    the small-angle form; Eqs. 9-12 through phi)."""
+    (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M, _kp, region,
+     F_p) = st
+    s = math.sin(phi)
+    c = math.cos(phi)
+    # the section's alpha derivatives from those of the resolved coefficients (a rotation by phi)
+    dcl = cn_t * c + ct_t * s
+    dcd = ct_t * c - cn_t * s
+    tph = s / max(c, 1e-12)
+    cl_p = -dcl + cl_lnw * tph
+    cd_p = -dcd + cd_lnw * tph
+    kp1 = kp + kp_p * step
+    return (R + R_p * step, R_p, R_t, G + G_p * step, G_p, G_t, kp1, kp_p, kp_t, F + F_p * step, cl + cl_p * step,
+            cd + cd_p * step, cn + cn_p * step, ct + ct_p * step, cn_p, cn_t, ct_p, ct_t, Re, M, kp1, region, F_p)
 
 
 PHI_EDGE = 1e-7
+
+# phi_state inlined at the start and in the iteration of :func:`_solve_general` (as
+# _station_residual_inlined for the small-angle form; the scan for a bracket calls phi_state)
+_phi_state_inlined = njit(cache=False, _nrt=False, inline="always")(getattr(phi_state, "py_func", phi_state))
 
 
 @njit(cache=True, _nrt=False)
@@ -765,19 +804,30 @@ def _solve_general(
     hi_known = False
     converged = False
     scanned = False
+    taylor_tol = 1e-2 * math.sqrt(tol)
     it = 0
-    st = phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
-                   kind, params, blob, tip_speed, density, viscosity, sound, kp_lag, cl_lnw, cd_lnw)
+    st = _phi_state_inlined(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl,
+                            high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, kp_lag, cl_lnw,
+                            cd_lnw)
     for it in range(1, max_iter + 1):
         R = st[0]
         dR = st[1]
         kp_next = st[20]
         kp_settled = (not speed_dependent) or abs(kp_next - kp_lag) <= 1e-12 * (1.0 + abs(kp_lag))
         sph = abs(math.sin(phi))
-        if abs(R) <= tol * (sph * (1.0 + abs(1.0 - st[3])) + abs(vx / vy) * math.cos(phi) * (1.0 + abs(st[6]))) \
-                and kp_settled and dR > 0.0:
+        scale = sph * (1.0 + abs(1.0 - st[3])) + abs(vx / vy) * math.cos(phi) * (1.0 + abs(st[6]))
+        if abs(R) <= tol * scale and kp_settled and dR > 0.0:
             converged = True
             break
+        # a Newton step this small (|R| <= 1e-2 sqrt(tol) scale: its own error ~ R^2 is far below
+        # tol) is taken without another evaluation, the state moved to first order
+        if abs(R) <= taylor_tol * scale and kp_settled and dR > 0.0:
+            step = -R / dR
+            if phi + step >= lo and phi + step <= hi:
+                st = _phi_state_step(st, step, phi, cl_lnw, cd_lnw)
+                phi = phi + step
+                converged = True
+                break
         # the bracket is updated only from evaluations whose lagged swirl factor (in the section's
         # relative speed) has settled, so that it brackets the root of the converged function
         # The physical root is where R rises through zero: keep lo < hi with R(lo) < 0 < R(hi).
@@ -853,10 +903,11 @@ def _solve_general(
             new = 0.5 * (lo + hi)
         phi = new
         kp_lag = kp_next if abs(kp_next) < 1e3 else kp_lag
-        st = phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
-                       kind, params, blob, tip_speed, density, viscosity, sound, kp_lag, cl_lnw, cd_lnw)
+        st = _phi_state_inlined(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl,
+                                high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, kp_lag, cl_lnw,
+                                cd_lnw)
     (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M, _kp,
-     region) = st
+     region, _F_p) = st
     s = math.sin(phi)
     c = math.cos(phi)
     opk = 1.0 + kp
@@ -1036,10 +1087,21 @@ def solve_rotor_stations(
 def _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, kinds, params, blob,
                           tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out):
     """The small-angle form (Eqs. 12-19) at every station; helper of :func:`solve_rotor_stations`."""
+    # two sweeps: the cold starts of analytic sections first (Eq. 15, :func:`_initial_inflow`), each
+    # station's short and independent of the others, so the processor overlaps consecutive ones;
+    # then the iterations from them (bit for bit the one-sweep result; tables keep their own start)
+    for j in range(r.size):
+        guess = lam_guess[j]
+        if kinds[j] == 0 and not (guess > NO_GUESS * 0.5):
+            k_tip, k_root = _loss_constants(r[j], n_blades, r_root, tip_loss, root_loss)
+            guess = _initial_inflow(r[j], sigma[j], theta[j], lam_in[j], k_tip, kinds[j], params[j])
+            if lam_in[j] > 0.0 and guess < 0.5 * lam_in[j]:
+                guess = 0.5 * lam_in[j]  # the momentum domain (as _solve_small_angle limits its start)
+        out[O_LAM, j] = guess
     for j in range(r.size):
         k_tip, k_root = _loss_constants(r[j], n_blades, r_root, tip_loss, root_loss)
         _solve_small_angle(r[j], sigma[j], theta[j], lam_in[j], chord[j], k_tip, k_root, tip_loss, root_loss, kinds[j],
-                           params[j], blob, tip_speed, density, viscosity, sound, lam_guess[j], tol, max_iter, out, j)
+                           params[j], blob, tip_speed, density, viscosity, sound, out[O_LAM, j], tol, max_iter, out, j)
 
 
 @njit(cache=True, _nrt=False)
@@ -1048,11 +1110,18 @@ def _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, t
                       max_iter, out):
     """The general form in phi (Eqs. 9-12 through phi, with the incoming swirl) at every station;
     helper of :func:`solve_rotor_stations`."""
+    # two sweeps, as :func:`_stations_small_angle`: the cold starts (Eq. 15), then the iterations
+    for j in range(r.size):
+        guess = lam_guess[j]
+        if not (guess > NO_GUESS * 0.5):
+            k_tip, k_root = _loss_constants(r[j], n_blades, r_root, tip_loss, root_loss)
+            guess = _initial_inflow(r[j], sigma[j], theta[j], lam_in[j], k_tip, kinds[j], params[j])
+        out[O_LAM, j] = guess
     for j in range(r.size):
         k_tip, k_root = _loss_constants(r[j], n_blades, r_root, tip_loss, root_loss)
         _solve_general(r[j], sigma[j], theta[j], lam_in[j], vt_in[j], chord[j], k_tip, k_root, tip_loss, root_loss,
                        swirl, high_thrust, kinds[j], params[j], blob, tip_speed, density, viscosity, sound,
-                       lam_guess[j], tol, max_iter, out, j)
+                       out[O_LAM, j], tol, max_iter, out, j)
 
 
 @njit(cache=True, _nrt=False)
