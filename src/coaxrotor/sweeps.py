@@ -30,32 +30,22 @@ def _coaxial_batch_point(
     ru, dru, sigu, twu, chu, kindu, paru, nbu, rootu,
     rl, drl, sigl, twl, chl, kindl, parl, nbl, rootl,
     blob, density, viscosity, sound, rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation,
-    tol, max_iter, totals,
+    tol, max_iter, totals, outu, outl, th_u, lam_u, th_l, lam_in_l, vt_in_l, w, src, zeros_u, cold, idx, inside,
 ):
     """Point ``p`` of :func:`_coaxial_batch_kernel`: one coaxial pass (``kernels.coaxial_small_angle``
     or ``kernels.coaxial_general``, the compiled call :func:`coaxrotor.bemt.solver.solve_coaxial`
-    makes, so a batch point equals that solve bit for bit) and the totals row ``totals[p]``. A
-    function of its own: inlined into the parallel loop's body, the station kernels were rounded
-    differently (in the last bits)."""
+    makes, so a batch point equals that solve bit for bit) and the totals row ``totals[p]``, in the
+    caller's workspace (``outu`` .. ``inside``: the arrays that call writes, allocated once per chunk
+    of points). A function of its own: inlined into the parallel loop's body, the station kernels
+    were rounded differently (in the last bits)."""
     nu = ru.size
     nl = rl.size
-    outu = np.empty((K.N_OUT, nu))
-    outl = np.empty((K.N_OUT, nl))
-    th_u = np.empty(nu)
-    lam_u = np.empty(nu)
     for j in range(nu):
         th_u[j] = coll_u[p] + twu[j]
         lam_u[j] = climb_ratio[p]
-    th_l = np.empty(nl)
+        zeros_u[j] = 0.0
     for j in range(nl):
         th_l[j] = coll_l[p] + twl[j]
-    cold = np.empty((K.N_OUT, 0))  # no previous solution: the stations start from Eq. 15
-    lam_in_l = np.empty(nl)
-    vt_in_l = np.empty(nl)
-    w = np.empty(nl)
-    src = np.empty(nl)
-    idx = np.empty(nl, dtype=np.int64)
-    inside = np.empty(nl, dtype=np.bool_)
     if form == K.FORM_SMALL_ANGLE:
         K.coaxial_small_angle(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], cold, lam_u, 0.0,
                               rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], cold, lam_u, 0.0, tip, root,
@@ -65,7 +55,7 @@ def _coaxial_batch_point(
         K.coaxial_general(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], cold, lam_u, 0.0,
                           rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], cold, lam_u, 0.0, tip, root,
                           swirl != 0, high_thrust, carry_swirl, density, viscosity, sound, climb_ratio[p], 1.0, rc,
-                          variant, separation, tol, max_iter, np.zeros(nu), outu, outl, lam_in_l, vt_in_l, idx, w,
+                          variant, separation, tol, max_iter, zeros_u, outu, outl, lam_in_l, vt_in_l, idx, w,
                           inside, src)
     # totals and station counts of each rotor (the same midpoint sums as the single solves)
     ctu, cqu, cp0u, _, _, _, brake_u, bad_u, _ = K.summarize_rotor(outu, dru)
@@ -82,6 +72,9 @@ def _coaxial_batch_point(
     totals[p, 7] = brake
 
 
+BATCH_CHUNK = 64  # points per workspace (an allocation per chunk, not per point: 12% of a point's time)
+
+
 @njit(cache=True, parallel=True)
 def _coaxial_batch_kernel(
     tip_speed, climb_ratio, coll_u, coll_l,
@@ -90,12 +83,34 @@ def _coaxial_batch_kernel(
     blob, density, viscosity, sound, rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation,
     tol, max_iter, totals,
 ):
-    """Every point of a coaxial batch in parallel (numba ``prange``), each by :func:`_coaxial_batch_point`."""
-    for p in prange(tip_speed.size):
-        _coaxial_batch_point(p, tip_speed, climb_ratio, coll_u, coll_l, ru, dru, sigu, twu, chu, kindu, paru, nbu,
-                             rootu, rl, drl, sigl, twl, chl, kindl, parl, nbl, rootl, blob, density, viscosity, sound,
-                             rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation, tol, max_iter,
-                             totals)
+    """Every point of a coaxial batch in parallel (numba ``prange`` over chunks of
+    :data:`BATCH_CHUNK` points, each chunk with its own workspace), each point by
+    :func:`_coaxial_batch_point`."""
+    n = tip_speed.size
+    n_chunks = (n + BATCH_CHUNK - 1) // BATCH_CHUNK
+    nu = ru.size
+    nl = rl.size
+    for c in prange(n_chunks):
+        # what a point writes: both rotors' station rows, pitch and inflow, the slipstream at the lower rotor
+        outu = np.empty((K.N_OUT, nu))
+        outl = np.empty((K.N_OUT, nl))
+        th_u = np.empty(nu)
+        lam_u = np.empty(nu)
+        zeros_u = np.empty(nu)
+        th_l = np.empty(nl)
+        lam_in_l = np.empty(nl)
+        vt_in_l = np.empty(nl)
+        w = np.empty(nl)
+        src = np.empty(nl)
+        idx = np.empty(nl, dtype=np.int64)
+        inside = np.empty(nl, dtype=np.bool_)
+        cold = np.empty((K.N_OUT, 0))  # no previous solution: the stations start from Eq. 15
+        for p in range(c * BATCH_CHUNK, min(n, (c + 1) * BATCH_CHUNK)):
+            _coaxial_batch_point(p, tip_speed, climb_ratio, coll_u, coll_l, ru, dru, sigu, twu, chu, kindu, paru, nbu,
+                                 rootu, rl, drl, sigl, twl, chl, kindl, parl, nbl, rootl, blob, density, viscosity,
+                                 sound, rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation, tol,
+                                 max_iter, totals, outu, outl, th_u, lam_u, th_l, lam_in_l, vt_in_l, w, src, zeros_u,
+                                 cold, idx, inside)
 
 
 @dataclass(frozen=True)

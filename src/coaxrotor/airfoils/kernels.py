@@ -913,6 +913,29 @@ def blend_eval(blend, alpha):
 
 
 @njit(cache=True, _nrt=False, inline="always")
+def section_speed_independent(kind, params):
+    """Whether a packed section's coefficients are independent of its relative speed (no Reynolds
+    or Mach number dependence): an analytic section without compressibility, Reynolds scaling or
+    drag rise. Serves the general-form BEMT station kernel (``bemt.kernels._solve_general``),
+    which then needs no probe of the section's speed sensitivity.
+
+    Parameters
+    ----------
+    kind : int
+        Section kind: ``KIND_ANALYTIC`` or a table (``base.py``).
+    params : ndarray of float64
+        Packed parameters of the section (layout in ``base.py``).
+
+    Returns
+    -------
+    bool
+        True where cl and cd depend on the angle of attack alone.
+    """
+    return (kind == KIND_ANALYTIC and params[P_COMPRESS] == 0.0 and params[P_DRAG_RISE] == 0.0
+            and not (params[P_RE_REF] > 0.0))
+
+
+@njit(cache=True, _nrt=False, inline="always")
 def section_eval_blended(kind, params, blob, alpha, reynolds, mach, has_bracket, brk, blend):
     """:func:`section_eval_bracketed` that reuses ``blend`` (a :func:`table_blend`) when alpha lies
     in its interval; serves the small-angle BEMT station kernels (``bemt.kernels``).

@@ -79,10 +79,11 @@ from numba.core.errors import NumbaIRAssumptionWarning
 # Numba's internal check of the IR it inlines (inline="always" of the section overloads) reports
 # variables of the inlined closures as out of scope: a pedantic note about Numba's own IR, not a
 # fault of the compiled code (the inlined and called kernels agree bit for bit, tests/unit)
-warnings.filterwarnings("ignore", message=r"variable '.*' is not in scope", category=NumbaIRAssumptionWarning)
+warnings.filterwarnings("ignore", message=r"(?s).*variable '.*' is not in scope", category=NumbaIRAssumptionWarning)
 
 # (NO_BRACKET also serves design.kernels' calls of station_residual)
-from ..airfoils.kernels import NO_BLEND, NO_BRACKET, section_bracket, section_eval, section_eval_blended
+from ..airfoils.kernels import (NO_BLEND, NO_BRACKET, section_bracket, section_eval, section_eval_blended,
+                               section_speed_independent)
 
 # forms and options (strings at the API, small ints only inside the kernels)
 FORM_SMALL_ANGLE = 0
@@ -480,19 +481,16 @@ def _solve_small_angle(
     has_bracket, brk = section_bracket(kind, params, blob, density * r * tip_speed * chord / viscosity,
                                        r * tip_speed / sound)
     blend = NO_BLEND
+    tangent_start = False  # the first evaluation is the table's section at the first estimate
+    lam1 = F1 = dF1 = 0.0
     if lam_guess > NO_GUESS * 0.5 and lam_guess >= lam_min:
         lam = lam_guess
+    elif kind != 0:
+        lam1, F1, dF1 = _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params)
+        lam = lam1
+        tangent_start = True
     else:
-        if kind != 0:
-            lam1, F1, dF1 = _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params)
-            # the section at the first estimate (as the iteration evaluates it; its blend carries on)
-            est = station_residual(lam1, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE, tip_form,
-                                   root_form, kind, params, blob, tip_speed, density, viscosity, sound, has_bracket,
-                                   brk, blend)
-            blend = est[16]
-            lam = _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam1, F1, dF1, est[8], est[10])
-        else:
-            lam = _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params)
+        lam = _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params)
         if lam < lam_min:
             lam = lam_min
     lo = lam_min
@@ -500,14 +498,27 @@ def _solve_small_angle(
     state = STATE_NORMAL
     converged = False
     it = 0
-    res = _station_residual_inlined(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE, tip_form,
-                                    root_form, kind, params, blob, tip_speed, density, viscosity, sound, has_bracket,
-                                    brk, blend)
     # once a Newton step is tiny (|R| <= 1e-2 sqrt(tol) scale, so the step's own error ~ R^2 is far
     # below tol), take it without another section evaluation: the state moves by its first-order
     # Taylor update (exact to O(step^2); see _taylor_step)
     taylor_tol = 1e-2 * math.sqrt(tol) * scale
-    for it in range(1, max_iter + 1):
+    while True:
+        # the one evaluation site (station_residual inlined once: compile time); the blend of the
+        # table interval carries on from evaluation to evaluation
+        res = _station_residual_inlined(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE,
+                                        tip_form, root_form, kind, params, blob, tip_speed, density, viscosity, sound,
+                                        has_bracket, brk, blend)
+        blend = res[16]
+        if tangent_start:
+            # the section at the first estimate gives the tangent start (_initial_inflow_tangent)
+            tangent_start = False
+            lam = _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam1, F1, dF1, res[8], res[10])
+            if lam < lam_min:
+                lam = lam_min
+            continue
+        if it == max_iter:
+            break  # (the evaluation after the last step)
+        it += 1
         R = res[0]
         dR = res[1]
         if abs(R) <= tol * scale:
@@ -543,9 +554,6 @@ def _solve_small_angle(
             converged = True
             break
         lam = lam_new
-        res = _station_residual_inlined(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, FORM_SMALL_ANGLE,
-                                        tip_form, root_form, kind, params, blob, tip_speed, density, viscosity, sound,
-                                        has_bracket, brk, res[16])
     if state == STATE_NORMAL:
         if not converged:
             state = STATE_NOT_CONVERGED
@@ -674,7 +682,9 @@ def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root
     -------
     tuple
         (R, dR/dphi, dR/dtheta, G, dG/dphi, dG/dtheta, k', dk'/dphi, dk'/dtheta, F, cl, cd, cn, ct,
-        cn_phi, cn_theta, ct_phi, ct_theta, Re, M, k', region); region 0 momentum, 1 Buhl.
+        cn_phi, cn_theta, ct_phi, ct_theta, Re, M, k', region, dF/dphi, dR/dkp_re, dk'/dkp_re);
+        region 0 momentum, 1 Buhl; the last two the sensitivities to the lagged ``kp_re`` (0 for a
+        section independent of its relative speed).
     """
     s = math.sin(phi)
     c = math.cos(phi)
@@ -702,12 +712,19 @@ def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root
     k_p = 0.25 * sp * (cn_p / Fs2 - cn * (dF * s2 + 2.0 * F * s * c) / (Fs2 * Fs2))
     k_t = 0.25 * sp * cn_t / Fs2
     sg = 1.0 if s >= 0.0 else -1.0
+    # the lagged k' enters through W = vy / ((1 + kp_re) cos phi) in the Reynolds and Mach numbers
+    lnw_k = -1.0 / (1.0 + kp_re)
+    cn_k = (cl_lnw * c - cd_lnw * s) * lnw_k
+    ct_k = (cl_lnw * s + cd_lnw * c) * lnw_k
+    k_k = 0.25 * sp * cn_k / Fs2
+    kp_k = 0.0
     if swirl:
         den = 4.0 * F * abs(s) * c
         den_p = 4.0 * (dF * abs(s) * c + F * sg * (c * c - s2))
         kp = sp * ct / den
         kp_p = sp * (ct_p * den - ct * den_p) / (den * den)
         kp_t = sp * ct_t / den
+        kp_k = sp * ct_k / den
     else:
         kp = 0.0
         kp_p = 0.0
@@ -715,6 +732,7 @@ def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root
     G = 1.0 - sg * k
     G_p = -sg * k_p
     G_t = -sg * k_t
+    G_k = -sg * k_k
     region = 0
     if high_thrust == HT_BUHL and sg * vx > 0.0 and G > 5.0 / 3.0:
         # the annulus slows the arriving flow by more than 40%: Buhl's empirical thrust
@@ -724,13 +742,15 @@ def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root
         GG = G * G
         G_p = GG * (a_k * G_p + a_F * dF)
         G_t = GG * a_k * G_t
+        G_k = GG * a_k * G_k
         region = 1
     q = vx / vy
     R = s * G - q * c * (1.0 + kp)
     R_p = c * G + s * G_p - q * (-s * (1.0 + kp) + c * kp_p)
     R_t = s * G_t - q * c * kp_t
+    R_k = s * G_k - q * c * kp_k
     return (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M,
-            kp, region, dF)
+            kp, region, dF, R_k, kp_k)
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -740,7 +760,7 @@ def _phi_state_step(st, step, phi, cl_lnw, cd_lnw):
     negligible. Helper of ``_solve_general`` (its last Newton step, as :func:`_taylor_step` is of
     the small-angle form; Eqs. 9-12 through phi)."""
     (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M, _kp, region,
-     F_p) = st
+     F_p, R_k, kp_k) = st
     s = math.sin(phi)
     c = math.cos(phi)
     # the section's alpha derivatives from those of the resolved coefficients (a rotation by phi)
@@ -751,10 +771,14 @@ def _phi_state_step(st, step, phi, cl_lnw, cd_lnw):
     cd_p = -dcd + cd_lnw * tph
     kp1 = kp + kp_p * step
     return (R + R_p * step, R_p, R_t, G + G_p * step, G_p, G_t, kp1, kp_p, kp_t, F + F_p * step, cl + cl_p * step,
-            cd + cd_p * step, cn + cn_p * step, ct + ct_p * step, cn_p, cn_t, ct_p, ct_t, Re, M, kp1, region, F_p)
+            cd + cd_p * step, cn + cn_p * step, ct + ct_p * step, cn_p, cn_t, ct_p, ct_t, Re, M, kp1, region, F_p,
+            R_k, kp_k)
 
 
 PHI_EDGE = 1e-7
+# evaluations of a station in which the general form's step also solves for the lagged swirl factor
+# (after that the plain lag, which converges wherever the coupled step does not: strong stall)
+COUPLED_LAG_ITERATIONS = 8
 
 # phi_state inlined at the start and in the iteration of :func:`_solve_general` (as
 # _station_residual_inlined for the small-angle form; the scan for a bracket calls phi_state)
@@ -782,14 +806,17 @@ def _solve_general(
     phi = math.atan2(lam0, vy)
     kp_lag = 0.0  # the swirl factor k' in the section's relative speed (lagged by one evaluation)
     # the section's sensitivity to its relative speed (Reynolds and Mach numbers), once per station
-    c0 = math.cos(phi)
-    W0 = vy / max(c0, 1e-6)
-    re0 = density * W0 * tip_speed * chord / viscosity
-    m0 = W0 * tip_speed / sound
-    cl1, cd1, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0, m0)
-    cl2, cd2, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0 * 1.0001, m0 * 1.0001)
-    cl_lnw = (cl2 - cl1) / math.log(1.0001)
-    cd_lnw = (cd2 - cd1) / math.log(1.0001)
+    cl_lnw = 0.0
+    cd_lnw = 0.0
+    if not section_speed_independent(kind, params):
+        c0 = math.cos(phi)
+        W0 = vy / max(c0, 1e-6)
+        re0 = density * W0 * tip_speed * chord / viscosity
+        m0 = W0 * tip_speed / sound
+        cl1, cd1, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0, m0)
+        cl2, cd2, _d1, _d2 = section_eval(kind, params, blob, theta - phi, re0 * 1.0001, m0 * 1.0001)
+        cl_lnw = (cl2 - cl1) / math.log(1.0001)
+        cd_lnw = (cd2 - cd1) / math.log(1.0001)
     speed_dependent = swirl and (cl_lnw != 0.0 or cd_lnw != 0.0)
     # the bracket assumed from the propeller working state: R(0+) < 0 < R(pi/2) (Ning 2014);
     # verified below when the iteration runs into its ends
@@ -805,11 +832,18 @@ def _solve_general(
     converged = False
     scanned = False
     taylor_tol = 1e-2 * math.sqrt(tol)
+    prev_phi = 1e300  # the previous evaluation (for the curvature of the last step)
+    prev_dR = 0.0
+    prev_region = -1
     it = 0
-    st = _phi_state_inlined(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl,
-                            high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, kp_lag, cl_lnw,
-                            cd_lnw)
-    for it in range(1, max_iter + 1):
+    while True:
+        # the one evaluation site (phi_state inlined once: compile time)
+        st = _phi_state_inlined(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl,
+                                high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, kp_lag, cl_lnw,
+                                cd_lnw)
+        if it == max_iter:
+            break  # (the evaluation after the last step)
+        it += 1
         R = st[0]
         dR = st[1]
         kp_next = st[20]
@@ -819,15 +853,32 @@ def _solve_general(
         if abs(R) <= tol * scale and kp_settled and dR > 0.0:
             converged = True
             break
-        # a Newton step this small (|R| <= 1e-2 sqrt(tol) scale: its own error ~ R^2 is far below
-        # tol) is taken without another evaluation, the state moved to first order
-        if abs(R) <= taylor_tol * scale and kp_settled and dR > 0.0:
+        # a Newton step whose own error is far below tol is taken without another evaluation, the
+        # state moved to first order: where |R| <= 1e-2 sqrt(tol) scale (the error ~ R^2), or where
+        # the curvature R'' measured over the last step (same region, this step 1000 times smaller:
+        # Newton's quadratic regime) bounds the error R'' step^2 / 2 below tol scale / 20; not for
+        # a section that depends on its relative speed, whose R' (with d(cl, cd)/d ln W probed once
+        # at the start) is not exact
+        if kp_settled and dR > 0.0:
             step = -R / dR
-            if phi + step >= lo and phi + step <= hi:
+            small = abs(R) <= taylor_tol * scale
+            if not small and cl_lnw == 0.0 and cd_lnw == 0.0 and prev_phi < 1e299 and st[21] == prev_region \
+                    and phi != prev_phi \
+                    and abs(step) <= 1e-3 * abs(phi - prev_phi):
+                # R'' from the change of R' over the last step and from R itself (what a Newton step
+                # leaves is R'' dphi^2 / 2): the larger, so that a kink or a bisection step between
+                # the two evaluations cannot hide the curvature
+                dphi_last = phi - prev_phi
+                curvature = max(abs((dR - prev_dR) / dphi_last), 2.0 * abs(R) / (dphi_last * dphi_last))
+                small = curvature * step * step <= 0.1 * tol * scale
+            if small and phi + step >= lo and phi + step <= hi:
                 st = _phi_state_step(st, step, phi, cl_lnw, cd_lnw)
                 phi = phi + step
                 converged = True
                 break
+        prev_phi = phi
+        prev_dR = dR
+        prev_region = st[21]
         # the bracket is updated only from evaluations whose lagged swirl factor (in the section's
         # relative speed) has settled, so that it brackets the root of the converged function
         # The physical root is where R rises through zero: keep lo < hi with R(lo) < 0 < R(hi).
@@ -843,10 +894,32 @@ def _solve_general(
             elif R > 0.0 and not (lo_known and phi <= lo):
                 hi = phi
                 hi_known = True
-        new = phi - R / dR if dR > 0.0 else phi
+        # with a speed-dependent section the step solves for phi and the lagged k' together: k' =
+        # g(phi, kp_re) has its fixed point at kp_re + (g - kp_re) / (1 - dg/dkp_re), and R moves
+        # with it (R_k), so that both converge quadratically instead of k' at the lag's linear rate
+        R_n = R
+        dR_n = dR
+        kp_move = kp_next - kp_lag
+        kp_slope = 0.0  # d(fixed-point k')/dphi
+        if speed_dependent and it <= COUPLED_LAG_ITERATIONS:
+            d_fix = 1.0 - st[24]
+            if d_fix > 0.5 and d_fix < 2.0:
+                kp_move = kp_move / d_fix
+                kp_slope = st[7] / d_fix
+                R_n = R + st[23] * kp_move
+                dR_n = dR + st[23] * kp_slope
+        new = phi - R_n / dR_n if dR_n > 0.0 else phi
+        newton = True
         # (inclusive: a step of round-off size from a point just made lo or hi stays Newton)
-        if not (dR > 0.0 and new >= lo and new <= hi):
-            new = 0.5 * (lo + hi)
+        if not (dR_n > 0.0 and new >= lo and new <= hi):
+            # the coupled step left the bracket, which R at the lagged k' set (near the root the
+            # two differ in the last digits): the plain step, else bisection
+            kp_move = kp_next - kp_lag
+            kp_slope = 0.0
+            new = phi - R / dR if dR > 0.0 else phi
+            if not (dR > 0.0 and new >= lo and new <= hi):
+                new = 0.5 * (lo + hi)
+                newton = False
         if abs(new - phi) <= 1e-15 * max(1.0, abs(phi)) and kp_settled:
             converged = abs(R) <= 1e-9
             if converged:
@@ -901,13 +974,14 @@ def _solve_general(
             lo_known = True
             hi_known = True
             new = 0.5 * (lo + hi)
+            newton = False
+        if abs(kp_next) < 1e3:
+            # the k' the next evaluation's W uses: the fixed point predicted at the new phi (Newton),
+            # else the last evaluation's k'
+            kp_lag = kp_lag + kp_move + kp_slope * (new - phi) if newton and speed_dependent else kp_next
         phi = new
-        kp_lag = kp_next if abs(kp_next) < 1e3 else kp_lag
-        st = _phi_state_inlined(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl,
-                                high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, kp_lag, cl_lnw,
-                                cd_lnw)
     (R, R_p, R_t, G, G_p, G_t, kp, kp_p, kp_t, F, cl, cd, cn, ct, cn_p, cn_t, ct_p, ct_t, Re, M, _kp,
-     region, _F_p) = st
+     region, _F_p, _R_k, _kp_k) = st
     s = math.sin(phi)
     c = math.cos(phi)
     opk = 1.0 + kp
@@ -1172,15 +1246,26 @@ def summarize_rotor(out, dr):
     cp0 = 0.0
     it = 0.0
     res = 0.0
-    counts = np.zeros(5, dtype=np.int64)
+    n_windmill = 0  # (counters, not an array: the batch calls this for every point, without allocation)
+    n_brake = 0
+    n_not_converged = 0
+    n_reverse = 0
     for j in range(dr.size):
         ct += out[O_DCT, j] * dr[j]
         cq += out[O_DCQ, j] * dr[j]
         cp0 += out[O_DCP0, j] * dr[j]
         it = max(it, out[O_ITER, j])
         res = max(res, abs(out[O_RESIDUAL, j]))
-        counts[int(out[O_STATE, j])] += 1
-    return ct, cq, cp0, int(it), res, counts[STATE_WINDMILL], counts[STATE_BRAKE], counts[STATE_NOT_CONVERGED], counts[STATE_REVERSE]
+        state = out[O_STATE, j]
+        if state == STATE_WINDMILL:
+            n_windmill += 1
+        elif state == STATE_BRAKE:
+            n_brake += 1
+        elif state == STATE_NOT_CONVERGED:
+            n_not_converged += 1
+        elif state == STATE_REVERSE:
+            n_reverse += 1
+    return ct, cq, cp0, int(it), res, n_windmill, n_brake, n_not_converged, n_reverse
 
 
 # lower-rotor slipstream models (BEMTSettings.lower_inflow)
