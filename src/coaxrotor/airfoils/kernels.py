@@ -921,10 +921,8 @@ def section_speed_independent(kind, params):
 
     Parameters
     ----------
-    kind : int
-        Section kind: ``KIND_ANALYTIC`` or a table (``base.py``).
-    params : ndarray of float64
-        Packed parameters of the section (layout in ``base.py``).
+    kind, params : int, ndarray of float64
+        The packed section: its kind and parameter row (layouts in ``base.py``).
 
     Returns
     -------
