@@ -143,7 +143,7 @@ HALF_PI = 0.5 * math.pi
 VALUE_SAFE_FASTMATH = {"nnan", "ninf", "nsz"}
 
 
-@njit(cache=True, _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)
 def loss_factor(k, phi, form):
     """One Prandtl loss factor (Eqs. 9-10), with its derivative in phi.
 
@@ -192,7 +192,7 @@ def loss_factor(k, phi, form):
     return F, dFdf * (-f / ad) * s * dd
 
 
-@njit(cache=True, _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)
 def _losses(k_tip, k_root, phi, tip_form, root_form):
     """Combined loss factor F = F_tip F_root (Eqs. 9-10) and dF/dphi; helper of :func:`station_residual`
     and :func:`phi_state` (``k_root`` <= 0: no root loss).
@@ -206,7 +206,7 @@ def _losses(k_tip, k_root, phi, tip_form, root_form):
     return Ft * Fr, dFt * Fr + Ft * dFr
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def eq15_inflow(sigma, lift_slope, theta, r, climb_ratio, F):
     """Closed-form inflow of Eq. 15 (Eqs. 18-19 with ``climb_ratio`` the incoming inflow).
 
@@ -237,7 +237,7 @@ def eq15_inflow(sigma, lift_slope, theta, r, climb_ratio, F):
     return math.sqrt(s * s + sigma * lift_slope * theta * r / (8.0 * F)) - s
 
 
-@njit(cache=True, _nrt=False, fastmath=VALUE_SAFE_FASTMATH)
+@njit(cache=True, error_model="numpy", _nrt=False, fastmath=VALUE_SAFE_FASTMATH)
 def station_residual(
     lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, tip_form, root_form,
     kind, params, blob, tip_speed, density, viscosity, sound, has_bracket, brk, blend,
@@ -348,11 +348,11 @@ NO_GUESS = -1e300
 # the station's Reynolds and Mach numbers and 1/r are then hoisted out of the iteration and the
 # residual state stays in registers, a quarter of a rotor solve (benchmarks/bench_bemt.py); the
 # same function, not a copy (inlined in Numba IR, never compiled on its own, hence no cache)
-_station_residual_inlined = njit(cache=False, _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)(
+_station_residual_inlined = njit(cache=False, error_model="numpy", _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)(
     getattr(station_residual, "py_func", station_residual))
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def _taylor_step(res, step, lam, r, sigma, lam_in):
     """The small-angle residual state of :func:`station_residual` moved from lam to lam + step to
     first order (W = r fixed; alpha, phi, cl, cd and F linear in the step); thrust and residual are
@@ -372,7 +372,7 @@ def _taylor_step(res, step, lam, r, sigma, lam_in):
     return (R1, dR, dbe_dalpha, be1, F1, dF, phi1, alpha1, cl1, cd1, dcl, dcd, W2, Re, M, dphi, blend)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _eq15_linear(r, sigma, th0, lam_in, cla, F):
     """Eq. 15 (with the incoming inflow lam_in, Eq. 18) for a linear lift cla (alpha - alpha_0),
     th0 = theta - alpha_0, at the loss factor F; lam_in where the root is not real."""
@@ -381,7 +381,7 @@ def _eq15_linear(r, sigma, th0, lam_in, cla, F):
     return math.sqrt(disc) - s if disc > 0.0 else lam_in
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _linear_lift(kind, params):
     """The section's linear lift of Eq. 15 for the start of the station iteration (helper of
     :func:`_initial_inflow` and :func:`_initial_inflow_tangent`): (slope, zero-lift angle)
@@ -394,7 +394,7 @@ def _linear_lift(kind, params):
     return 2.0 * math.pi, 0.0
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params):
     """Start of the station iteration: Eq. 15 with the section's linear lift (:func:`_linear_lift`)
     at F = 1 (:func:`_first_estimate`), then one Newton step on lam = Eq15(F(lam)) from there.
@@ -409,7 +409,7 @@ def _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params):
     return _eq15_newton(r, sigma, theta - alpha_0, lam_in, cla, lam1, F, dF)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _eq15_newton(r, sigma, th0, lam_in, cla, lam1, F, dF):
     """One Newton step on g(lam) = lam - Eq15(F(lam)) (Eq. 15 with the incoming inflow, Eq. 18) from
     ``lam1``, where the loss factor is F and dF/dlam is ``dF``; the fixed-point value Eq15(F)
@@ -431,7 +431,7 @@ def _eq15_newton(r, sigma, th0, lam_in, cla, lam1, F, dF):
     return lam_e
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params):
     """The first estimate of :func:`_initial_inflow` and :func:`_initial_inflow_tangent`: Eq. 15 with the section's linear lift
     (:func:`_linear_lift`) at F = 1, and F there (Eqs. 9-10). Returns (lam, F, dF/dlam) (F at least
@@ -444,12 +444,12 @@ def _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params):
     return lam, F, dF_dphi / r
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam, F, dF, cl_g, dcl_g):
     """:func:`_initial_inflow` for a tabulated (nonlinear) lift curve in the small-angle form: after
     the first estimate (``lam``, ``F``, ``dF`` = dF/dlam of :func:`_first_estimate`), the lift is
     replaced by its tangent at that estimate's angle of attack (``cl_g``, ``dcl_g``: the section
-    there, which the caller evaluates through :func:`station_residual`; the secant through the
+    there, which the caller evaluates as the iteration does (W = Omega r); the secant through the
     zero-lift angle near stall), so Eq. 15 solves the lift-linearised annulus exactly, and the loss
     factor's change with the inflow is taken by the Newton step of :func:`_eq15_newton`. Returns lam."""
     cla, alpha_0 = _linear_lift(kind, params)
@@ -466,14 +466,15 @@ def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam, F
     return _eq15_newton(r, sigma, th0, lam_in, cla, lam, F, dF)
 
 
-@njit(cache=True, _nrt=False, fastmath=VALUE_SAFE_FASTMATH)
+@njit(cache=True, error_model="numpy", _nrt=False, fastmath=VALUE_SAFE_FASTMATH)
 def _solve_small_angle(
     r, sigma, theta, lam_in, chord, k_tip, k_root, tip_form, root_form,
-    kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
+    kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j, derivatives,
 ):
     """The paper's small-angle form (Eqs. 12-19): safeguarded Newton on lam, to ``tol`` relative
     to 1% of the annulus' thrust gradient at cl = 1. The momentum domain is lam >= lam_in/2 (for
-    lam_in > 0)."""
+    lam_in > 0). ``derivatives`` False leaves the implicit-differentiation rows unwritten (a batch
+    of fixed-collective solves reads only the totals)."""
     scale = max(0.5 * sigma * r * r * 0.01, 1e-14)
     lam_min = 0.5 * lam_in if lam_in > 0.0 else -1e300
     # W = Omega r: the station's Reynolds and Mach numbers do not change while lambda iterates,
@@ -481,14 +482,19 @@ def _solve_small_angle(
     has_bracket, brk = section_bracket(kind, params, blob, density * r * tip_speed * chord / viscosity,
                                        r * tip_speed / sound)
     blend = NO_BLEND
-    tangent_start = False  # the first evaluation is the table's section at the first estimate
-    lam1 = F1 = dF1 = 0.0
     if lam_guess > NO_GUESS * 0.5 and lam_guess >= lam_min:
         lam = lam_guess
     elif kind != 0:
         lam1, F1, dF1 = _first_estimate(r, sigma, theta, lam_in, k_tip, kind, params)
-        lam = lam1
-        tangent_start = True
+        # the section at the first estimate, as the iteration evaluates it (W = Omega r, phi = lam/r
+        # held within pi/2; its blend carries on), for the tangent start
+        phi1 = min(max(lam1 / r, -HALF_PI), HALF_PI)
+        cl1, _cd1, dcl1, _dcd1, blend = section_eval_blended(
+            kind, params, blob, theta - phi1, density * r * tip_speed * chord / viscosity, r * tip_speed / sound,
+            has_bracket, brk, blend)
+        lam = _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam1, F1, dF1, cl1, dcl1)
+        if lam < lam_min:
+            lam = lam_min
     else:
         lam = _initial_inflow(r, sigma, theta, lam_in, k_tip, kind, params)
         if lam < lam_min:
@@ -509,13 +515,6 @@ def _solve_small_angle(
                                         tip_form, root_form, kind, params, blob, tip_speed, density, viscosity, sound,
                                         has_bracket, brk, blend)
         blend = res[16]
-        if tangent_start:
-            # the section at the first estimate gives the tangent start (_initial_inflow_tangent)
-            tangent_start = False
-            lam = _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam1, F1, dF1, res[8], res[10])
-            if lam < lam_min:
-                lam = lam_min
-            continue
         if it == max_iter:
             break  # (the evaluation after the last step)
         it += 1
@@ -574,35 +573,36 @@ def _solve_small_angle(
     dcp0 = 0.5 * sigma * cd * r * r * r
     out[O_DCQ, j] = lam * be + dcp0
     out[O_DCP0, j] = dcp0
-    # implicit differentiation of R(lam, theta, lam_in) = 0; dR/dlam_in = +4 F |lam| r
-    if dR != 0.0 and state != STATE_BRAKE:
-        dlam_dth = -dbe_dalpha / dR
-        dlam_dlamin = -(4.0 * F * abs(lam) * r) / dR
-    else:
-        dlam_dth = 0.0
-        dlam_dlamin = 0.5 if state == STATE_BRAKE else 0.0
-    dbe_dlam = -dbe_dalpha * dphi
-    dcq_dlam = be + lam * dbe_dlam - 0.5 * sigma * dcd * r * r * r * dphi
-    dcq_dth = lam * dbe_dalpha + 0.5 * sigma * dcd * r * r * r
-    out[O_DLAM_DTHETA, j] = dlam_dth
-    out[O_DLAM_DLAMIN, j] = dlam_dlamin
-    out[O_DLAM_DVT, j] = 0.0
-    out[O_DCT_DTHETA, j] = dbe_dalpha + dbe_dlam * dlam_dth
-    out[O_DCT_DLAMIN, j] = dbe_dlam * dlam_dlamin
-    out[O_DCT_DVT, j] = 0.0
-    out[O_DCQ_DTHETA, j] = dcq_dth + dcq_dlam * dlam_dth
-    out[O_DCQ_DLAMIN, j] = dcq_dlam * dlam_dlamin
-    out[O_DCQ_DVT, j] = 0.0
-    out[O_DUT_DTHETA, j] = 0.0
-    out[O_DUT_DLAMIN, j] = 0.0
-    out[O_DUT_DVT, j] = 0.0
+    if derivatives:
+        # implicit differentiation of R(lam, theta, lam_in) = 0; dR/dlam_in = +4 F |lam| r
+        if dR != 0.0 and state != STATE_BRAKE:
+            dlam_dth = -dbe_dalpha / dR
+            dlam_dlamin = -(4.0 * F * abs(lam) * r) / dR
+        else:
+            dlam_dth = 0.0
+            dlam_dlamin = 0.5 if state == STATE_BRAKE else 0.0
+        dbe_dlam = -dbe_dalpha * dphi
+        dcq_dlam = be + lam * dbe_dlam - 0.5 * sigma * dcd * r * r * r * dphi
+        dcq_dth = lam * dbe_dalpha + 0.5 * sigma * dcd * r * r * r
+        out[O_DLAM_DTHETA, j] = dlam_dth
+        out[O_DLAM_DLAMIN, j] = dlam_dlamin
+        out[O_DLAM_DVT, j] = 0.0
+        out[O_DCT_DTHETA, j] = dbe_dalpha + dbe_dlam * dlam_dth
+        out[O_DCT_DLAMIN, j] = dbe_dlam * dlam_dlamin
+        out[O_DCT_DVT, j] = 0.0
+        out[O_DCQ_DTHETA, j] = dcq_dth + dcq_dlam * dlam_dth
+        out[O_DCQ_DLAMIN, j] = dcq_dlam * dlam_dlamin
+        out[O_DCQ_DVT, j] = 0.0
+        out[O_DUT_DTHETA, j] = 0.0
+        out[O_DUT_DLAMIN, j] = 0.0
+        out[O_DUT_DVT, j] = 0.0
     out[O_STATE, j] = state
     out[O_ITER, j] = it
     out[O_RESIDUAL, j] = R
     out[O_VT_IN, j] = 0.0
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def _buhl(k_wt, F):
     """Axial induction a of Buhl's (2005) empirical thrust in the turbulent-wake state, from
     4 F k_wt (1 - a)^2 = 8/9 + (4F - 40/9) a + (50/9 - 4F) a^2 (the blade-element thrust written
@@ -629,7 +629,7 @@ def _buhl(k_wt, F):
     return a, -dQk / dQa, -dQF / dQa
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
               kind, params, blob, tip_speed, density, viscosity, sound, kp_re, cl_lnw, cd_lnw):
     """Everything of the general form at inflow angle ``phi`` (Eqs. 9-12 resolved through phi, Ning 2014).
@@ -753,7 +753,7 @@ def phi_state(phi, r, sigma, theta, vx, vy, chord, k_tip, k_root, tip_form, root
             kp, region, dF, R_k, kp_k)
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def _phi_state_step(st, step, phi, cl_lnw, cd_lnw):
     """The state of :func:`phi_state` at ``phi`` moved to phi + step to first order (the values
     linear in the step, their derivatives kept): exact to O(step^2), which the caller makes
@@ -782,13 +782,13 @@ COUPLED_LAG_ITERATIONS = 8
 
 # phi_state inlined at the start and in the iteration of :func:`_solve_general` (as
 # _station_residual_inlined for the small-angle form; the scan for a bracket calls phi_state)
-_phi_state_inlined = njit(cache=False, _nrt=False, inline="always")(getattr(phi_state, "py_func", phi_state))
+_phi_state_inlined = njit(cache=False, error_model="numpy", _nrt=False, inline="always")(getattr(phi_state, "py_func", phi_state))
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _solve_general(
     r, sigma, theta, lam_in, vt_in, chord, k_tip, k_root, tip_form, root_form, swirl, high_thrust,
-    kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
+    kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j, derivatives,
 ):
     """The general form in phi (module docstring; Eqs. 9-12 resolved through phi): safeguarded
     Newton inside a sign-change bracket on :func:`phi_state`. Helper of :func:`solve_station`,
@@ -1012,52 +1012,53 @@ def _solve_general(
     out[O_DCQ, j] = dcq
     # profile power: the drag's share of the torque plus its share of the thrust power
     out[O_DCP0, j] = half_s * W2 * cd * (r * c + lam * s)
-    # implicit differentiation of R(phi; theta, vx, vy) = 0
-    if R_p != 0.0 and state != STATE_NOT_CONVERGED:
-        R_vx = -c * opk / vy
-        R_vy = vx * c * opk / (vy * vy)
-        dph_th = -R_t / R_p
-        dph_vx = -R_vx / R_p
-        dph_vy = -R_vy / R_p
-    else:
-        dph_th = 0.0
-        dph_vx = 0.0
-        dph_vy = 0.0
-    # partials at fixed phi of Ut = vy/(1 + k'), lam = Ut tan(phi), W^2 = Ut^2/cos^2(phi)
-    Ut_p = -vy * kp_p / (opk * opk)
-    Ut_t = -vy * kp_t / (opk * opk)
-    Ut_vy = 1.0 / opk
-    lam_p = Ut_p * s / c + Ut / (c * c)
-    lam_t = Ut_t * s / c
-    lam_vy = Ut_vy * s / c
-    W2_p = 2.0 * Ut * Ut_p / (c * c) + 2.0 * Ut * Ut * s / (c * c * c)
-    W2_t = 2.0 * Ut * Ut_t / (c * c)
-    W2_vy = 2.0 * Ut * Ut_vy / (c * c)
-    ct_b_p = half_s * (W2_p * cn + W2 * cn_p)
-    ct_b_t = half_s * (W2_t * cn + W2 * cn_t)
-    ct_b_vy = half_s * W2_vy * cn
-    cq_b_p = half_s * r * (W2_p * ct + W2 * ct_p)
-    cq_b_t = half_s * r * (W2_t * ct + W2 * ct_t)
-    cq_b_vy = half_s * r * W2_vy * ct
-    out[O_DLAM_DTHETA, j] = lam_t + lam_p * dph_th
-    out[O_DLAM_DLAMIN, j] = lam_p * dph_vx
-    out[O_DLAM_DVT, j] = lam_vy + lam_p * dph_vy
-    out[O_DCT_DTHETA, j] = ct_b_t + ct_b_p * dph_th
-    out[O_DCT_DLAMIN, j] = ct_b_p * dph_vx
-    out[O_DCT_DVT, j] = ct_b_vy + ct_b_p * dph_vy
-    out[O_DCQ_DTHETA, j] = cq_b_t + cq_b_p * dph_th
-    out[O_DCQ_DLAMIN, j] = cq_b_p * dph_vx
-    out[O_DCQ_DVT, j] = cq_b_vy + cq_b_p * dph_vy
-    out[O_DUT_DTHETA, j] = -(Ut_t + Ut_p * dph_th)
-    out[O_DUT_DLAMIN, j] = -Ut_p * dph_vx
-    out[O_DUT_DVT, j] = 1.0 - (Ut_vy + Ut_p * dph_vy)
+    if derivatives:
+        # implicit differentiation of R(phi; theta, vx, vy) = 0
+        if R_p != 0.0 and state != STATE_NOT_CONVERGED:
+            R_vx = -c * opk / vy
+            R_vy = vx * c * opk / (vy * vy)
+            dph_th = -R_t / R_p
+            dph_vx = -R_vx / R_p
+            dph_vy = -R_vy / R_p
+        else:
+            dph_th = 0.0
+            dph_vx = 0.0
+            dph_vy = 0.0
+        # partials at fixed phi of Ut = vy/(1 + k'), lam = Ut tan(phi), W^2 = Ut^2/cos^2(phi)
+        Ut_p = -vy * kp_p / (opk * opk)
+        Ut_t = -vy * kp_t / (opk * opk)
+        Ut_vy = 1.0 / opk
+        lam_p = Ut_p * s / c + Ut / (c * c)
+        lam_t = Ut_t * s / c
+        lam_vy = Ut_vy * s / c
+        W2_p = 2.0 * Ut * Ut_p / (c * c) + 2.0 * Ut * Ut * s / (c * c * c)
+        W2_t = 2.0 * Ut * Ut_t / (c * c)
+        W2_vy = 2.0 * Ut * Ut_vy / (c * c)
+        ct_b_p = half_s * (W2_p * cn + W2 * cn_p)
+        ct_b_t = half_s * (W2_t * cn + W2 * cn_t)
+        ct_b_vy = half_s * W2_vy * cn
+        cq_b_p = half_s * r * (W2_p * ct + W2 * ct_p)
+        cq_b_t = half_s * r * (W2_t * ct + W2 * ct_t)
+        cq_b_vy = half_s * r * W2_vy * ct
+        out[O_DLAM_DTHETA, j] = lam_t + lam_p * dph_th
+        out[O_DLAM_DLAMIN, j] = lam_p * dph_vx
+        out[O_DLAM_DVT, j] = lam_vy + lam_p * dph_vy
+        out[O_DCT_DTHETA, j] = ct_b_t + ct_b_p * dph_th
+        out[O_DCT_DLAMIN, j] = ct_b_p * dph_vx
+        out[O_DCT_DVT, j] = ct_b_vy + ct_b_p * dph_vy
+        out[O_DCQ_DTHETA, j] = cq_b_t + cq_b_p * dph_th
+        out[O_DCQ_DLAMIN, j] = cq_b_p * dph_vx
+        out[O_DCQ_DVT, j] = cq_b_vy + cq_b_p * dph_vy
+        out[O_DUT_DTHETA, j] = -(Ut_t + Ut_p * dph_th)
+        out[O_DUT_DLAMIN, j] = -Ut_p * dph_vx
+        out[O_DUT_DVT, j] = 1.0 - (Ut_vy + Ut_p * dph_vy)
     out[O_STATE, j] = state
     out[O_ITER, j] = it
     out[O_RESIDUAL, j] = R
     out[O_VT_IN, j] = vt_in
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _loss_constants(r, n_blades, r_root, tip_loss, root_loss):
     """k = (Nb/2)(1 - r)/r of the tip loss and (Nb/2)(r - r_0)/r_0 of the root loss (Eq. 10) at
     station r; k_tip = 1e300 (F = 1) without a tip loss, k_root = 0 without a root loss. Helper of
@@ -1069,7 +1070,7 @@ def _loss_constants(r, n_blades, r_root, tip_loss, root_loss):
     return k_tip, k_root
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def solve_station(
     r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j,
@@ -1109,11 +1110,11 @@ def solve_station(
     k_tip, k_root = _loss_constants(r, n_blades, r_root, tip_loss, root_loss)
     if form == FORM_SMALL_ANGLE:
         _solve_small_angle(r, sigma, theta, lam_in, chord, k_tip, k_root, tip_loss, root_loss, kind, params, blob,
-                           tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j)
+                           tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j, True)
     else:
         _solve_general(r, sigma, theta, lam_in, vt_in, chord, k_tip, k_root, tip_loss, root_loss, swirl != 0,
                        high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
-                       max_iter, out, j)
+                       max_iter, out, j, True)
 
 
 def solve_rotor_stations(
@@ -1150,17 +1151,18 @@ def solve_rotor_stations(
     """
     if form == FORM_SMALL_ANGLE:
         _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, kinds, params,
-                              blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out)
+                              blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, True)
     else:
         _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, swirl != 0,
                           high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
-                          max_iter, out)
+                          max_iter, out, True)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, kinds, params, blob,
-                          tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out):
-    """The small-angle form (Eqs. 12-19) at every station; helper of :func:`solve_rotor_stations`."""
+                          tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, derivatives):
+    """The small-angle form (Eqs. 12-19) at every station; helper of :func:`solve_rotor_stations`
+    (``derivatives`` as :func:`_solve_small_angle`)."""
     # two sweeps: the cold starts of analytic sections first (Eq. 15, :func:`_initial_inflow`), each
     # station's short and independent of the others, so the processor overlaps consecutive ones;
     # then the iterations from them (bit for bit the one-sweep result; tables keep their own start)
@@ -1175,13 +1177,14 @@ def _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_
     for j in range(r.size):
         k_tip, k_root = _loss_constants(r[j], n_blades, r_root, tip_loss, root_loss)
         _solve_small_angle(r[j], sigma[j], theta[j], lam_in[j], chord[j], k_tip, k_root, tip_loss, root_loss, kinds[j],
-                           params[j], blob, tip_speed, density, viscosity, sound, out[O_LAM, j], tol, max_iter, out, j)
+                           params[j], blob, tip_speed, density, viscosity, sound, out[O_LAM, j], tol, max_iter, out, j,
+                           derivatives)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, swirl,
                       high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
-                      max_iter, out):
+                      max_iter, out, derivatives):
     """The general form in phi (Eqs. 9-12 through phi, with the incoming swirl) at every station;
     helper of :func:`solve_rotor_stations`."""
     # two sweeps, as :func:`_stations_small_angle`: the cold starts (Eq. 15), then the iterations
@@ -1195,10 +1198,10 @@ def _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, t
         k_tip, k_root = _loss_constants(r[j], n_blades, r_root, tip_loss, root_loss)
         _solve_general(r[j], sigma[j], theta[j], lam_in[j], vt_in[j], chord[j], k_tip, k_root, tip_loss, root_loss,
                        swirl, high_thrust, kinds[j], params[j], blob, tip_speed, density, viscosity, sound,
-                       out[O_LAM, j], tol, max_iter, out, j)
+                       out[O_LAM, j], tol, max_iter, out, j, derivatives)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def station_ranges(reynolds, mach):
     """(min Re, max Re, min M, max M) of the stations, for the table range check.
 
@@ -1224,7 +1227,7 @@ def station_ranges(reynolds, mach):
     return re_lo, re_hi, m_lo, m_hi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def summarize_rotor(out, dr):
     """Totals of one rotor from its station rows (midpoint rule on Eqs. 16-17) and station counts.
 
@@ -1275,7 +1278,7 @@ SLIP_DISK_AVERAGE = 2
 SLIP_DEVELOPED = 3
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def development_factor(z):
     """Development of an actuator disk's induced velocity behind it.
 
@@ -1297,7 +1300,7 @@ def development_factor(z):
     return 1.0 + z / math.sqrt(z * z + 1.0)
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def _search_left(a, x):
     """``numpy.searchsorted(a, x)`` (side "left") on the sorted array ``a`` by bisection; helper of
     :func:`_interp_upper` and :func:`lower_incoming_into` (numba's generic searchsorted compiles
@@ -1313,7 +1316,7 @@ def _search_left(a, x):
     return lo
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _interp_upper(r_upper, values, ru):
     """Linear interpolation of ``values`` on the upper stations ``r_upper`` at ``ru`` (clamped at the
     ends): (value, k, t); helper of :func:`lower_incoming`.
@@ -1333,7 +1336,7 @@ def _interp_upper(r_upper, values, ru):
     return values[k] * (1.0 - t) + values[k + 1] * t, k, t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r_root_upper, wake_contraction,
                    variant, separation, carry_swirl):
     """Axial and tangential velocity arriving at the lower rotor's annuli from the upper slipstream.
@@ -1405,7 +1408,7 @@ def lower_incoming(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r
     return lam_in, vt_in, idx, w, inside, src, rc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lower_incoming_into(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upper, r_root_upper, wake_contraction,
                         variant, separation, carry_swirl, lam_in, vt_in, idx, w, inside, src):
     """:func:`lower_incoming` (Eqs. 18-19) written into the caller's arrays (one entry per lower
@@ -1496,7 +1499,7 @@ def lower_incoming_into(r_lower, lam_inf, r_upper, lam_i_upper, ut_upper, dr_upp
     return rc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
                 separation, carry_swirl, lam_in_l, vt_in_l, idx, w, inside, src):
     """The velocities arriving at the lower rotor (:func:`lower_incoming_into`) from the upper
@@ -1518,7 +1521,7 @@ def _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_rati
     return rc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def predicted_inflow(prev, prev_lam_in, dtheta, lam_in, vt_in, with_swirl):
     """Warm start of a rotor's stations from its previous solution ``prev`` (station rows, or an
     array with no columns for a cold start: every entry NO_GUESS): the first-order prediction
@@ -1564,7 +1567,7 @@ def predicted_inflow(prev, prev_lam_in, dtheta, lam_in, vt_in, with_swirl):
     return guess
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, carry_swirl):
     """What a coaxial pass returns: (r_c, upper (CT, CQ, dCT/dtheta, dCQ/dtheta, stations not
     converged), the same for the lower rotor in its own units, d(CT_l, CQ_l)/d(theta_u)):
@@ -1577,14 +1580,22 @@ def _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant
     return rc, tu, tl, dl
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _no_pass_totals(rc):
+    """What a coaxial pass returns without its derivative rows (``derivatives`` False: a batch
+    point, which sums its totals itself): :func:`_pass_totals`'s types, zeros. Helper of
+    :func:`coaxial_small_angle` and :func:`coaxial_general`."""
+    return rc, (0.0, 0.0, 0.0, 0.0, 0), (0.0, 0.0, 0.0, 0.0, 0), (0.0, 0.0)
+
+
+@njit(cache=True, error_model="numpy")
 def coaxial_small_angle(
     r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u,
     prev_u, prev_lam_in_u, dtheta_u,
     r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l,
     prev_l, prev_lam_in_l, dtheta_l,
     tip_loss, root_loss, density, viscosity, sound, climb_ratio, speed_ratio, wake_contraction, variant, separation,
-    tol, max_iter, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src,
+    tol, max_iter, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src, derivatives,
 ):
     """One pass of the paper's coaxial (Eqs. 12-19, small-angle form): the upper rotor's stations
     (:func:`_stations_small_angle`), the slipstream at the lower rotor (Eqs. 18-19,
@@ -1621,6 +1632,9 @@ def coaxial_small_angle(
         (N_OUT, n) station rows, written.
     lam_in_l, vt_in_l, idx, w, inside, src : numpy.ndarray
         The slipstream at the lower rotor, written (:func:`lower_incoming_into`).
+    derivatives : bool
+        Write the stations' implicit-differentiation rows and return the totals with their
+        derivatives (False: a batch point; the rows are left unwritten and zeros returned).
 
     Returns
     -------
@@ -1630,16 +1644,20 @@ def coaxial_small_angle(
     """
     guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, lam_in_u, False)
     _stations_small_angle(r_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, kinds_u,
-                          params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol, max_iter, out_u)
+                          params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol, max_iter, out_u,
+                          derivatives)
     rc = _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
                      separation, False, lam_in_l, vt_in_l, idx, w, inside, src)
     guess_l = predicted_inflow(prev_l, prev_lam_in_l, dtheta_l, lam_in_l, vt_in_l, False)
     _stations_small_angle(r_l, sigma_l, theta_l, lam_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, kinds_l,
-                          params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol, max_iter, out_l)
+                          params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol, max_iter, out_l,
+                          derivatives)
+    if not derivatives:
+        return _no_pass_totals(rc)
     return _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, False)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def coaxial_general(
     r_u, dr_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, kinds_u, params_u, blob_u, tip_speed_u,
     prev_u, prev_lam_in_u, dtheta_u,
@@ -1647,7 +1665,7 @@ def coaxial_general(
     prev_l, prev_lam_in_l, dtheta_l,
     tip_loss, root_loss, swirl, high_thrust, carry_swirl, density, viscosity, sound, climb_ratio, speed_ratio,
     wake_contraction, variant, separation, tol, max_iter, vt_in_u, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside,
-    src,
+    src, derivatives,
 ):
     """:func:`coaxial_small_angle` in the general form in phi (:func:`_stations_general`, Eqs. 9-12
     through phi), the lower rotor meeting the upper rotor's swirl where ``carry_swirl`` is set.
@@ -1670,6 +1688,8 @@ def coaxial_general(
         Tangential velocity arriving at the upper stations [-] (zeros).
     out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src : numpy.ndarray
         Written, as :func:`coaxial_small_angle`.
+    derivatives : bool
+        As :func:`coaxial_small_angle`.
 
     Returns
     -------
@@ -1679,17 +1699,19 @@ def coaxial_general(
     guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, vt_in_u, False)
     _stations_general(r_u, sigma_u, theta_u, lam_in_u, vt_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, swirl,
                       high_thrust, kinds_u, params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol,
-                      max_iter, out_u)
+                      max_iter, out_u, derivatives)
     rc = _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
                      separation, carry_swirl, lam_in_l, vt_in_l, idx, w, inside, src)
     guess_l = predicted_inflow(prev_l, prev_lam_in_l, dtheta_l, lam_in_l, vt_in_l, carry_swirl)
     _stations_general(r_l, sigma_l, theta_l, lam_in_l, vt_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, swirl,
                       high_thrust, kinds_l, params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol,
-                      max_iter, out_l)
+                      max_iter, out_l, derivatives)
+    if not derivatives:
+        return _no_pass_totals(rc)
     return _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, carry_swirl)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def rotor_totals_with_derivatives(out, dr):
     """CT, CQ (Eqs. 16-17) and their derivatives with respect to the collective.
 
@@ -1723,7 +1745,7 @@ def rotor_totals_with_derivatives(out, dr):
     return ct, cq, dct, dcq, n_nc
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, error_model="numpy", _nrt=False)
 def lower_wrt_upper_collective(out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, wake_contraction, variant,
                                separation, carry_swirl):
     """d(CT_l, CQ_l)/d(collective_upper) through the slipstream (Eqs. 18-19).

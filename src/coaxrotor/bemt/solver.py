@@ -775,14 +775,15 @@ def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u:
             *u_geometry, theta_u, lam_in_u, *u_sections, air.tip_speed, prev_u, prev_in_u, float(dth_u),
             *l_geometry, theta_l, *l_sections, air_l.tip_speed, prev_l, prev_in_l, float(dth_l),
             tip, root, air.density, air.viscosity, air.sound, air.climb_ratio, air.lower_speed_ratio, rc0, variant,
-            spacing, settings.tolerance, settings.max_iterations, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src)
+            spacing, settings.tolerance, settings.max_iterations, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src,
+            True)
     else:
         rc, *totals = K.coaxial_general(
             *u_geometry, theta_u, lam_in_u, *u_sections, air.tip_speed, prev_u, prev_in_u, float(dth_u),
             *l_geometry, theta_l, *l_sections, air_l.tip_speed, prev_l, prev_in_l, float(dth_l),
             tip, root, swirl != 0, high_thrust, carry, air.density, air.viscosity, air.sound, air.climb_ratio,
             air.lower_speed_ratio, rc0, variant, spacing, settings.tolerance, settings.max_iterations, zeros_u, out_u,
-            out_l, lam_in_l, vt_in_l, idx, w, inside, src)
+            out_l, lam_in_l, vt_in_l, idx, w, inside, src, True)
     return out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, rc, totals
 
 
