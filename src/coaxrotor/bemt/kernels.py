@@ -508,6 +508,8 @@ def _solve_small_angle(
     # below tol), take it without another section evaluation: the state moves by its first-order
     # Taylor update (exact to O(step^2); see _taylor_step)
     taylor_tol = 1e-2 * math.sqrt(tol) * scale
+    prev_lam = NO_GUESS  # the previous evaluation (for the curvature of the last step)
+    prev_dR = 0.0
     while True:
         # the one evaluation site (station_residual inlined once: compile time); the blend of the
         # table interval carries on from evaluation to evaluation
@@ -523,13 +525,21 @@ def _solve_small_angle(
         if abs(R) <= tol * scale:
             converged = True
             break
-        if abs(R) <= taylor_tol and dR < 0.0:
+        if dR < 0.0:
             step = -R / dR
-            if lam + step >= lam_min:
+            small = abs(R) <= taylor_tol
+            if not small and prev_lam > NO_GUESS * 0.5 and lam != prev_lam and abs(step) <= 1e-3 * abs(lam - prev_lam):
+                # as in _solve_general: the curvature over the last step bounds this step's error
+                dlam_last = lam - prev_lam
+                curvature = max(abs((dR - prev_dR) / dlam_last), 2.0 * abs(R) / (dlam_last * dlam_last))
+                small = curvature * step * step <= 0.1 * tol * scale
+            if small and lam + step >= lam_min:
                 res = _taylor_step(res, step, lam, r, sigma, lam_in)
                 lam = lam + step
                 converged = True
                 break
+        prev_lam = lam
+        prev_dR = dR
         if R > 0.0:
             lo = lam
         else:
