@@ -43,7 +43,6 @@ def _coaxial_batch_point(
     for j in range(nu):
         th_u[j] = coll_u[p] + twu[j]
         lam_u[j] = climb_ratio[p]
-        zeros_u[j] = 0.0
     for j in range(nl):
         th_l[j] = coll_l[p] + twl[j]
     if form == K.FORM_SMALL_ANGLE:
@@ -96,7 +95,7 @@ def _coaxial_batch_kernel(
         outl = np.empty((K.N_OUT, nl))
         th_u = np.empty(nu)
         lam_u = np.empty(nu)
-        zeros_u = np.empty(nu)
+        zeros_u = np.zeros(nu)  # no swirl arriving at the upper rotor (read, never written)
         th_l = np.empty(nl)
         lam_in_l = np.empty(nl)
         vt_in_l = np.empty(nl)

@@ -344,12 +344,32 @@ def station_residual(
 
 NO_GUESS = -1e300
 
-# station_residual inlined where the small-angle iteration calls it (:func:`_solve_small_angle`):
-# the station's Reynolds and Mach numbers and 1/r are then hoisted out of the iteration and the
-# residual state stays in registers, a quarter of a rotor solve (benchmarks/bench_bemt.py); the
+# station_residual inlined at the one evaluation site of the small-angle iteration
+# (:func:`_solve_small_angle`): the station's Reynolds and Mach numbers and 1/r are then hoisted out
+# of the iteration and the residual state stays in registers (docs/theory.md, "Developing"); the
 # same function, not a copy (inlined in Numba IR, never compiled on its own, hence no cache)
-_station_residual_inlined = njit(cache=False, error_model="numpy", _nrt=False, inline="always", fastmath=VALUE_SAFE_FASTMATH)(
-    getattr(station_residual, "py_func", station_residual))
+_station_residual_inlined = njit(cache=False, error_model="numpy", _nrt=False, inline="always",
+                                 fastmath=VALUE_SAFE_FASTMATH)(getattr(station_residual, "py_func", station_residual))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _newton_step_negligible(R, dR, step, x, prev_x, prev_dR, have_prev, small_residual, curvature_limit):
+    """Whether the Newton step ``step`` = -R/dR from ``x`` may be taken without another evaluation
+    (the state moved to first order, error O(step^2)): where |R| <= ``small_residual``
+    (1e-2 sqrt(tol) of the residual's scale, so the error ~ R^2 is far below tol), or, with a
+    previous evaluation (``have_prev``: at ``prev_x``, slope ``prev_dR``; same flow region, exact
+    slope) and this step 1000 times smaller than the last (Newton's quadratic regime), where the
+    curvature R'' bounds the step's error R'' step^2 / 2 by ``curvature_limit`` / 2 (tol/20 of the
+    scale). R'' is the larger of its two measures over the last step, the change of R' and what a
+    Newton step leaves (R'' dx^2 / 2), so that a kink or a bisection step between the two
+    evaluations cannot hide it. Helper of :func:`_solve_small_angle` and ``_solve_general``."""
+    if abs(R) <= small_residual:
+        return True
+    if not have_prev or x == prev_x or abs(step) > 1e-3 * abs(x - prev_x):
+        return False
+    dx_last = x - prev_x
+    curvature = max(abs((dR - prev_dR) / dx_last), 2.0 * abs(R) / (dx_last * dx_last))
+    return curvature * step * step <= curvature_limit
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -527,13 +547,8 @@ def _solve_small_angle(
             break
         if dR < 0.0:
             step = -R / dR
-            small = abs(R) <= taylor_tol
-            if not small and prev_lam > NO_GUESS * 0.5 and lam != prev_lam and abs(step) <= 1e-3 * abs(lam - prev_lam):
-                # as in _solve_general: the curvature over the last step bounds this step's error
-                dlam_last = lam - prev_lam
-                curvature = max(abs((dR - prev_dR) / dlam_last), 2.0 * abs(R) / (dlam_last * dlam_last))
-                small = curvature * step * step <= 0.1 * tol * scale
-            if small and lam + step >= lam_min:
+            if _newton_step_negligible(R, dR, step, lam, prev_lam, prev_dR, prev_lam > NO_GUESS * 0.5, taylor_tol,
+                                       0.1 * tol * scale) and lam + step >= lam_min:
                 res = _taylor_step(res, step, lam, r, sigma, lam_in)
                 lam = lam + step
                 converged = True
@@ -786,13 +801,14 @@ def _phi_state_step(st, step, phi, cl_lnw, cd_lnw):
 
 
 PHI_EDGE = 1e-7
-# evaluations of a station in which the general form's step also solves for the lagged swirl factor
-# (after that the plain lag, which converges wherever the coupled step does not: strong stall)
+# evaluations of a station in which the general form's step also solves for the lagged swirl factor;
+# after that the plain lag (a safety limit: the NACA 658 propeller's stations converge in 5-6)
 COUPLED_LAG_ITERATIONS = 8
 
-# phi_state inlined at the start and in the iteration of :func:`_solve_general` (as
+# phi_state inlined at the one evaluation site of :func:`_solve_general` (as
 # _station_residual_inlined for the small-angle form; the scan for a bracket calls phi_state)
-_phi_state_inlined = njit(cache=False, error_model="numpy", _nrt=False, inline="always")(getattr(phi_state, "py_func", phi_state))
+_phi_state_inlined = njit(cache=False, error_model="numpy", _nrt=False, inline="always")(
+    getattr(phi_state, "py_func", phi_state))
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -863,25 +879,14 @@ def _solve_general(
         if abs(R) <= tol * scale and kp_settled and dR > 0.0:
             converged = True
             break
-        # a Newton step whose own error is far below tol is taken without another evaluation, the
-        # state moved to first order: where |R| <= 1e-2 sqrt(tol) scale (the error ~ R^2), or where
-        # the curvature R'' measured over the last step (same region, this step 1000 times smaller:
-        # Newton's quadratic regime) bounds the error R'' step^2 / 2 below tol scale / 20; not for
-        # a section that depends on its relative speed, whose R' (with d(cl, cd)/d ln W probed once
-        # at the start) is not exact
+        # the last Newton step without another evaluation (:func:`_newton_step_negligible`); the
+        # curvature rule not for a section that depends on its relative speed, whose R' (with
+        # d(cl, cd)/d ln W probed once at the start) is not exact
         if kp_settled and dR > 0.0:
             step = -R / dR
-            small = abs(R) <= taylor_tol * scale
-            if not small and cl_lnw == 0.0 and cd_lnw == 0.0 and prev_phi < 1e299 and st[21] == prev_region \
-                    and phi != prev_phi \
-                    and abs(step) <= 1e-3 * abs(phi - prev_phi):
-                # R'' from the change of R' over the last step and from R itself (what a Newton step
-                # leaves is R'' dphi^2 / 2): the larger, so that a kink or a bisection step between
-                # the two evaluations cannot hide the curvature
-                dphi_last = phi - prev_phi
-                curvature = max(abs((dR - prev_dR) / dphi_last), 2.0 * abs(R) / (dphi_last * dphi_last))
-                small = curvature * step * step <= 0.1 * tol * scale
-            if small and phi + step >= lo and phi + step <= hi:
+            have_prev = cl_lnw == 0.0 and cd_lnw == 0.0 and prev_phi < 1e299 and st[21] == prev_region
+            if _newton_step_negligible(R, dR, step, phi, prev_phi, prev_dR, have_prev, taylor_tol * scale,
+                                       0.1 * tol * scale) and phi + step >= lo and phi + step <= hi:
                 st = _phi_state_step(st, step, phi, cl_lnw, cd_lnw)
                 phi = phi + step
                 converged = True
