@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 from scipy.optimize import brentq
@@ -32,11 +32,12 @@ from scipy.optimize import brentq
 RELATIVE_TOLERANCE = 1e-10  # the trims' default on scaled residuals (the paper: 0.05%)
 
 
-@dataclass(frozen=True)
-class ControlResiduals:
-    """One evaluation of a trim: residuals, their Jacobian and how to judge them.
+class ControlResiduals(NamedTuple):
+    """One evaluation of a trim: residuals, their Jacobian and how to judge them (an immutable named
+    tuple: a trim makes one per evaluation, and a frozen dataclass' field-by-field construction
+    cost a microsecond and a half of each).
 
-    Parameters
+    Attributes
     ----------
     values : tuple of float
         Residuals g(x), n of them (scaled as the caller chooses, e.g. relative thrust error).
@@ -108,6 +109,12 @@ def newton_step(values, jacobian, max_step: float = math.inf):
     numpy.ndarray or None
         The step s (n,), or None where J is singular or not finite.
     """
+    s = _newton_step(values, jacobian, max_step)
+    return None if s is None else np.array(s)
+
+
+def _newton_step(values, jacobian, max_step):
+    """:func:`newton_step` as a list of floats (what :func:`solve_newton` iterates on)."""
     if type(values) is tuple and len(values) == 2 and type(jacobian) is tuple:
         # the coaxial trims' case (two residuals, a nested-tuple Jacobian): no conversions
         g = values
@@ -140,7 +147,7 @@ def newton_step(values, jacobian, max_step: float = math.inf):
     big = max(abs(v) for v in s)
     if big > max_step:
         s = [v * (max_step / big) for v in s]
-    return np.array(s)
+    return s
 
 
 def _flat(nested):
@@ -199,13 +206,13 @@ def solve_newton(evaluate: Callable[[np.ndarray], ControlResiduals], x0, low: fl
     while n_eval < max_evaluations and not done(cur):
         if not cur.newton_usable or cur.jacobian is None:
             break
-        step = newton_step(cur.values, cur.jacobian, max_step)
+        step = _newton_step(cur.values, cur.jacobian, max_step)
         if step is None:
             break
         t = 1.0
         accepted = False
         for _ in range(max_halvings):
-            trial = tuple(xi + t * si for xi, si in zip(x, step.tolist()))
+            trial = tuple([xi + t * si for xi, si in zip(x, step)])
             if low <= min(trial) and max(trial) <= high:
                 new = evaluate(trial)
                 n_eval += 1

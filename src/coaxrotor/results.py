@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from .metrics import figure_of_merit_coleman
+
 
 @dataclass(frozen=True)
 class Normalisation:
@@ -539,6 +541,27 @@ class CoaxialResult(RotorSystem):
     residual: float
     trim: TrimInfo | None = None
 
+    @classmethod
+    def of(cls, upper, lower, wake_contraction, lower_inflow_model, converged, message, n_iterations, residual,
+           trim=None) -> "CoaxialResult":
+        """Build from validated solver output without the frozen dataclass' field-by-field
+        ``__init__`` (the coaxial solve's and trims' packaging; equal to ``CoaxialResult(...)``).
+
+        Parameters
+        ----------
+        upper, lower, wake_contraction, lower_inflow_model, converged, message, n_iterations, residual, trim
+            The fields, as the class documents them (taken as given: floats, bools and ints).
+
+        Returns
+        -------
+        CoaxialResult
+            The result.
+        """
+        return _assemble(cls, {"upper": upper, "lower": lower, "wake_contraction": wake_contraction,
+                               "lower_inflow_model": lower_inflow_model, "converged": converged,
+                               "message": message, "n_iterations": n_iterations, "residual": residual,
+                               "trim": trim})
+
     @property
     def rotors(self) -> tuple:
         """The rotors, ``(upper, lower)``."""
@@ -652,17 +675,18 @@ def energy_check(upper, lower) -> tuple[bool, str]:
         Whether the pair creates energy, and the note for the system message ("energy created:
         ...", "... rotor windmilling ...", or "" where there is nothing to note).
     """
+    cpu, cpl = upper.CQ, lower.CQ  # (CP = CQ)
     notes = []
-    for name, rotor in (("upper", upper), ("lower", lower)):
-        if rotor.CP < 0.0:
-            notes.append(f"{name} rotor windmilling (CP = {rotor.CP:.3g}, CT = {rotor.CT:.3g}): it takes power "
-                         f"from the flow")
+    if cpu < 0.0 or cpl < 0.0:
+        for name, rotor in (("upper", upper), ("lower", lower)):
+            if rotor.CQ < 0.0:
+                notes.append(f"{name} rotor windmilling (CP = {rotor.CQ:.3g}, CT = {rotor.CT:.3g}): it takes power "
+                             f"from the flow")
     k = speed_ratio(lower, upper)  # the lower rotor's coefficients on the upper's basis (1 at one speed)
-    induced = upper.CP_induced + lower.CP_induced * k**3
-    created = induced < -1e-9 * max(abs(upper.CP) + abs(lower.CP * k**3), 1e-12)
-    cw, cp = upper.CT + lower.CT * k**2, upper.CP + lower.CP * k**3
-    from .metrics import figure_of_merit_coleman
-
+    k3 = k * k * k
+    induced = upper.CP_induced + lower.CP_induced * k3
+    created = induced < -1e-9 * max(abs(cpu) + abs(cpl * k3), 1e-12)
+    cw, cp = upper.CT + lower.CT * k * k, cpu + cpl * k3
     fm = float(figure_of_merit_coleman(cw, cp)) if (cw > 0 and cp > 0) else 0.0
     if not created and upper.climb_ratio == 0.0 and fm > 1.0 + FM_MARGIN:
         created = True
@@ -672,6 +696,8 @@ def energy_check(upper, lower) -> tuple[bool, str]:
         notes.insert(0, f"energy created: the pair's induced power is negative (CP_induced = {induced:.3g}, "
                         f"CP = {cp:.3g}): the lower rotor takes more power from the upper "
                         f"slipstream than the upper rotor put into it, outside the model's validity")
+    if not notes:
+        return False, ""
     return bool(created), "; ".join(notes)
 
 

@@ -31,12 +31,14 @@ def _coaxial_batch_point(
     rl, drl, sigl, twl, chl, kindl, parl, nbl, rootl,
     blob, density, viscosity, sound, rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation,
     tol, max_iter, totals, outu, outl, th_u, lam_u, th_l, lam_in_l, vt_in_l, w, src, zeros_u, cold, idx, inside,
+    bru, brl,
 ):
     """Point ``p`` of :func:`_coaxial_batch_kernel`: one coaxial pass (``kernels.coaxial_small_angle``
     or ``kernels.coaxial_general``, the compiled call :func:`coaxrotor.bemt.solver.solve_coaxial`
     makes, so a batch point equals that solve bit for bit) and the totals row ``totals[p]``, in the
     caller's workspace (``outu`` .. ``inside``: the arrays that call writes, allocated once per chunk
-    of points). A function of its own: inlined into the parallel loop's body, the station kernels
+    of points; ``bru``, ``brl`` the rotors' table brackets at this point's tip speed, or no
+    columns). A function of its own: inlined into the parallel loop's body, the station kernels
     were rounded differently (in the last bits)."""
     nu = ru.size
     nl = rl.size
@@ -49,7 +51,7 @@ def _coaxial_batch_point(
         K.coaxial_small_angle(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], cold, lam_u, 0.0,
                               rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], cold, lam_u, 0.0, tip, root,
                               density, viscosity, sound, climb_ratio[p], 1.0, rc, variant, separation, tol, max_iter,
-                              outu, outl, lam_in_l, vt_in_l, idx, w, inside, src, False)
+                              outu, outl, lam_in_l, vt_in_l, idx, w, inside, src, False, bru, brl)
     else:
         K.coaxial_general(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], cold, lam_u, 0.0,
                           rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], cold, lam_u, 0.0, tip, root,
@@ -89,6 +91,11 @@ def _coaxial_batch_kernel(
     n_chunks = (n + BATCH_CHUNK - 1) // BATCH_CHUNK
     nu = ru.size
     nl = rl.size
+    tables = False
+    for j in range(nu):
+        tables = tables or kindu[j] != 0
+    for j in range(nl):
+        tables = tables or kindl[j] != 0
     for c in prange(n_chunks):
         # what a point writes: both rotors' station rows, pitch and inflow, the slipstream at the lower rotor
         outu = np.empty((K.N_OUT, nu))
@@ -104,12 +111,20 @@ def _coaxial_batch_kernel(
         idx = np.empty(nl, dtype=np.int64)
         inside = np.empty(nl, dtype=np.bool_)
         cold = np.empty((K.N_OUT, 0))  # no previous solution: the stations start from Eq. 15
+        # the small-angle form's table brackets, found once per tip speed (not once per point)
+        bru = np.empty((K.N_BRACKET, nu if tables and form == K.FORM_SMALL_ANGLE else 0))
+        brl = np.empty((K.N_BRACKET, nl if tables and form == K.FORM_SMALL_ANGLE else 0))
+        bracket_speed = math.nan
         for p in range(c * BATCH_CHUNK, min(n, (c + 1) * BATCH_CHUNK)):
+            if bru.shape[1] > 0 and tip_speed[p] != bracket_speed:
+                K.station_brackets(ru, chu, kindu, paru, blob, tip_speed[p], density, viscosity, sound, bru)
+                K.station_brackets(rl, chl, kindl, parl, blob, tip_speed[p], density, viscosity, sound, brl)
+                bracket_speed = tip_speed[p]
             _coaxial_batch_point(p, tip_speed, climb_ratio, coll_u, coll_l, ru, dru, sigu, twu, chu, kindu, paru, nbu,
                                  rootu, rl, drl, sigl, twl, chl, kindl, parl, nbl, rootl, blob, density, viscosity,
                                  sound, rc, variant, form, tip, root, swirl, high_thrust, carry_swirl, separation, tol,
                                  max_iter, totals, outu, outl, th_u, lam_u, th_l, lam_in_l, vt_in_l, w, src, zeros_u,
-                                 cold, idx, inside)
+                                 cold, idx, inside, bru, brl)
 
 
 @dataclass(frozen=True)

@@ -151,7 +151,7 @@ class RotorEvaluator:
     def result(self, **kw) -> RotorResult:
         """Returns the :class:`~coaxrotor.results.RotorResult` of the last evaluation (``kw``: the
         keywords of :func:`~coaxrotor.bemt.solver.rotor_result`, e.g. ``trim``, ``converged``)."""
-        return rotor_result(self.prep, self.air, self.collective, self.theta, self.lam_in, self.out, **kw)
+        return rotor_result(self.prep, self.air, self.collective, self.out, **kw)
 
 
 class CoaxialEvaluator:
@@ -266,10 +266,8 @@ class CoaxialEvaluator:
             ok = False
             message += f"; rotor-rotor coupling not converged (residual {self.coupling_residual:.2e})"
         message, ok = with_energy_check(up, lo, message, ok)
-        return CoaxialResult(
-            upper=up, lower=lo, wake_contraction=self.rc, lower_inflow_model=self.settings.lower_inflow,
-            converged=ok, message=message, n_iterations=trim.n_iterations, residual=trim.residual, trim=trim,
-        )
+        return CoaxialResult.of(up, lo, float(self.rc), self.settings.lower_inflow, bool(ok), message,
+                                int(trim.n_iterations), float(trim.residual), trim)
 
 
 def _slipstream_matrix(prep: PreparedCoaxial, chain, wake_contraction: float, variant: int) -> np.ndarray:

@@ -131,7 +131,9 @@ O_STATE = 24
 O_ITER = 25
 O_RESIDUAL = 26  # final residual: thrust imbalance (small-angle) or R(phi) (general)
 O_VT_IN = 27  # incoming tangential velocity (record)
-N_OUT = 28
+O_PITCH = 28  # blade pitch theta the station was solved at [rad] (record)
+O_LAM_IN = 29  # incoming axial inflow ratio lambda_in (record)
+N_OUT = 30
 
 TWO_OVER_PI = 2.0 / math.pi
 HALF_PI = 0.5 * math.pi
@@ -490,17 +492,16 @@ def _initial_inflow_tangent(r, sigma, theta, lam_in, k_tip, kind, params, lam, F
 def _solve_small_angle(
     r, sigma, theta, lam_in, chord, k_tip, k_root, tip_form, root_form,
     kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j, derivatives,
+    has_bracket, brk,
 ):
     """The paper's small-angle form (Eqs. 12-19): safeguarded Newton on lam, to ``tol`` relative
     to 1% of the annulus' thrust gradient at cl = 1. The momentum domain is lam >= lam_in/2 (for
     lam_in > 0). ``derivatives`` False leaves the implicit-differentiation rows unwritten (a batch
-    of fixed-collective solves reads only the totals)."""
+    of fixed-collective solves reads only the totals). W = Omega r: the station's Reynolds and Mach
+    numbers do not change while lambda iterates, so a table's (Re, M) brackets ``(has_bracket,
+    brk)`` come from the caller (:func:`station_bracket`, once per station and air)."""
     scale = max(0.5 * sigma * r * r * 0.01, 1e-14)
     lam_min = 0.5 * lam_in if lam_in > 0.0 else -1e300
-    # W = Omega r: the station's Reynolds and Mach numbers do not change while lambda iterates,
-    # so a table's (Re, M) brackets are found once here
-    has_bracket, brk = section_bracket(kind, params, blob, density * r * tip_speed * chord / viscosity,
-                                       r * tip_speed / sound)
     blend = NO_BLEND
     if lam_guess > NO_GUESS * 0.5 and lam_guess >= lam_min:
         lam = lam_guess
@@ -625,6 +626,8 @@ def _solve_small_angle(
     out[O_ITER, j] = it
     out[O_RESIDUAL, j] = R
     out[O_VT_IN, j] = 0.0
+    out[O_PITCH, j] = theta
+    out[O_LAM_IN, j] = lam_in
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -1071,6 +1074,8 @@ def _solve_general(
     out[O_ITER, j] = it
     out[O_RESIDUAL, j] = R
     out[O_VT_IN, j] = vt_in
+    out[O_PITCH, j] = theta
+    out[O_LAM_IN, j] = lam_in
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -1083,6 +1088,64 @@ def _loss_constants(r, n_blades, r_root, tip_loss, root_loss):
     if root_loss != LOSS_NONE and r_root > 0.0:
         k_root = 0.5 * n_blades * (r - r_root) / r_root
     return k_tip, k_root
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def station_bracket(r, chord, kind, params, blob, tip_speed, density, viscosity, sound):
+    """(has_bracket, bracket) of a station's section at W = Omega r (``airfoils.kernels.section_bracket``
+    at the station's Reynolds and Mach numbers): what the small-angle iteration holds fixed. Serves
+    :func:`solve_station`, :func:`_stations_small_angle` and :func:`station_brackets`.
+
+    Parameters
+    ----------
+    r, chord : float
+        Station r/R [-] and chord [m].
+    kind, params, blob
+        The station's packed section.
+    tip_speed, density, viscosity, sound : float
+        Omega R [m/s], air density [kg/m^3], dynamic viscosity [Pa s], speed of sound [m/s].
+
+    Returns
+    -------
+    tuple
+        (False, NO_BRACKET) for an analytic section, else (True, the table's brackets).
+    """
+    return section_bracket(kind, params, blob, density * r * tip_speed * chord / viscosity, r * tip_speed / sound)
+
+
+N_BRACKET = 7  # rows of a station-bracket array (station_brackets)
+NO_BRACKETS = np.empty((N_BRACKET, 0))  # no brackets given: the small-angle loop searches its own
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def station_brackets(r, chord, kinds, params, blob, tip_speed, density, viscosity, sound, brackets):
+    """The table brackets of every station (:func:`station_bracket`) as rows of ``brackets``
+    (N_BRACKET, n), for solves that repeat at one air and tip speed: a trim's passes, a batch's
+    points, repeated single solves; used by ``bemt.solver.PreparedRotor.brackets_for`` and the
+    batch kernel (``coaxrotor.sweeps``). The small-angle
+    loop reads them in place of its own search (:func:`_stations_small_angle`), bit for bit the
+    same numbers.
+
+    Parameters
+    ----------
+    r, chord : numpy.ndarray
+        Per station: r/R [-] and chord [m].
+    kinds, params, blob
+        Per station: the packed section (``coaxrotor.airfoils.base``).
+    tip_speed, density, viscosity, sound : float
+        Omega R [m/s], air density [kg/m^3], dynamic viscosity [Pa s], speed of sound [m/s].
+    brackets : numpy.ndarray
+        (N_BRACKET, n), written: Mach, Reynolds and thickness index and weight, and the drag factor.
+    """
+    for j in range(r.size):
+        _, brk = station_bracket(r[j], chord[j], kinds[j], params[j], blob, tip_speed, density, viscosity, sound)
+        brackets[0, j] = brk[0]
+        brackets[1, j] = brk[1]
+        brackets[2, j] = brk[2]
+        brackets[3, j] = brk[3]
+        brackets[4, j] = brk[4]
+        brackets[5, j] = brk[5]
+        brackets[6, j] = brk[6]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -1124,8 +1187,10 @@ def solve_station(
     """
     k_tip, k_root = _loss_constants(r, n_blades, r_root, tip_loss, root_loss)
     if form == FORM_SMALL_ANGLE:
+        has_bracket, brk = station_bracket(r, chord, kind, params, blob, tip_speed, density, viscosity, sound)
         _solve_small_angle(r, sigma, theta, lam_in, chord, k_tip, k_root, tip_loss, root_loss, kind, params, blob,
-                           tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j, True)
+                           tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j, True, has_bracket,
+                           brk)
     else:
         _solve_general(r, sigma, theta, lam_in, vt_in, chord, k_tip, k_root, tip_loss, root_loss, swirl != 0,
                        high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
@@ -1134,7 +1199,7 @@ def solve_station(
 
 def solve_rotor_stations(
     r, dr, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust,
-    kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out,
+    kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, brackets=None,
 ):
     """Solve every annulus of one rotor (stations are independent, Eq. 13).
 
@@ -1163,10 +1228,14 @@ def solve_rotor_stations(
         Relative tolerance of the root and iteration limit.
     out : numpy.ndarray
         (N_OUT, n) rows, written in place.
+    brackets : numpy.ndarray or None, optional
+        The small-angle form's table brackets at this air (:func:`station_brackets`; default None:
+        searched per station).
     """
     if form == FORM_SMALL_ANGLE:
         _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, kinds, params,
-                              blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, True)
+                              blob, tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, True,
+                              NO_BRACKETS if brackets is None else brackets)
     else:
         _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, tip_loss, root_loss, swirl != 0,
                           high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
@@ -1175,9 +1244,10 @@ def solve_rotor_stations(
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_loss, root_loss, kinds, params, blob,
-                          tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, derivatives):
+                          tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, derivatives, brackets):
     """The small-angle form (Eqs. 12-19) at every station; helper of :func:`solve_rotor_stations`
-    (``derivatives`` as :func:`_solve_small_angle`)."""
+    (``derivatives`` as :func:`_solve_small_angle`; ``brackets`` the tables' brackets at this air,
+    :func:`station_brackets`, or an array with no columns: searched here)."""
     # two sweeps: the cold starts of analytic sections first (Eq. 15, :func:`_initial_inflow`), each
     # station's short and independent of the others, so the processor overlaps consecutive ones;
     # then the iterations from them (bit for bit the one-sweep result; tables keep their own start)
@@ -1189,11 +1259,19 @@ def _stations_small_angle(r, sigma, theta, lam_in, chord, n_blades, r_root, tip_
             if lam_in[j] > 0.0 and guess < 0.5 * lam_in[j]:
                 guess = 0.5 * lam_in[j]  # the momentum domain (as _solve_small_angle limits its start)
         out[O_LAM, j] = guess
+    given = brackets.shape[1] == r.size
     for j in range(r.size):
         k_tip, k_root = _loss_constants(r[j], n_blades, r_root, tip_loss, root_loss)
+        if given:
+            has_bracket = kinds[j] != 0
+            brk = (int(brackets[0, j]), brackets[1, j], int(brackets[2, j]), brackets[3, j], int(brackets[4, j]),
+                   brackets[5, j], brackets[6, j])
+        else:
+            has_bracket, brk = station_bracket(r[j], chord[j], kinds[j], params[j], blob, tip_speed, density,
+                                               viscosity, sound)
         _solve_small_angle(r[j], sigma[j], theta[j], lam_in[j], chord[j], k_tip, k_root, tip_loss, root_loss, kinds[j],
                            params[j], blob, tip_speed, density, viscosity, sound, out[O_LAM, j], tol, max_iter, out, j,
-                           derivatives)
+                           derivatives, has_bracket, brk)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -1214,6 +1292,76 @@ def _stations_general(r, sigma, theta, lam_in, vt_in, chord, n_blades, r_root, t
         _solve_general(r[j], sigma[j], theta[j], lam_in[j], vt_in[j], chord[j], k_tip, k_root, tip_loss, root_loss,
                        swirl, high_thrust, kinds[j], params[j], blob, tip_speed, density, viscosity, sound,
                        out[O_LAM, j], tol, max_iter, out, j, derivatives)
+
+
+def solve_isolated_rotor(r, dr, sigma, twist, collective, climb_ratio, vt_zeros, chord, n_blades, r_root, tip_loss,
+                         root_loss, form, swirl, high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound,
+                         no_guess, tol, max_iter, out, brackets):
+    """An isolated rotor at a fixed collective in one compiled call: the pitch theta = collective +
+    twist and the free stream lambda_in = lambda_inf written into their rows of ``out`` (``O_PITCH``,
+    ``O_LAM_IN``), every annulus solved cold as :func:`solve_rotor_stations` solves it (the same
+    station loops), and the totals summed (:func:`summarize_rotor`). Serves
+    ``coaxrotor.bemt.solver.solve_rotor`` (one dispatch instead of three, no per-solve arrays). A
+    Python function over one compiled function per form (:func:`_isolated_small_angle`,
+    :func:`_isolated_general`), so that a run compiles only the form it uses.
+
+    Parameters
+    ----------
+    r, dr, sigma, twist, chord : numpy.ndarray
+        Per station: r/R [-], width [-], solidity [-], twist [rad] and chord [m].
+    collective, climb_ratio : float
+        Collective theta_0 [rad] and lambda_inf [-].
+    vt_zeros, no_guess : numpy.ndarray
+        Per station: zeros (no incoming swirl) and NO_GUESS (cold starts).
+    n_blades, r_root, tip_loss, root_loss, form, swirl, high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, tol, max_iter
+        As :func:`solve_rotor_stations`.
+    out : numpy.ndarray
+        (N_OUT, n) rows, written in place.
+    brackets : numpy.ndarray
+        The tables' brackets at this air (:func:`station_brackets`) or no columns (small-angle form).
+
+    Returns
+    -------
+    tuple
+        :func:`summarize_rotor` of the solution.
+    """
+    if form == FORM_SMALL_ANGLE:
+        return _isolated_small_angle(r, dr, sigma, twist, collective, climb_ratio, chord, n_blades, r_root, tip_loss,
+                                     root_loss, kinds, params, blob, tip_speed, density, viscosity, sound, no_guess,
+                                     tol, max_iter, out, brackets)
+    return _isolated_general(r, dr, sigma, twist, collective, climb_ratio, vt_zeros, chord, n_blades, r_root, tip_loss,
+                             root_loss, swirl != 0, high_thrust, kinds, params, blob, tip_speed, density, viscosity,
+                             sound, no_guess, tol, max_iter, out)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _isolated_small_angle(r, dr, sigma, twist, collective, climb_ratio, chord, n_blades, r_root, tip_loss, root_loss,
+                          kinds, params, blob, tip_speed, density, viscosity, sound, no_guess, tol, max_iter, out,
+                          brackets):
+    """:func:`solve_isolated_rotor` in the small-angle form (:func:`_stations_small_angle`); helper of
+    :func:`solve_isolated_rotor`."""
+    for j in range(r.size):
+        out[O_PITCH, j] = collective + twist[j]
+        out[O_LAM_IN, j] = climb_ratio
+    _stations_small_angle(r, sigma, out[O_PITCH], out[O_LAM_IN], chord, n_blades, r_root, tip_loss, root_loss, kinds,
+                          params, blob, tip_speed, density, viscosity, sound, no_guess, tol, max_iter, out, True,
+                          brackets)
+    return summarize_rotor(out, dr)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _isolated_general(r, dr, sigma, twist, collective, climb_ratio, vt_zeros, chord, n_blades, r_root, tip_loss,
+                      root_loss, swirl, high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound,
+                      no_guess, tol, max_iter, out):
+    """:func:`solve_isolated_rotor` in the general form (:func:`_stations_general`); helper of
+    :func:`solve_isolated_rotor`."""
+    for j in range(r.size):
+        out[O_PITCH, j] = collective + twist[j]
+        out[O_LAM_IN, j] = climb_ratio
+    _stations_general(r, sigma, out[O_PITCH], out[O_LAM_IN], vt_zeros, chord, n_blades, r_root, tip_loss, root_loss,
+                      swirl, high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, no_guess, tol,
+                      max_iter, out, True)
+    return summarize_rotor(out, dr)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -1610,7 +1758,7 @@ def coaxial_small_angle(
     r_l, dr_l, sigma_l, theta_l, chord_l, nb_l, root_l, kinds_l, params_l, blob_l, tip_speed_l,
     prev_l, prev_lam_in_l, dtheta_l,
     tip_loss, root_loss, density, viscosity, sound, climb_ratio, speed_ratio, wake_contraction, variant, separation,
-    tol, max_iter, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src, derivatives,
+    tol, max_iter, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src, derivatives, brackets_u, brackets_l,
 ):
     """One pass of the paper's coaxial (Eqs. 12-19, small-angle form): the upper rotor's stations
     (:func:`_stations_small_angle`), the slipstream at the lower rotor (Eqs. 18-19,
@@ -1650,6 +1798,8 @@ def coaxial_small_angle(
     derivatives : bool
         Write the stations' implicit-differentiation rows and return the totals with their
         derivatives (False: a batch point; the rows are left unwritten and zeros returned).
+    brackets_u, brackets_l : numpy.ndarray
+        Each rotor's table brackets at its air (:func:`station_brackets`), or no columns.
 
     Returns
     -------
@@ -1660,13 +1810,13 @@ def coaxial_small_angle(
     guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, lam_in_u, False)
     _stations_small_angle(r_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, kinds_u,
                           params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol, max_iter, out_u,
-                          derivatives)
+                          derivatives, brackets_u)
     rc = _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
                      separation, False, lam_in_l, vt_in_l, idx, w, inside, src)
     guess_l = predicted_inflow(prev_l, prev_lam_in_l, dtheta_l, lam_in_l, vt_in_l, False)
     _stations_small_angle(r_l, sigma_l, theta_l, lam_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, kinds_l,
                           params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol, max_iter, out_l,
-                          derivatives)
+                          derivatives, brackets_l)
     if not derivatives:
         return _no_pass_totals(rc)
     return _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, False)

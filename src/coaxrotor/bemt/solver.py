@@ -210,6 +210,36 @@ class PreparedRotor:
         for name, value in (("no_guess", np.full(n, K.NO_GUESS)), ("zeros", np.zeros(n))):
             object.__setattr__(self, name, value)
         object.__setattr__(self, "_norms", {})
+        object.__setattr__(self, "_brackets", {})
+
+    def brackets_for(self, air: "RotorAir") -> np.ndarray:
+        """The tables' (Re, M) brackets of every station at ``air`` (``kernels.station_brackets``),
+        kept per tip speed and air: what the small-angle form holds fixed at a station, found once
+        for a trim's passes, a batch's points and repeated solves instead of once per solve.
+        A rotor without tables gets ``kernels.NO_BRACKETS`` (nothing to find).
+
+        Parameters
+        ----------
+        air : RotorAir
+            Tip speed and air of this rotor.
+
+        Returns
+        -------
+        numpy.ndarray
+            (kernels.N_BRACKET, n) rows, or no columns.
+        """
+        if not self._has_tables:
+            return K.NO_BRACKETS
+        key = (air.tip_speed, air.density, air.viscosity, air.sound)
+        b = self._brackets.get(key)
+        if b is None:
+            if len(self._brackets) > 64:
+                self._brackets.clear()
+            b = np.empty((K.N_BRACKET, self.r.size))
+            K.station_brackets(self.r, self.chord, self.kinds, self.params, self.blob, air.tip_speed, air.density,
+                               air.viscosity, air.sound, b)
+            self._brackets[key] = b
+        return b
 
     def air_for(self, operating: "OperatingPoint") -> "RotorAir":
         """``RotorAir(operating, radius)``, kept for the operating point last asked for (an
@@ -483,15 +513,16 @@ def solve_stations(prep: PreparedRotor, air: RotorAir, theta: np.ndarray, lam_in
         np.ascontiguousarray(lam_in, dtype=np.float64), vt, prep.chord, float(prep.n_blades), prep.root_cutout,
         tip, root, form, swirl, high_thrust, prep.kinds, prep.params, prep.blob,
         air.tip_speed, air.density, air.viscosity, air.sound, guess, settings.tolerance, settings.max_iterations, out,
+        prep.brackets_for(air) if form == K.FORM_SMALL_ANGLE else None,
     )
     return out
 
 
-def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: np.ndarray, lam_in: np.ndarray,
-                 out: np.ndarray, *, n_iterations=None, residual=None, trim=None, converged=None,
-                 message=None, owned: bool = False) -> RotorResult:
+def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, out: np.ndarray, *, n_iterations=None,
+                 residual=None, trim=None, converged=None, message=None, summary=None) -> RotorResult:
     """Package a station solution. ``out`` must be owned by this result: it is made read-only and
-    its rows become the result's arrays (no copies).
+    its rows become the result's arrays (no copies; the pitch and the incoming inflow and swirl are
+    the rows the station kernels record, ``kernels.O_PITCH``, ``O_LAM_IN``, ``O_VT_IN``).
 
     Totals by the midpoint rule (Eqs. 16-17): CT = sum dCT/dr dr, CQ = CP = sum dCQ/dr dr, split
     into profile, useful (CT lambda_inf) and induced power (the rest); coefficients on the rotor's
@@ -505,10 +536,6 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: n
         This rotor's tip speed, air and climb ratio.
     collective : float
         Collective theta_0 [rad].
-    theta : numpy.ndarray
-        Blade pitch at each station [rad].
-    lam_in : numpy.ndarray
-        Axial inflow ratio that arrived at each station [-].
     out : numpy.ndarray
         The station rows of :func:`solve_stations` (taken over, made read-only).
     n_iterations : int or None, optional
@@ -521,9 +548,8 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: n
         Convergence flag (default: True unless a station did not converge).
     message : str or None, optional
         Message (default: the stations' summary; a summary other than "converged" is appended).
-    owned : bool, optional
-        ``theta`` and ``lam_in`` are the caller's own fresh arrays, taken over and made read-only
-        like ``out`` (default False: copied).
+    summary : tuple or None, optional
+        ``kernels.summarize_rotor(out, prep.dr)`` where the caller has it (default None: summed here).
 
     Returns
     -------
@@ -531,30 +557,33 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, theta: n
         The rotor's distributions and totals (the per-station rows are views of ``out``, made
         on first access).
     """
-    CT, CQ, CP0, n_it, res, n_wind, n_brake, n_nc, n_rev = K.summarize_rotor(out, prep.dr)
-    CPu = CT * air.climb_ratio
-    ok, msg = station_summary_message(counts=(n_wind, n_brake, n_nc, n_rev))
+    if summary is None:
+        summary = K.summarize_rotor(out, prep.dr)
+    CT, CQ, CP0, n_it, res, n_wind, n_brake, n_nc, n_rev = summary
+    if n_wind or n_brake or n_nc or n_rev:
+        ok, msg = station_summary_message(counts=(n_wind, n_brake, n_nc, n_rev))
+        if message is None:
+            message = msg
+        elif msg != "converged":
+            message = f"{message}; {msg}"
+    else:
+        ok = True
+        if message is None:
+            message = "converged"
     if converged is None:
         converged = ok
-    if message is None:
-        message = msg
-    elif msg != "converged":
-        message = f"{message}; {msg}"
-    norm = prep.normalisation(air)
-    prep.check_section_range(out[K.O_RE], out[K.O_MACH])
+    climb = air.climb_ratio
+    CPu = CT * climb
+    if prep._has_tables:
+        prep.check_section_range(out[K.O_RE], out[K.O_MACH])
     out.setflags(write=False)
-    if not owned:
-        lam_in = np.array(lam_in)
-        theta = np.array(theta)
-    lam_in.setflags(write=False)
-    theta.setflags(write=False)
     return RotorResult.from_rows(out, _RESULT_ROWS, {
-        "r": prep.r, "dr": prep.dr, "incoming_inflow": lam_in, "pitch": theta,
-        "CT": CT, "CQ": CQ, "CP_induced": CQ - CP0 - CPu, "CP_profile": CP0, "CP_useful": CPu,
-        "collective": float(collective), "climb_ratio": air.climb_ratio, "solidity": prep.solidity,
-        "n_blades": prep.n_blades, "normalisation": norm, "converged": bool(converged), "message": message,
-        "n_iterations": int(n_it if n_iterations is None else n_iterations),
-        "residual": float(res if residual is None else residual), "trim": trim, "incoming_swirl": out[K.O_VT_IN],
+        "r": prep.r, "dr": prep.dr, "CT": CT, "CQ": CQ, "CP_induced": CQ - CP0 - CPu, "CP_profile": CP0,
+        "CP_useful": CPu, "collective": float(collective), "climb_ratio": climb, "solidity": prep.solidity,
+        "n_blades": prep.n_blades, "normalisation": prep.normalisation(air), "converged": bool(converged),
+        "message": message, "n_iterations": int(n_it if n_iterations is None else n_iterations),
+        "residual": float(res if residual is None else residual), "trim": trim,
+        "incoming_swirl": out[K.O_VT_IN],  # (eager: the field has a class default)
     })
 
 
@@ -563,6 +592,7 @@ _RESULT_ROWS = {
     "inflow_ratio": K.O_LAM, "inflow_angle": K.O_PHI, "angle_of_attack": K.O_ALPHA, "cl": K.O_CL, "cd": K.O_CD,
     "tip_loss_factor": K.O_F, "swirl_factor": K.O_SWIRL, "reynolds": K.O_RE, "mach": K.O_MACH,
     "dCT_dr": K.O_DCT, "dCQ_dr": K.O_DCQ, "dCP_profile_dr": K.O_DCP0, "station_state": K.O_STATE,
+    "pitch": K.O_PITCH, "incoming_inflow": K.O_LAM_IN,
 }
 
 
@@ -591,11 +621,14 @@ def solve_rotor(rotor, operating: OperatingPoint, collective: float,
     prep = prepare_rotor(rotor, settings)
     air = prep.air_for(operating)
     collective = _as_angle("collective", collective)
-    theta = collective + prep.twist
-    lam_in = np.empty(prep.r.size)
-    lam_in.fill(air.climb_ratio)
-    out = solve_stations(prep, air, theta, lam_in, settings)
-    return rotor_result(prep, air, collective, theta, lam_in, out, owned=True)
+    form, tip, root, swirl, _, high_thrust, _ = settings._codes
+    out = np.empty((K.N_OUT, prep.r.size))
+    summary = K.solve_isolated_rotor(
+        prep.r, prep.dr, prep.sigma, prep.twist, collective, air.climb_ratio, prep.zeros, prep.chord,
+        float(prep.n_blades), prep.root_cutout, tip, root, form, swirl, high_thrust, prep.kinds, prep.params,
+        prep.blob, air.tip_speed, air.density, air.viscosity, air.sound, prep.no_guess, settings.tolerance,
+        settings.max_iterations, out, prep.brackets_for(air) if form == K.FORM_SMALL_ANGLE else K.NO_BRACKETS)
+    return rotor_result(prep, air, collective, out, summary=summary)
 
 
 @dataclass(frozen=True, eq=False)
@@ -776,7 +809,7 @@ def coaxial_pass(prep: PreparedCoaxial, air: RotorAir, air_l: RotorAir, theta_u:
             *l_geometry, theta_l, *l_sections, air_l.tip_speed, prev_l, prev_in_l, float(dth_l),
             tip, root, air.density, air.viscosity, air.sound, air.climb_ratio, air.lower_speed_ratio, rc0, variant,
             spacing, settings.tolerance, settings.max_iterations, out_u, out_l, lam_in_l, vt_in_l, idx, w, inside, src,
-            True)
+            True, prep.upper.brackets_for(air), prep.lower.brackets_for(air_l))
     else:
         rc, *totals = K.coaxial_general(
             *u_geometry, theta_u, lam_in_u, *u_sections, air.tip_speed, prev_u, prev_in_u, float(dth_u),
@@ -986,8 +1019,8 @@ def with_energy_check(up: RotorResult, lo: RotorResult, message: str, converged:
 def _coaxial_from_angles(prep, air, cu, cl_, settings, trim=None, **kw) -> CoaxialResult:
     cs = coaxial_stations(prep, air, cu, cl_, settings)
     n_pass, resid = cs.n_passes, cs.coupling_residual
-    up = rotor_result(prep.upper, air, cu, cs.theta_u, cs.lam_in_u, cs.out_u, owned=True)
-    lo = rotor_result(prep.lower, air.for_lower(), cl_, cs.theta_l, cs.lam_in_l, cs.out_l, owned=True)
+    up = rotor_result(prep.upper, air, cu, cs.out_u)
+    lo = rotor_result(prep.lower, air.for_lower(), cl_, cs.out_l)
     coupled = resid <= 1e-10
     converged = kw.pop("converged", up.converged and lo.converged and coupled)
     message = kw.pop("message", None)
@@ -997,9 +1030,8 @@ def _coaxial_from_angles(prep, air, cu, cl_, settings, trim=None, **kw) -> Coaxi
             message += f"; rotor-rotor coupling not converged after {n_pass} passes (residual {resid:.2e})"
     message, converged = with_energy_check(up, lo, message, converged)
     rc = cs.wake_contraction
-    return CoaxialResult(
-        upper=up, lower=lo, wake_contraction=rc, lower_inflow_model=settings.lower_inflow,
-        converged=bool(converged), message=message,
-        n_iterations=int(kw.pop("n_iterations", max(up.n_iterations, lo.n_iterations))),
-        residual=float(kw.pop("residual", max(up.residual, lo.residual))), trim=trim,
+    return CoaxialResult.of(
+        up, lo, float(rc), settings.lower_inflow, bool(converged), message,
+        int(kw.pop("n_iterations", max(up.n_iterations, lo.n_iterations))),
+        float(kw.pop("residual", max(up.residual, lo.residual))), trim,
     )

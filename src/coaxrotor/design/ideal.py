@@ -272,7 +272,7 @@ def _rotor_design(prep, air, targets, lam_in, theta, out, flags, iters, settings
         parts.append(f"{n_bad} station(s) did not converge")
     msg = "; ".join(parts) if parts else "converged"
     coll = float(np.interp(REFERENCE_RADIUS, prep.r, theta)) if collective_for_result is None else collective_for_result
-    perf = rotor_result(prep, air, coll, theta.copy(), lam_in.copy(), out, trim=trim,
+    perf = rotor_result(prep, air, coll, out, trim=trim,
                          converged=ok and not np.any(out[BK.O_STATE] == BK.STATE_NOT_CONVERGED), message=msg)
     th = theta.copy()
     th.setflags(write=False)
