@@ -11,6 +11,9 @@ Figures (Harrington rotor 1, 100 stations per rotor, Prandtl tip loss, small-ang
   station_kernel_us    the compiled station loop alone (kernels.solve_rotor_stations, 100 stations),
                        no guess; station_kernel_warm_us from the solution times 1.001 (a trim's
                        case); the MIN over repeats, the steadier figure on a shared machine
+  *_compiled_us        of single_solve_us and coaxial_trim_us, the time inside their compiled calls
+                       (kernels._isolated_small_angle, kernels.coaxial_small_angle; dispatch
+                       included): the rest is Python
 Compilation is done (and excluded) before timing. Timings are the median of repeats.
 """
 
@@ -86,6 +89,44 @@ def _kernel_figures(rotor, settings, op, repeat):
     return figures
 
 
+def _compiled_share(rotor, coaxial, settings, op, repeat):
+    """Time per call [us] spent inside the compiled calls of a single solve and of a trim (the
+    compiled functions wrapped by a timer for the measurement, restored after)."""
+    from coaxrotor.bemt import kernels as K
+
+    spent = {}
+
+    def timed(name):
+        fn = getattr(K, name)
+
+        def wrapper(*args):
+            t0 = time.perf_counter()
+            out = fn(*args)
+            spent[name] = spent.get(name, 0.0) + time.perf_counter() - t0
+            return out
+        return fn, wrapper
+
+    figures = {}
+    for key, name, call, n in (
+            ("single_solve_compiled_us", "_isolated_small_angle",
+             lambda: solve_rotor(rotor, op, math.radians(8.0), settings), 2000),
+            ("coaxial_trim_compiled_us", "coaxial_small_angle",
+             lambda: trim_coaxial(coaxial, op, 0.005, "torque-balance", settings), 300)):
+        fn, wrapper = timed(name)
+        setattr(K, name, wrapper)
+        try:
+            samples = []
+            for _ in range(repeat):
+                spent.clear()
+                for _ in range(n):
+                    call()
+                samples.append(spent[name] / n)
+        finally:
+            setattr(K, name, fn)
+        figures[key] = 1e6 * statistics.median(samples)
+    return figures
+
+
 def run(repeat: int = 5) -> dict:
     settings = BEMTSettings(n_stations=100)
     op = H.operating_point(500)
@@ -115,6 +156,8 @@ def run(repeat: int = 5) -> dict:
         batch_coaxial(pc, op.tip_speed, cr[:4], cu[:4], cl[:4], settings)
         dt = _time_per_call(lambda: batch_coaxial(pc, op.tip_speed, cr, cu, cl, settings), 1, repeat)
         figures["batch_coaxial_per_s" + suffix] = n / dt
+        if suffix == "":
+            figures.update(_compiled_share(rot, pc, settings, op, repeat))
     return figures
 
 
