@@ -1334,15 +1334,23 @@ def solve_isolated_rotor(r, dr, sigma, twist, collective, climb_ratio, vt_zeros,
                              sound, no_guess, tol, max_iter, out)
 
 
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def _free_stream_rows(twist, collective, climb_ratio, out):
+    """Write the pitch theta = collective + twist and lambda_in = lambda_inf into the rows
+    ``O_PITCH`` and ``O_LAM_IN`` of ``out``; helper of :func:`_isolated_small_angle` and
+    :func:`_isolated_general`."""
+    for j in range(twist.size):
+        out[O_PITCH, j] = collective + twist[j]
+        out[O_LAM_IN, j] = climb_ratio
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
 def _isolated_small_angle(r, dr, sigma, twist, collective, climb_ratio, chord, n_blades, r_root, tip_loss, root_loss,
                           kinds, params, blob, tip_speed, density, viscosity, sound, no_guess, tol, max_iter, out,
                           brackets):
     """:func:`solve_isolated_rotor` in the small-angle form (:func:`_stations_small_angle`); helper of
     :func:`solve_isolated_rotor`."""
-    for j in range(r.size):
-        out[O_PITCH, j] = collective + twist[j]
-        out[O_LAM_IN, j] = climb_ratio
+    _free_stream_rows(twist, collective, climb_ratio, out)
     _stations_small_angle(r, sigma, out[O_PITCH], out[O_LAM_IN], chord, n_blades, r_root, tip_loss, root_loss, kinds,
                           params, blob, tip_speed, density, viscosity, sound, no_guess, tol, max_iter, out, True,
                           brackets)
@@ -1355,9 +1363,7 @@ def _isolated_general(r, dr, sigma, twist, collective, climb_ratio, vt_zeros, ch
                       no_guess, tol, max_iter, out):
     """:func:`solve_isolated_rotor` in the general form (:func:`_stations_general`); helper of
     :func:`solve_isolated_rotor`."""
-    for j in range(r.size):
-        out[O_PITCH, j] = collective + twist[j]
-        out[O_LAM_IN, j] = climb_ratio
+    _free_stream_rows(twist, collective, climb_ratio, out)
     _stations_general(r, sigma, out[O_PITCH], out[O_LAM_IN], vt_zeros, chord, n_blades, r_root, tip_loss, root_loss,
                       swirl, high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, no_guess, tol,
                       max_iter, out, True)
