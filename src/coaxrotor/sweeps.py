@@ -42,6 +42,9 @@ def _coaxial_batch_point(
     were rounded differently (in the last bits)."""
     nu = ru.size
     nl = rl.size
+    # the pass compiled once for the batch and the trims (a literal False would compile it again:
+    # bemt.kernels, 'Runtime flags')
+    no_derivatives = bool(False)
     for j in range(nu):
         th_u[j] = coll_u[p] + twu[j]
         lam_u[j] = climb_ratio[p]
@@ -51,13 +54,13 @@ def _coaxial_batch_point(
         K.coaxial_small_angle(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], cold, lam_u, 0.0,
                               rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], cold, lam_u, 0.0, tip, root,
                               density, viscosity, sound, climb_ratio[p], 1.0, rc, variant, separation, tol, max_iter,
-                              outu, outl, lam_in_l, vt_in_l, idx, w, inside, src, False, bru, brl)
+                              outu, outl, lam_in_l, vt_in_l, idx, w, inside, src, no_derivatives, bru, brl)
     else:
         K.coaxial_general(ru, dru, sigu, th_u, lam_u, chu, nbu, rootu, kindu, paru, blob, tip_speed[p], cold, lam_u, 0.0,
                           rl, drl, sigl, th_l, chl, nbl, rootl, kindl, parl, blob, tip_speed[p], cold, lam_u, 0.0, tip, root,
                           swirl != 0, high_thrust, carry_swirl, density, viscosity, sound, climb_ratio[p], 1.0, rc,
                           variant, separation, tol, max_iter, zeros_u, outu, outl, lam_in_l, vt_in_l, idx, w,
-                          inside, src, False)
+                          inside, src, no_derivatives)
     # totals and station counts of each rotor (the same midpoint sums as the single solves)
     ctu, cqu, cp0u, _, _, _, brake_u, bad_u, _ = K.summarize_rotor(outu, dru)
     ctl, cql, cp0l, _, _, _, brake_l, bad_l, _ = K.summarize_rotor(outl, drl)

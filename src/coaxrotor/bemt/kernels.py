@@ -76,10 +76,19 @@ import numpy as np
 from numba import njit
 from numba.core.errors import NumbaIRAssumptionWarning
 
-# Numba's internal check of the IR it inlines (inline="always" of the section overloads) reports
-# variables of the inlined closures as out of scope: a pedantic note about Numba's own IR, not a
-# fault of the compiled code (the inlined and called kernels agree bit for bit, tests/unit)
-warnings.filterwarnings("ignore", message=r"(?s).*variable '.*' is not in scope", category=NumbaIRAssumptionWarning)
+
+
+def ignore_inlined_scope_check() -> None:
+    """Silence one message of Numba's internal check of the IR it inlines (``inline="always"`` of
+    the section overloads and the station residuals): it reports variables of the inlined closures
+    as out of scope, a pedantic note about Numba's own IR, not a fault of the compiled code (the
+    inlined and called kernels agree bit for bit, tests/unit). Called at import; used by
+    ``coaxrotor.reproduce``, which resets the warning filters to record a study's warnings."""
+    warnings.filterwarnings("ignore", message=r"(?s).*variable '.*' is not in scope",
+                            category=NumbaIRAssumptionWarning)
+
+
+ignore_inlined_scope_check()
 
 # (NO_BRACKET also serves design.kernels' calls of station_residual)
 from ..airfoils.kernels import (NO_BLEND, NO_BRACKET, section_bracket, section_eval, section_eval_blended,
@@ -136,6 +145,12 @@ O_LAM_IN = 29  # incoming axial inflow ratio lambda_in (record)
 N_OUT = 30
 
 TWO_OVER_PI = 2.0 / math.pi
+
+# Runtime flags: a flag passed from compiled code as a constant (a literal True or False) makes numba
+# compile the callee once more, for that literal type, beside the version every other caller uses
+# with a runtime bool; the station solves cost 7-10 s each to compile. Compiled call sites
+# therefore pass their constant flags as ``bool(True)`` / ``bool(False)`` (a runtime bool to numba's
+# typing): one compiled version per kernel and section type, whichever door a solve came in by.
 HALF_PI = 0.5 * math.pi
 
 # The fast-math flags of the station kernels: no NaN, inf or signed-zero bookkeeping, but no
@@ -1187,14 +1202,15 @@ def solve_station(
     """
     k_tip, k_root = _loss_constants(r, n_blades, r_root, tip_loss, root_loss)
     if form == FORM_SMALL_ANGLE:
-        has_bracket, brk = station_bracket(r, chord, kind, params, blob, tip_speed, density, viscosity, sound)
+        _, brk = station_bracket(r, chord, kind, params, blob, tip_speed, density, viscosity, sound)
+        # (flags as runtime bools, never literals: see 'Runtime flags' at the top of this module)
         _solve_small_angle(r, sigma, theta, lam_in, chord, k_tip, k_root, tip_loss, root_loss, kind, params, blob,
-                           tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j, True, has_bracket,
-                           brk)
+                           tip_speed, density, viscosity, sound, lam_guess, tol, max_iter, out, j, bool(True),
+                           kind != 0, brk)
     else:
         _solve_general(r, sigma, theta, lam_in, vt_in, chord, k_tip, k_root, tip_loss, root_loss, swirl != 0,
                        high_thrust, kind, params, blob, tip_speed, density, viscosity, sound, lam_guess, tol,
-                       max_iter, out, j, True)
+                       max_iter, out, j, bool(True))
 
 
 def solve_rotor_stations(
@@ -1352,8 +1368,8 @@ def _isolated_small_angle(r, dr, sigma, twist, collective, climb_ratio, chord, n
     :func:`solve_isolated_rotor`."""
     _free_stream_rows(twist, collective, climb_ratio, out)
     _stations_small_angle(r, sigma, out[O_PITCH], out[O_LAM_IN], chord, n_blades, r_root, tip_loss, root_loss, kinds,
-                          params, blob, tip_speed, density, viscosity, sound, no_guess, tol, max_iter, out, True,
-                          brackets)
+                          params, blob, tip_speed, density, viscosity, sound, no_guess, tol, max_iter, out,
+                          bool(True), brackets)
     return summarize_rotor(out, dr)
 
 
@@ -1366,7 +1382,7 @@ def _isolated_general(r, dr, sigma, twist, collective, climb_ratio, vt_zeros, ch
     _free_stream_rows(twist, collective, climb_ratio, out)
     _stations_general(r, sigma, out[O_PITCH], out[O_LAM_IN], vt_zeros, chord, n_blades, r_root, tip_loss, root_loss,
                       swirl, high_thrust, kinds, params, blob, tip_speed, density, viscosity, sound, no_guess, tol,
-                      max_iter, out, True)
+                      max_iter, out, bool(True))
     return summarize_rotor(out, dr)
 
 
@@ -1813,19 +1829,20 @@ def coaxial_small_angle(
         :func:`_pass_totals`: r_c, both rotors' totals with their collective derivatives and
         d(CT_l, CQ_l)/d(theta_u).
     """
-    guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, lam_in_u, False)
+    no_swirl = bool(False)  # (a runtime bool: the helpers compiled once for both forms, 'Runtime flags')
+    guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, lam_in_u, no_swirl)
     _stations_small_angle(r_u, sigma_u, theta_u, lam_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, kinds_u,
                           params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol, max_iter, out_u,
                           derivatives, brackets_u)
     rc = _slipstream(out_u, r_u, dr_u, root_u, lam_in_u, r_l, climb_ratio, speed_ratio, wake_contraction, variant,
-                     separation, False, lam_in_l, vt_in_l, idx, w, inside, src)
-    guess_l = predicted_inflow(prev_l, prev_lam_in_l, dtheta_l, lam_in_l, vt_in_l, False)
+                     separation, no_swirl, lam_in_l, vt_in_l, idx, w, inside, src)
+    guess_l = predicted_inflow(prev_l, prev_lam_in_l, dtheta_l, lam_in_l, vt_in_l, no_swirl)
     _stations_small_angle(r_l, sigma_l, theta_l, lam_in_l, chord_l, nb_l, root_l, tip_loss, root_loss, kinds_l,
                           params_l, blob_l, tip_speed_l, density, viscosity, sound, guess_l, tol, max_iter, out_l,
                           derivatives, brackets_l)
     if not derivatives:
         return _no_pass_totals(rc)
-    return _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, False)
+    return _pass_totals(rc, out_u, r_u, dr_u, out_l, r_l, dr_l, idx, w, inside, variant, separation, no_swirl)
 
 
 @njit(cache=True, error_model="numpy")
@@ -1867,7 +1884,7 @@ def coaxial_general(
     tuple
         :func:`_pass_totals`.
     """
-    guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, vt_in_u, False)
+    guess_u = predicted_inflow(prev_u, prev_lam_in_u, dtheta_u, lam_in_u, vt_in_u, bool(False))
     _stations_general(r_u, sigma_u, theta_u, lam_in_u, vt_in_u, chord_u, nb_u, root_u, tip_loss, root_loss, swirl,
                       high_thrust, kinds_u, params_u, blob_u, tip_speed_u, density, viscosity, sound, guess_u, tol,
                       max_iter, out_u, derivatives)

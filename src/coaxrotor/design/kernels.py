@@ -242,7 +242,7 @@ def uniform_inflow_loading(r, lam_in, k, sigma, chord, n_blades, r_root, tip_los
             k_root = 0.5 * n_blades * (rj - r_root) / r_root
         res = K.station_residual(lam, rj, sigma[j], 0.0, lam_in[j], chord[j], k_tip, k_root, form, tip_loss,
                                  root_loss, kinds[j], params[j], blob, tip_speed, density, viscosity, sound,
-                                 False, K.NO_BRACKET, K.NO_BLEND)
+                                 bool(False), K.NO_BRACKET, K.NO_BLEND)
         lam_out[j] = lam
         F_out[j] = res[4]
 
@@ -256,7 +256,7 @@ def _eqs(lam, theta, chord, lam_in, r, n_blades_over_pi_radius, k_tip, k_root, f
     """
     sigma = chord * n_blades_over_pi_radius
     res = K.station_residual(lam, r, sigma, theta, lam_in, chord, k_tip, k_root, form, tip_loss, root_loss,
-                             kind, params, blob, tip_speed, density, viscosity, sound, False, K.NO_BRACKET,
+                             kind, params, blob, tip_speed, density, viscosity, sound, bool(False), K.NO_BRACKET,
                              K.NO_BLEND)
     R = res[0]
     be = res[3]

@@ -10,6 +10,7 @@ this package. The files are written as one set with a manifest, ``run.json`` (:f
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import shutil
@@ -20,6 +21,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..bemt import BEMTSettings
+from ..bemt.kernels import ignore_inlined_scope_check
 from ..io.writers import OutputSet, _pid_running
 from . import design, fvm, propeller
 from .bemt import figs_4_5, figs_6_7_20_21_22, fig_8, stall_sweep, table_1, validation_table
@@ -33,6 +35,23 @@ STUDIES: tuple[tuple[str, Callable], ...] = (("free-vortex wake", fvm.reproduce_
 
 
 _STAGING_RE = re.compile(r"^\.reproduce\.(\d+)-.+\.staging$")
+
+
+@contextlib.contextmanager
+def recording_warnings():
+    """Record every warning a study raises (for the index), except the compiler's note on the IR
+    it inlines, which a study on an empty numba cache would otherwise list
+    (``bemt.kernels.ignore_inlined_scope_check``).
+
+    Yields
+    ------
+    list of warnings.WarningMessage
+        The warnings recorded.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ignore_inlined_scope_check()
+        yield caught
 
 
 def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | None = None,
@@ -114,8 +133,7 @@ def _run_studies(out: Path, quick: bool, progress, include_extras: bool) -> Repo
             progress(f"{name}: done in {time.perf_counter() - t0:.1f} s")
     for name, fn in STUDIES if include_extras else ():
         t0 = time.perf_counter()
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
+        with recording_warnings() as caught:
             items = fn(out, quick=quick)
         for d in items:
             rep.add(Item(d.get("figure", name), d.get("title", name), d.get("caption", ""),
