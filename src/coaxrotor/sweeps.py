@@ -42,9 +42,10 @@ def _coaxial_batch_point(
     were rounded differently (in the last bits)."""
     nu = ru.size
     nl = rl.size
-    # the pass compiled once for the batch and the trims (a literal False would compile it again:
-    # bemt.kernels, 'Runtime flags')
-    no_derivatives = bool(False)
+    # a literal False, deliberately (bemt.kernels, 'Runtime flags'): the batch's passes get a version
+    # of their own with the derivative rows compiled out (5 % of a batch point), at the price of
+    # compiling the station solves once more in a process that runs a batch (the sweep engine)
+    no_derivatives = False
     for j in range(nu):
         th_u[j] = coll_u[p] + twu[j]
         lam_u[j] = climb_ratio[p]
