@@ -257,7 +257,9 @@ class CPUBackend:
             kernels.CORE_MODELS.index(core_model), p[0], p[1], p[2], a[0], a[1], a[2], b[0], b[1], b[2], par, out
         )
         out *= 1.0 / (4.0 * math.pi)
-        out[:, _degenerate(a, b, l2, p), :] = 0.0
+        degenerate = _degenerate(a, b, l2, p)
+        if degenerate.any():
+            out[:, degenerate, :] = 0.0
         return out
 
 

@@ -32,14 +32,15 @@ from .state import WakeDiverged
 from .topology import AttachedElements, WakeTopology
 
 
-def _contract(influence: np.ndarray, strength_map) -> np.ndarray:
-    """(n, S, 3) unit-strength velocities and a sparse (S, U) strength map -> (n, U, 3).
+def _contract(influence: np.ndarray, strength_map_T) -> np.ndarray:
+    """(n, S, 3) unit-strength velocities and the transpose (U, S) of a sparse (S, U) strength map
+    -> (n, U, 3).
 
     Sparse products, not dense matmul: these small products must not start BLAS threads, whose
     busy-waiting would compete with the compiled Biot-Savart threads for the cores."""
     n, S, _ = influence.shape
     flat = influence.transpose(1, 0, 2).reshape(S, n * 3)
-    out = np.asarray(strength_map.T @ flat)  # (U, n*3)
+    out = np.asarray(strength_map_T @ flat)  # (U, n*3)
     return out.reshape(-1, n, 3).transpose(1, 0, 2)
 
 
@@ -150,9 +151,9 @@ class LiftingLine:
         att = topo.attached_elements(poses, positions)
         infl = ind.influence(targets, att.starts, att.ends, att.cores)  # (2n, n_seg, 3)
         infl_cp_n = np.einsum("isk,ik->is", infl[:n_cp], normals)
-        a_mat = np.asarray((att.m_full.T @ infl_cp_n.T).T)
-        b_qc = _contract(infl[n_cp:], att.m_full)  # (n_qc, n_unknowns, 3)
-        b_nw = _contract(infl, att.m_nw)  # velocity per unit lumped circulation
+        a_mat = np.asarray((att.m_full_T @ infl_cp_n.T).T)
+        b_qc = _contract(infl[n_cp:], att.m_full_T)  # (n_qc, n_unknowns, 3)
+        b_nw = _contract(infl, att.m_nw_T)  # velocity per unit lumped circulation
         b_nw_cp_n = np.einsum("iuk,ik->iu", b_nw[:n_cp], normals)
         # first filament segments (age 0 -> 1): strength = newest trailer strength
         f0c = ind.first_segment_cores(strength[:, 0])

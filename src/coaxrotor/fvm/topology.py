@@ -54,7 +54,8 @@ class AttachedElements(NamedTuple):
     m_full, m_nw : sparse (n_seg, n_panels_total) maps, strength = m_full @ Gamma - m_nw @ Gamma_lumped
     [m^2/s] (the near-wake rows carry the trailed vorticity not yet lumped into the filaments);
     n_att : number of leading rows that are bound segments and chordwise legs; owner : (n_seg,)
-    global blade index of every segment."""
+    global blade index of every segment; m_full_T, m_nw_T : the maps' transposes (made once with
+    the maps: a blade solve contracts with them twice per evaluation)."""
 
     starts: np.ndarray
     ends: np.ndarray
@@ -63,6 +64,8 @@ class AttachedElements(NamedTuple):
     m_nw: sparse.csr_matrix
     n_att: int
     owner: np.ndarray
+    m_full_T: sparse.csc_matrix
+    m_nw_T: sparse.csc_matrix
 
 
 def sheet_core(disc: BladeDiscretization) -> np.ndarray:
@@ -286,7 +289,7 @@ class WakeTopology:
         the marker ``positions`` (families) [m]; the maps, cores and owners are built once."""
         if self._attached is None:
             self._attached = self._attached_maps()
-        cores, m_full, m_nw, n_att, owner = self._attached
+        cores, m_full, m_nw, n_att, owner, m_full_T, m_nw_T = self._attached
         starts, ends = [], []
         for gb in range(self.n_blades_total):
             qc, te = poses[gb].quarter_chord_nodes, poses[gb].trailing_edge_nodes
@@ -297,7 +300,8 @@ class WakeTopology:
             last = lines[:, -1]
             starts += [lines[:, :-1].reshape(-1, 3), last[1:]]
             ends += [lines[:, 1:].reshape(-1, 3), last[:-1]]
-        return AttachedElements(np.concatenate(starts), np.concatenate(ends), cores, m_full, m_nw, n_att, owner)
+        return AttachedElements(np.concatenate(starts), np.concatenate(ends), cores, m_full, m_nw, n_att, owner,
+                                m_full_T, m_nw_T)
 
     def _attached_maps(self):
         settings = self.settings
@@ -348,7 +352,7 @@ class WakeTopology:
         )
         keep = sparse.diags((np.arange(seg) >= n_att).astype(float))
         m_nw = (keep @ m_full).tocsr()
-        return np.concatenate(cores), m_full, m_nw, n_att, np.array(owner)
+        return np.concatenate(cores), m_full, m_nw, n_att, np.array(owner), m_full.T, m_nw.T
 
     def filament_segments(self, fil_pos: np.ndarray, strength: np.ndarray, include_first: bool = True):
         """Free and far-wake filament segments (the far wake coarsened by ``far_wake_coarsening``).
@@ -357,20 +361,37 @@ class WakeTopology:
         include_first : whether the newest segments (age 0 -> 1) are included.
         Returns (starts, ends, circulation, ages [rad], core floors [m]), one entry per segment."""
         L, Lf = self.n_ages, self.n_free
-        m = self.settings.far_wake_coarsening
         first = 0 if include_first else 1
-        idx_free = np.arange(first, Lf)
+        nodes, ages, floor = self._segment_layout(first)
         starts = [fil_pos[:, first:Lf].reshape(-1, 3)]
         ends = [fil_pos[:, first + 1 : Lf + 1].reshape(-1, 3)]
         gam = [strength[:, first:Lf].ravel()]
-        ages = [np.broadcast_to((idx_free + 0.5) * self.step_angle, (self.n_fl, idx_free.size)).ravel()]
-        floor = [np.repeat(self.fl_min_core, idx_free.size)]
         if L > Lf:
-            nodes = np.unique(np.append(np.arange(Lf, L + 1, m), L))
             starts.append(fil_pos[:, nodes[:-1]].reshape(-1, 3))
             ends.append(fil_pos[:, nodes[1:]].reshape(-1, 3))
             gam.append(strength[:, nodes[:-1]].ravel())
-            ages.append(np.broadcast_to(0.5 * (nodes[:-1] + nodes[1:]) * self.step_angle, (self.n_fl, nodes.size - 1)).ravel())
-            floor.append(np.repeat(self.fl_min_core, nodes.size - 1))
-        return (np.concatenate(starts), np.concatenate(ends), np.concatenate(gam), np.concatenate(ages),
-                np.concatenate(floor))  # fmt: skip
+        return np.concatenate(starts), np.concatenate(ends), np.concatenate(gam), ages, floor
+
+    def _segment_layout(self, first: int):
+        """(far-wake nodes, ages [rad], core floors [m]) of :meth:`filament_segments` from segment
+        ``first``: they depend on the topology alone, so they are made once per ``first`` (every
+        derivative evaluation asks for them twice). The ages and floors are read-only."""
+        cache = self.__dict__.setdefault("_layouts", {})
+        layout = cache.get(first)
+        if layout is None:
+            L, Lf = self.n_ages, self.n_free
+            m = self.settings.far_wake_coarsening
+            idx_free = np.arange(first, Lf)
+            ages = [np.broadcast_to((idx_free + 0.5) * self.step_angle, (self.n_fl, idx_free.size)).ravel()]
+            floor = [np.repeat(self.fl_min_core, idx_free.size)]
+            nodes = None
+            if L > Lf:
+                nodes = np.unique(np.append(np.arange(Lf, L + 1, m), L))
+                ages.append(np.broadcast_to(0.5 * (nodes[:-1] + nodes[1:]) * self.step_angle,
+                                            (self.n_fl, nodes.size - 1)).ravel())
+                floor.append(np.repeat(self.fl_min_core, nodes.size - 1))
+            layout = (nodes, np.concatenate(ages), np.concatenate(floor))
+            for a in layout[1:]:
+                a.setflags(write=False)
+            cache[first] = layout
+        return layout
