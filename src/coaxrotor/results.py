@@ -677,11 +677,10 @@ def energy_check(upper, lower) -> tuple[bool, str]:
     """
     cpu, cpl = upper.CQ, lower.CQ  # (CP = CQ)
     notes = []
-    if cpu < 0.0 or cpl < 0.0:
-        for name, rotor in (("upper", upper), ("lower", lower)):
-            if rotor.CQ < 0.0:
-                notes.append(f"{name} rotor windmilling (CP = {rotor.CQ:.3g}, CT = {rotor.CT:.3g}): it takes power "
-                             f"from the flow")
+    for name, rotor in (("upper", upper), ("lower", lower)):
+        if rotor.CQ < 0.0:
+            notes.append(f"{name} rotor windmilling (CP = {rotor.CQ:.3g}, CT = {rotor.CT:.3g}): it takes power "
+                         f"from the flow")
     k = speed_ratio(lower, upper)  # the lower rotor's coefficients on the upper's basis (1 at one speed)
     k3 = k * k * k
     induced = upper.CP_induced + lower.CP_induced * k3
@@ -696,8 +695,6 @@ def energy_check(upper, lower) -> tuple[bool, str]:
         notes.insert(0, f"energy created: the pair's induced power is negative (CP_induced = {induced:.3g}, "
                         f"CP = {cp:.3g}): the lower rotor takes more power from the upper "
                         f"slipstream than the upper rotor put into it, outside the model's validity")
-    if not notes:
-        return False, ""
     return bool(created), "; ".join(notes)
 
 

@@ -87,7 +87,6 @@ class RotorEvaluator:
         self.cold = False  # True: every evaluation starts its stations cold, exactly as solve_rotor does
         self.out = None
         self.lam_in = None
-        self.theta = None
 
     def run(self, collective: float, lam_in: np.ndarray, cold: bool = False):
         """Totals at a collective; ``cold`` (or ``self.cold``) starts the stations from Eq. 15 as a
@@ -116,9 +115,9 @@ class RotorEvaluator:
             guess = K.predicted_inflow(self.out, self.lam_in, float(collective - self.collective),
                                        np.ascontiguousarray(lam_in, dtype=np.float64), self.prep.zeros, False)
         out = solve_stations(self.prep, self.air, theta, lam_in, self.settings, guess)
-        return self.adopt(collective, lam_in, out, K.rotor_totals_with_derivatives(out, self.prep.dr), theta)
+        return self.adopt(collective, lam_in, out, K.rotor_totals_with_derivatives(out, self.prep.dr))
 
-    def adopt(self, collective, lam_in, out, totals, theta):
+    def adopt(self, collective, lam_in, out, totals):
         """Adopt a station solution as the evaluator's current state (the next warm start), with its
         totals integrated (``kernels.rotor_totals_with_derivatives``; a coaxial pass returns them).
 
@@ -132,15 +131,13 @@ class RotorEvaluator:
             The station rows.
         totals : tuple
             ``kernels.rotor_totals_with_derivatives(out, dr)``.
-        theta : numpy.ndarray
-            The blade pitch of that solution [rad] (collective + twist).
 
         Returns
         -------
         tuple of float
             CT, CQ [-] and their total derivatives with respect to the collective [1/rad].
         """
-        self.out, self.lam_in, self.collective, self.theta = out, lam_in, collective, theta
+        self.out, self.lam_in, self.collective = out, lam_in, collective
         CT, CQ, dCT, dCQ, self.n_not_converged = totals
         return CT, CQ, dCT, dCQ
 
@@ -219,8 +216,8 @@ class CoaxialEvaluator:
         self.coupling_residual = cs.coupling_residual
         self.rc = cs.wake_contraction
         tu, tl, (dCTl_u, dCQl_u) = cs.totals
-        CTu, CQu, dCTu, dCQu = self.upper.adopt(cu, cs.lam_in_u, cs.out_u, tu, cs.theta_u)
-        CTl, CQl, dCTl_l, dCQl_l = self.lower.adopt(cl, cs.lam_in_l, cs.out_l, tl, cs.theta_l)
+        CTu, CQu, dCTu, dCQu = self.upper.adopt(cu, cs.lam_in_u, cs.out_u, tu)
+        CTl, CQl, dCTl_l, dCQl_l = self.lower.adopt(cl, cs.lam_in_l, cs.out_l, tl)
         s = self.speed_ratio
         if s != 1.0:  # the lower rotor's own coefficients on the upper's basis (the chain rule through
             # its incoming velocities, which are 1/s of the upper's units, brings one 1/s)

@@ -1334,7 +1334,8 @@ def solve_isolated_rotor(r, dr, sigma, twist, collective, climb_ratio, vt_zeros,
     out : numpy.ndarray
         (N_OUT, n) rows, written in place.
     brackets : numpy.ndarray
-        The tables' brackets at this air (:func:`station_brackets`) or no columns (small-angle form).
+        The tables' brackets at this air (:func:`station_brackets`) or no columns; read by the
+        small-angle form only (the general form's speed W changes with phi).
 
     Returns
     -------

@@ -233,12 +233,10 @@ class PreparedRotor:
         key = (air.tip_speed, air.density, air.viscosity, air.sound)
         b = self._brackets.get(key)
         if b is None:
-            if len(self._brackets) > 64:
-                self._brackets.clear()
             b = np.empty((K.N_BRACKET, self.r.size))
             K.station_brackets(self.r, self.chord, self.kinds, self.params, self.blob, air.tip_speed, air.density,
                                air.viscosity, air.sound, b)
-            self._brackets[key] = b
+            _keep(self._brackets, key, b)
         return b
 
     def air_for(self, operating: "OperatingPoint") -> "RotorAir":
@@ -278,9 +276,7 @@ class PreparedRotor:
         key = (air.tip_speed, air.density)
         norm = self._norms.get(key)
         if norm is None:
-            if len(self._norms) > 64:
-                self._norms.clear()
-            norm = self._norms[key] = Normalisation(self.rotor.disk_area, air.tip_speed, air.density, self.radius)
+            norm = _keep(self._norms, key, Normalisation(self.rotor.disk_area, air.tip_speed, air.density, self.radius))
         return norm
 
     def check_section_range(self, reynolds, mach) -> None:
@@ -308,6 +304,19 @@ class PreparedRotor:
         from ..airfoils.base import check_operating_range
 
         check_operating_range(list(self.sections), reynolds, mach)
+
+
+KEPT_PER_ROTOR = 64  # values a prepared rotor keeps per air (normalisations, table brackets) before it forgets
+
+
+def _keep(store: dict, key, value):
+    """Store ``value`` under ``key`` in one of a prepared rotor's per-air caches, emptied first where
+    it holds more than :data:`KEPT_PER_ROTOR` entries (a long sweep over tip speeds must not grow
+    it without bound). Returns ``value``."""
+    if len(store) > KEPT_PER_ROTOR:
+        store.clear()
+    store[key] = value
+    return value
 
 
 def annuli(root_cutout: float, n: int, spacing: str = "uniform") -> tuple[np.ndarray, np.ndarray]:
@@ -513,7 +522,7 @@ def solve_stations(prep: PreparedRotor, air: RotorAir, theta: np.ndarray, lam_in
         np.ascontiguousarray(lam_in, dtype=np.float64), vt, prep.chord, float(prep.n_blades), prep.root_cutout,
         tip, root, form, swirl, high_thrust, prep.kinds, prep.params, prep.blob,
         air.tip_speed, air.density, air.viscosity, air.sound, guess, settings.tolerance, settings.max_iterations, out,
-        prep.brackets_for(air) if form == K.FORM_SMALL_ANGLE else None,
+        prep.brackets_for(air),
     )
     return out
 
@@ -560,16 +569,11 @@ def rotor_result(prep: PreparedRotor, air: RotorAir, collective: float, out: np.
     if summary is None:
         summary = K.summarize_rotor(out, prep.dr)
     CT, CQ, CP0, n_it, res, n_wind, n_brake, n_nc, n_rev = summary
-    if n_wind or n_brake or n_nc or n_rev:
-        ok, msg = station_summary_message(counts=(n_wind, n_brake, n_nc, n_rev))
-        if message is None:
-            message = msg
-        elif msg != "converged":
-            message = f"{message}; {msg}"
-    else:
-        ok = True
-        if message is None:
-            message = "converged"
+    ok, msg = station_summary_message(counts=(n_wind, n_brake, n_nc, n_rev))
+    if message is None:
+        message = msg
+    elif msg != "converged":
+        message = f"{message}; {msg}"
     if converged is None:
         converged = ok
     climb = air.climb_ratio
@@ -627,7 +631,7 @@ def solve_rotor(rotor, operating: OperatingPoint, collective: float,
         prep.r, prep.dr, prep.sigma, prep.twist, collective, air.climb_ratio, prep.zeros, prep.chord,
         float(prep.n_blades), prep.root_cutout, tip, root, form, swirl, high_thrust, prep.kinds, prep.params,
         prep.blob, air.tip_speed, air.density, air.viscosity, air.sound, prep.no_guess, settings.tolerance,
-        settings.max_iterations, out, prep.brackets_for(air) if form == K.FORM_SMALL_ANGLE else K.NO_BRACKETS)
+        settings.max_iterations, out, prep.brackets_for(air))
     return rotor_result(prep, air, collective, out, summary=summary)
 
 
@@ -877,7 +881,8 @@ MUTUAL_MAX_PASSES = 200
 class CoaxialStations:
     """Station solutions of both rotors at fixed collectives (:func:`coaxial_stations`).
 
-    Velocities are in each rotor's own Omega R units.
+    Velocities are in each rotor's own Omega R units; each rotor's blade pitch is the row
+    ``kernels.O_PITCH`` of its station rows.
 
     Parameters
     ----------
@@ -903,18 +908,15 @@ class CoaxialStations:
         one pass), stored as ``coupling_residual``.
     totals : list
         The last pass's totals and collective derivatives (:func:`coaxial_pass`).
-    theta_u, theta_l : numpy.ndarray
-        Blade pitch per station of each rotor [rad] (collective + twist).
     """
 
     __slots__ = ("out_u", "lam_in_u", "out_l", "lam_in_l", "vt_in_l", "chain", "wake_contraction", "n_passes",
-                 "coupling_residual", "totals", "theta_u", "theta_l")
+                 "coupling_residual", "totals")
 
-    def __init__(self, out_u, lam_in_u, out_l, lam_in_l, vt_in_l, chain, wake_contraction, n_passes, resid, totals,
-                 theta_u, theta_l):
+    def __init__(self, out_u, lam_in_u, out_l, lam_in_l, vt_in_l, chain, wake_contraction, n_passes, resid, totals):
         self.out_u, self.lam_in_u, self.out_l, self.lam_in_l, self.vt_in_l = out_u, lam_in_u, out_l, lam_in_l, vt_in_l
         self.chain, self.wake_contraction, self.n_passes, self.coupling_residual = chain, wake_contraction, n_passes, resid
-        self.totals, self.theta_u, self.theta_l = totals, theta_u, theta_l
+        self.totals = totals
 
 
 def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, previous=None) -> CoaxialStations:
@@ -984,7 +986,7 @@ def coaxial_stations(prep: PreparedCoaxial, air, cu, cl_, settings, previous=Non
         prev_delta, prev_omega = delta, omega
         lam_in_u = lam_in_u + omega * delta
     return CoaxialStations(out_u, lam_in_u, out_l, lam_in_l, vt_in_l, (idx, w, inside), float(rc), n_pass, resid,
-                           totals, th_u, th_l)
+                           totals)
 
 
 def with_energy_check(up: RotorResult, lo: RotorResult, message: str, converged: bool) -> tuple[str, bool]:
