@@ -11,7 +11,9 @@ precisions), ``biot_savart_single_thread_per_s`` (one thread, the default precis
 Harrington coaxial rotor 1 at system CT = 0.004 with torque balance: 2 x 2 blades, tip and root
 vortices, 10 revolutions of FREE wake, 10 deg steps), ``coaxial_hover_trim_default_s`` (the same
 with the default settings: 6 free + 4 far-wake revolutions), their convergence flags and revolution
-counts, the machine's CPU count and the numba thread count. No GPU backend exists in this
+counts, ``cost_growth_exponent`` (k of a fit time ~ N^k of one wake sum with N points and N
+segments, the direct sum's 2 expected) with ``cost_growth_segments`` (the N it was measured over,
+up to 1e5) and ``cost_growth_times_s``, the machine's CPU count and the numba thread count. No GPU backend exists in this
 package; the figures are for the CPU kernel. On a shared machine the timings vary with the load of
 the other processes; the median of the repeats is reported.
 """
@@ -31,28 +33,56 @@ import numpy as np
 from coaxrotor.fvm import FVMSettings, kernels, trim_fvm
 
 
-def biot_savart_rate(n: int, repeats: int, serial: bool = False, precision: str = "double") -> float:
-    rng = np.random.default_rng(0)
+def _random_wake(n: int, precision: str, seed: int = 0):
+    """Arguments of the Vatistas sum kernel of ``precision`` for n random points and n short segments."""
+    rng = np.random.default_rng(seed)
     pts = np.ascontiguousarray(rng.uniform(-1, 1, (3, n)))
     a = np.ascontiguousarray(rng.uniform(-1, 1, (3, n)))
     b = np.ascontiguousarray(a + 0.05 * rng.normal(size=(3, n)))
     g = rng.normal(size=n) / (4 * math.pi)
     p = kernels.core_parameter("vatistas", np.sum((b - a) ** 2, axis=0), np.full(n, 0.01))
-    if precision == "single":  # the kernels of FVMSettings(precision="single")
+    if precision == "single":
         pts, a, b = (np.ascontiguousarray(v, dtype=np.float32) for v in (pts, a, b))
-        g, p = g.astype(np.float32), p.astype(np.float32)
-        out = [np.empty(n, dtype=np.float32) for _ in range(3)]
+        return (*pts, *a, *b, g.astype(np.float32), p.astype(np.float32)), [np.empty(n, np.float32) for _ in range(3)]
+    return (*pts, *a, *b, g, p), [np.empty(n) for _ in range(3)]
+
+
+def biot_savart_rate(n: int, repeats: int, serial: bool = False, precision: str = "double") -> float:
+    """Segment-point interactions per second of the Vatistas sum of ``precision`` (median of ``repeats``
+    sums of n points x n segments; ``serial``: the one-thread kernel)."""
+    args, out = _random_wake(n, precision)
+    if precision == "single":  # the kernels of FVMSettings(precision="single")
         fn = kernels.SINGLE_SUM_KERNELS["vatistas"][1 if serial else 0]
     else:
-        out = [np.empty(n) for _ in range(3)]
         fn = (kernels.SERIAL_SUM_KERNELS if serial else kernels.SUM_KERNELS)["vatistas"]
-    fn(*pts, *a, *b, g, p, *out)  # compile / load
+    fn(*args, *out)  # compile / load
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        fn(*pts, *a, *b, g, p, *out)
+        fn(*args, *out)
         times.append(time.perf_counter() - t0)
     return n * n / float(np.median(times))
+
+
+def cost_growth(counts, precision: str):
+    """Wall time of one wake sum with as many points as segments (a wake's own velocity) for each
+    segment count in ``counts``, and the exponent of a least-squares fit time ~ N^k over them
+    (the direct sum is N^2; a tree or multipole sum would approach N log N). Returns
+    (exponent, times [s])."""
+    fn = kernels.SINGLE_SUM_KERNELS["vatistas"][0] if precision == "single" else kernels.SUM_KERNELS["vatistas"]
+    times = []
+    for n in counts:
+        args, out = _random_wake(n, precision)
+        fn(*args, *out)  # compile / load, warm the caches
+        reps = max(1, min(7, int(2e9 // (n * n))))
+        best = float("inf")
+        for _ in range(reps):
+            t0 = time.perf_counter()
+            fn(*args, *out)
+            best = min(best, time.perf_counter() - t0)
+        times.append(best)
+    exponent = float(np.polyfit(np.log(np.asarray(counts, float)), np.log(times), 1)[0])
+    return exponent, times
 
 
 def coaxial_trim(settings: FVMSettings):
@@ -80,6 +110,10 @@ def main(argv=None) -> int:
                biot_savart_float32_per_s=rates["single"],
                biot_savart_points=n, wide_vectors=bool(kernels.WIDE_VECTORS),
                cpu_count=os.cpu_count(), numba_threads=numba.get_num_threads())
+    counts = (1000, 3000, 10000) if args.quick else (1000, 3000, 10000, 30000, 100000)
+    exponent, times = cost_growth(counts, default_precision)
+    out.update(cost_growth_exponent=exponent, cost_growth_segments=list(counts), cost_growth_times_s=times,
+               cost_growth_method="direct")
     if not args.quick:
         free10 = FVMSettings(wake_revolutions=10.0, free_wake_revolutions=10.0)
         t, sol = coaxial_trim(free10)
@@ -99,6 +133,9 @@ def main(argv=None) -> int:
     print(f"Biot-Savart (Vatistas core, the default precision: {default_precision}), {n} points x {n} segments, "
           f"{out['numba_threads']} threads: {rate:.3g} interactions/s (one thread: {rate1:.3g}/s; 512-bit vectors "
           f"requested: {out['wide_vectors']}); float64 {rates['double']:.3g}/s, float32 {rates['single']:.3g}/s")
+    print(f"Cost growth of the direct sum (as many points as segments, {default_precision} precision): time ~ N^"
+          f"{exponent:.2f} over N = {', '.join(f'{n:,}' for n in counts)} "
+          f"({', '.join(f'{t:.3g} s' for t in times)}); no tree or multipole sum is built")
     print(f"Trimmed coaxial hover, Harrington rotor 1, CT = 0.004, torque balance "
           f"({'quick settings' if args.quick else '10 deg steps, 10 free revolutions of wake'}): {t:.1f} s, "
           f"{sol.n_iterations} revolutions, converged {sol.converged}, CP = {sol.CP:.4e}, "

@@ -90,6 +90,21 @@ def test_single_precision_rsqrt_is_at_float32_round_off():
     assert rel.max() < 3e-7
 
 
+def test_reciprocal_estimates_are_accurate_where_used():
+    """The float32 sums use the CPU's reciprocal(-square-root) estimate and one Newton step where the
+    import-time probe found it in use and accurate (kernels.RECIPROCAL_ESTIMATES); the marked loop
+    gives 1/sqrt(x) and 1/x within 2e-6 over 72 decades whatever the target did with the attribute."""
+    x = np.logspace(-36, 36, 20001).astype(np.float32)
+    r, q = np.empty_like(x), np.empty_like(x)
+    kernels._reciprocal_estimates_probe(x, r, q)
+    xd = x.astype(np.float64)
+    print(f"\nreciprocal estimates in use: {kernels.RECIPROCAL_ESTIMATES}; "
+          f"1/sqrt error {np.max(np.abs(r * np.sqrt(xd) - 1)):.2e}, 1/x error {np.max(np.abs(q * xd - 1)):.2e}")
+    assert np.max(np.abs(r * np.sqrt(xd) - 1.0)) < 2e-6
+    assert np.max(np.abs(q * xd - 1.0)) < 2e-6
+    assert kernels._rsqrt32 is (kernels.rsqrt_estimated if kernels.RECIPROCAL_ESTIMATES else kernels.rsqrt_single)
+
+
 @pytest.mark.parametrize("length_scale", [1e-3, 1.0, 1e3])
 def test_single_precision_sum_agrees_with_double_at_every_length_scale(length_scale):
     """precision="single" (float32 Vatistas sums on lengths scaled to order one) against the double

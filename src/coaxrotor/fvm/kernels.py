@@ -91,28 +91,63 @@ _bits_f32 = _bitcast(types.int32, types.float32, lambda: _llvm_ir.FloatType(),
                      "Reinterpret an int32 bit pattern as a float32; helper of :func:`rsqrt_single`.")
 
 
-@intrinsic
-def _prefer_wide_vectors_intrinsic(typingctx):
-    """Mark the enclosing compiled function with LLVM's "prefer-vector-width"="512".
+def _function_attribute(attribute, doc):
+    """An intrinsic that adds the LLVM function attribute ``attribute`` (a ``"key"="value"`` string)
+    to the compiled function it is called in; helper of :data:`_prefer_wide_vectors_intrinsic` and
+    :data:`_reciprocal_estimates_intrinsic`, which it makes."""
 
-    Serves the ``_sum_*`` kernels (as ``_prefer_wide_vectors`` where :data:`WIDE_VECTORS`).
-    """
-    sig = types.none()
+    @intrinsic
+    def mark(typingctx):
+        sig = types.none()
 
-    def codegen(context, builder, signature, args):
-        # llvmlite only whitelists enum attributes; a string attribute is valid LLVM IR.
-        set.add(builder.function.attributes, '"prefer-vector-width"="512"')
-        return context.get_dummy_value()
+        def codegen(context, builder, signature, args):
+            # llvmlite only whitelists enum attributes; a string attribute is valid LLVM IR.
+            set.add(builder.function.attributes, attribute)
+            return context.get_dummy_value()
 
-    return sig, codegen
+        return sig, codegen
+
+    mark.__doc__ = doc
+    return mark
+
+
+_prefer_wide_vectors_intrinsic = _function_attribute(
+    '"prefer-vector-width"="512"',
+    "Mark the enclosing compiled function with LLVM's \"prefer-vector-width\"=\"512\"; serves the "
+    "``_sum_*`` kernels (as ``_prefer_wide_vectors`` where :data:`WIDE_VECTORS`).")
+_reciprocal_estimates_intrinsic = _function_attribute(
+    '"reciprocal-estimates"="vec-sqrtf:1,sqrtf:1,vec-divf:1,divf:1"',
+    "Mark the enclosing compiled function with LLVM's \"reciprocal-estimates\" for float32: a "
+    "fast-math ``1 / sqrt(x)`` and ``a / b`` become the CPU's estimate instruction (x86 rsqrtps and "
+    "rcpps, 12 bits; AVX-512 14 bits; Arm frsqrte) and one Newton step; serves the single-precision "
+    "Vatistas sums (as ``_reciprocal_estimates`` where :data:`RECIPROCAL_ESTIMATES`).")
 
 
 @njit
 def _noop():
-    """Do nothing: stands in for ``_prefer_wide_vectors`` where the LLVM attribute is not available;
-    serves the ``_sum_*`` kernels.
+    """Do nothing: stands in for ``_prefer_wide_vectors`` or ``_reciprocal_estimates`` where the
+    LLVM attribute is not available; serves the ``_sum_*`` kernels.
     """
     return None
+
+
+@njit(cache=True)
+def _wide_vectors_probe(x):
+    """x + 1 in a function marked with ``_prefer_wide_vectors_intrinsic``; helper of
+    :func:`_probe_wide_vectors` (compiled once, then loaded from numba's cache)."""
+    _prefer_wide_vectors_intrinsic()
+    return x + 1.0
+
+
+@njit(fastmath=True, cache=True)
+def _reciprocal_estimates_probe(x, out_rsqrt, out_recip):
+    """1/sqrt(x) and 1/x of a float32 array in a loop marked with
+    ``_reciprocal_estimates_intrinsic``; helper of :func:`_probe_reciprocal_estimates` (compiled
+    once, then loaded from numba's cache)."""
+    for i in range(x.size):
+        _reciprocal_estimates_intrinsic()
+        out_rsqrt[i] = np.float32(1.0) / math.sqrt(x[i])
+        out_recip[i] = np.float32(1.0) / x[i]
 
 
 def _probe_wide_vectors():
@@ -121,19 +156,38 @@ def _probe_wide_vectors():
     Helper of the ``_sum_*`` kernels: sets :data:`WIDE_VECTORS` at import (False with an llvmlite
     that rejects the attribute).
     """
-    @njit
-    def probe(x):
-        _prefer_wide_vectors_intrinsic()
-        return x + 1.0
-
     try:
-        return probe(1.0) == 2.0
+        return _wide_vectors_probe(1.0) == 2.0
     except Exception:  # pragma: no cover - depends on the llvmlite version
         return False
 
 
+def _probe_reciprocal_estimates():
+    """True if a compiled float32 loop marked with ``_reciprocal_estimates_intrinsic`` compiles,
+    runs and gives 1/sqrt(x) and 1/x within 2e-6 (relative) over 1e-30..1e30; helper of the
+    single-precision sums: sets :data:`RECIPROCAL_ESTIMATES` at import (False where the attribute
+    is rejected or an estimate would be less accurate than float32 round-off allows; the sums then
+    use :func:`rsqrt_single` and a true division), or where the target ignores it (every result
+    correctly rounded: true square roots and divisions, slower than :func:`rsqrt_single`)."""
+    x = np.geomspace(1e-30, 1e30, 4099).astype(np.float32)
+    r, q = np.empty_like(x), np.empty_like(x)
+    try:
+        _reciprocal_estimates_probe(x, r, q)
+    except Exception:  # pragma: no cover - depends on the llvmlite version
+        return False
+    xd = x.astype(np.float64)
+    err_r = np.max(np.abs(r * np.sqrt(xd) - 1.0))
+    err_q = np.max(np.abs(q * xd - 1.0))
+    # an estimate and a Newton step are not correctly rounded everywhere; where every result is,
+    # the target ignored the attribute (true square roots and divisions, slower than rsqrt_single)
+    estimated = bool(np.any(r != (1.0 / np.sqrt(xd)).astype(np.float32)))
+    return bool(err_r < 2e-6 and err_q < 2e-6 and estimated)
+
+
 WIDE_VECTORS = _probe_wide_vectors()
 _prefer_wide_vectors = _prefer_wide_vectors_intrinsic if WIDE_VECTORS else _noop
+RECIPROCAL_ESTIMATES = _probe_reciprocal_estimates()
+_reciprocal_estimates = _reciprocal_estimates_intrinsic if RECIPROCAL_ESTIMATES else _noop
 
 _RSQRT_MAGIC = np.int64(0x5FE6EB50C7B537A9)
 
@@ -196,6 +250,30 @@ def rsqrt_single(x):
 
 
 @njit(inline="always", fastmath=True)
+def rsqrt_estimated(x):
+    """1/sqrt(x) for a float32 x > 0 written as a fast-math division; inside a function marked with
+    :data:`_reciprocal_estimates_intrinsic` LLVM makes it the CPU's reciprocal-square-root estimate
+    and one Newton step (relative error below 2e-6, checked at import by
+    :func:`_probe_reciprocal_estimates`). Serves the single-precision Vatistas sums where
+    :data:`RECIPROCAL_ESTIMATES`.
+
+    Parameters
+    ----------
+    x : numpy.float32
+        Positive, finite argument.
+
+    Returns
+    -------
+    numpy.float32
+        1/sqrt(x).
+    """
+    return _F32_ONE / math.sqrt(x)
+
+
+_rsqrt32 = rsqrt_estimated if RECIPROCAL_ESTIMATES else rsqrt_single
+
+
+@njit(inline="always", fastmath=True)
 def _vatistas_single_term(x, y, z, ax, ay, az, bx, by, bz, g, p):
     """One segment's velocity at (x, y, z) in float32: :func:`_segment_geometry` and
     :func:`_core_vatistas` with float32 constants (helper of the single-precision Vatistas sums).
@@ -212,12 +290,12 @@ def _vatistas_single_term(x, y, z, ax, ay, az, bx, by, bz, g, p):
     c2 = cx * cx + cy * cy + cz * cz
     s1 = r1x * r1x + r1y * r1y + r1z * r1z + _TINY32
     s2 = r2x * r2x + r2y * r2y + r2z * r2z + _TINY32
-    i1 = rsqrt_single(s1)
-    i2 = rsqrt_single(s2)
+    i1 = _rsqrt32(s1)
+    i2 = _rsqrt32(s2)
     d = r1x * r2x + r1y * r2y + r1z * r2z
     l1l2 = s1 * i1 * s2 * i2
     omc = c2 / (l1l2 + d) if d > _F32_ZERO else l1l2 - d
-    f = g * (i1 + i2) * omc * rsqrt_single(c2 * c2 + p + _TINY32)
+    f = g * (i1 + i2) * omc * _rsqrt32(c2 * c2 + p + _TINY32)
     return f * cx, f * cy, f * cz
 
 
@@ -259,6 +337,7 @@ def _sum_vatistas_single(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy, uz):
     """
     for i in prange(px.size):
         _prefer_wide_vectors()
+        _reciprocal_estimates()
         ux[i], uy[i], uz[i] = _vatistas_single_point(px[i], py[i], pz[i], ax, ay, az, bx, by, bz, g, p)
 
 
@@ -273,6 +352,7 @@ def _sum_vatistas_single_serial(px, py, pz, ax, ay, az, bx, by, bz, g, p, ux, uy
         As :func:`_sum_vatistas_single`.
     """
     for i in range(px.size):
+        _reciprocal_estimates()
         ux[i], uy[i], uz[i] = _vatistas_single_point(px[i], py[i], pz[i], ax, ay, az, bx, by, bz, g, p)
 
 

@@ -74,9 +74,10 @@ Progress = Callable[[float, str], None]
 #: a revolution-averaged |CT| above this (or a marker speed above DIVERGED_SPEED_RATIO tip speeds)
 #: marks a diverged wake
 DIVERGED_CT = 1.0
-# a trim residual below this many trim tolerances, measured over fewer revolutions than the
-# averaging window, may be the free wake's revolution-to-revolution wander: the trim averages
-# more revolutions before it updates the collectives on it (_trim_loop)
+# a trim residual below this many trim tolerances may be the free wake's revolution-to-revolution
+# wander: measured over fewer revolutions than the averaging window, the trim averages more
+# revolutions before it updates the collectives on it, and on a full window it waits one window
+# more for the miss to persist (_trim_loop)
 TRIM_WANDER_FACTOR = 3.0
 
 
@@ -507,9 +508,11 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
     control update, at most ``averaging_revolutions`` of them (the window the result reports).
     Converged when that average is within ``trim_tolerance`` over ``averaging_revolutions``
     revolutions that all follow the last update by more than ``trim_settle_revolutions``. A
-    residual within ``TRIM_WANDER_FACTOR`` tolerances measured over a shorter window may be the
-    wake's revolution-to-revolution wander, so the march averages more revolutions before it acts
-    on it; a larger residual updates the collectives at once. ``moved``: the collectives were just
+    residual within ``TRIM_WANDER_FACTOR`` tolerances may be the wake's revolution-to-revolution
+    wander: measured over a shorter window, the march averages more revolutions before it acts on
+    it, and on a clean window of A > 1 revolutions it waits A more (sliding) windows, converging on any of them that
+    meets the tolerance, before it updates the collectives on a miss that persists; a larger
+    residual updates them at once. ``moved``: the collectives were just
     changed (a sweep's extrapolation to this target), so the first revolutions are a transient.
     """
     lo, hi = settings.collective_limits
@@ -550,7 +553,14 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
             if clean and rev >= n_min:
                 return True, f"trimmed to {residual:.1e} after {rev} revolutions and {n_updates} control updates", residual, n_updates, jac
             continue
-        if since_update < settle or (since_update < n_avg and residual < TRIM_WANDER_FACTOR * tol):
+        if n_avg > 1:  # a window of settled revolutions, then A more sliding windows of them
+            young = since_update - settle < (2 * n_avg if clean else n_avg)
+        else:  # one revolution's loads: act on them once the settling revolution has passed
+            young = since_update < n_avg
+        if since_update < settle or (residual < TRIM_WANDER_FACTOR * tol and young):
+            # a small miss is acted on only once it persists: over a window shorter than A, or
+            # on a clean window of an averaged trim (A > 1) for A more (sliding) windows, it may
+            # be the wake's wander
             continue
         theta = march.collectives
         if jac is None or n_updates % 4 == 0:
