@@ -8,10 +8,11 @@ Keys: ``biot_savart_interactions_per_s`` (segment-point interactions per second 
 CPU kernel, Vatistas core, in the default ``FVMSettings.precision``, median of repeated sums of N
 points x N segments; ``biot_savart_double_per_s`` and ``biot_savart_float32_per_s`` give both
 precisions), ``biot_savart_single_thread_per_s`` (one thread, the default precision), ``coaxial_hover_trim_s`` (wall time of ``trim_fvm`` for
-Harrington coaxial rotor 1 at system CT = 0.004 with torque balance: 2 x 2 blades, tip and root
-vortices, 10 revolutions of FREE wake, 10 deg steps), ``coaxial_hover_trim_default_s`` (the same
-with the default settings: 6 free + 4 far-wake revolutions), their convergence flags and revolution
-counts, ``cost_growth_exponent`` (k of a fit time ~ N^k of one wake sum with N points and N
+Harrington coaxial rotor 1 at system CT = 0.004 with torque balance at the default settings: 2 x 2
+blades, 4 trailed filaments each, 6 free + 4 far-wake revolutions, 10 deg steps; also under its
+earlier name ``coaxial_hover_trim_default_s``), ``coaxial_hover_trim_free10_s`` (the same with 10
+revolutions of free wake; before this release ``coaxial_hover_trim_s`` held this one), their
+convergence flags and revolution counts, ``cost_growth_exponent`` (k of a fit time ~ N^k of one wake sum with N points and N
 segments, the direct sum's 2 expected) with ``cost_growth_segments`` (the N it was measured over,
 up to 1e5) and ``cost_growth_times_s``, the machine's CPU count and the numba thread count. No GPU backend exists in this
 package; the figures are for the CPU kernel. On a shared machine the timings vary with the load of
@@ -115,14 +116,17 @@ def main(argv=None) -> int:
     out.update(cost_growth_exponent=exponent, cost_growth_segments=list(counts), cost_growth_times_s=times,
                cost_growth_method="direct")
     if not args.quick:
-        free10 = FVMSettings(wake_revolutions=10.0, free_wake_revolutions=10.0)
-        t, sol = coaxial_trim(free10)
+        # the issue-11 benchmark: the converged defaults (coaxial_hover_trim_default_s is the same
+        # run under its earlier name), then the same trim with 10 revolutions of free wake
+        t, sol = coaxial_trim(FVMSettings())
         out.update(coaxial_hover_trim_s=t, coaxial_hover_trim_converged=sol.converged,
                    coaxial_hover_trim_revolutions=sol.n_iterations, coaxial_hover_trim_CP=sol.CP,
-                   coaxial_hover_trim_contraction=sol.wake_contraction)
-        t2, sol2 = coaxial_trim(FVMSettings())
-        out.update(coaxial_hover_trim_default_s=t2, coaxial_hover_trim_default_converged=sol2.converged,
-                   coaxial_hover_trim_default_revolutions=sol2.n_iterations)
+                   coaxial_hover_trim_contraction=sol.wake_contraction, coaxial_hover_trim_default_s=t,
+                   coaxial_hover_trim_default_converged=sol.converged,
+                   coaxial_hover_trim_default_revolutions=sol.n_iterations)
+        t2, sol2 = coaxial_trim(FVMSettings(wake_revolutions=10.0, free_wake_revolutions=10.0))
+        out.update(coaxial_hover_trim_free10_s=t2, coaxial_hover_trim_free10_converged=sol2.converged,
+                   coaxial_hover_trim_free10_revolutions=sol2.n_iterations, coaxial_hover_trim_free10_CP=sol2.CP)
     else:
         t, sol = coaxial_trim(FVMSettings.quick())
         out.update(coaxial_hover_trim_s=t, coaxial_hover_trim_converged=sol.converged,
@@ -137,12 +141,13 @@ def main(argv=None) -> int:
           f"{exponent:.2f} over N = {', '.join(f'{n:,}' for n in counts)} "
           f"({', '.join(f'{t:.3g} s' for t in times)}); no tree or multipole sum is built")
     print(f"Trimmed coaxial hover, Harrington rotor 1, CT = 0.004, torque balance "
-          f"({'quick settings' if args.quick else '10 deg steps, 10 free revolutions of wake'}): {t:.1f} s, "
-          f"{sol.n_iterations} revolutions, converged {sol.converged}, CP = {sol.CP:.4e}, "
+          f"({'quick settings' if args.quick else 'default settings: 6 free + 4 far-wake revolutions, 10 deg steps'}): "
+          f"{t:.1f} s, {sol.n_iterations} revolutions, converged {sol.converged}, CP = {sol.CP:.4e}, "
           f"contraction {sol.wake_contraction:.3f}")
     if not args.quick:
-        print(f"Same with the default settings (6 free + 4 far-wake revolutions): {out['coaxial_hover_trim_default_s']:.1f} s, "
-              f"{out['coaxial_hover_trim_default_revolutions']} revolutions, converged {out['coaxial_hover_trim_default_converged']}")
+        print(f"Same with 10 revolutions of free wake: {out['coaxial_hover_trim_free10_s']:.1f} s, "
+              f"{out['coaxial_hover_trim_free10_revolutions']} revolutions, converged "
+              f"{out['coaxial_hover_trim_free10_converged']}, CP = {out['coaxial_hover_trim_free10_CP']:.4e}")
     return 0
 
 

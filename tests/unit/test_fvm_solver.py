@@ -135,7 +135,11 @@ def test_trim_converges_on_the_averaged_loads_it_reports():
     assert res.converged, res.message
     assert any("over 2 revolutions" in t for t in texts)
     assert res.CT == pytest.approx(0.004, rel=2.0 * st.trim_tolerance)
-    assert float(np.mean(res.rotor.CT_history[-2:])) == pytest.approx(0.004, rel=st.trim_tolerance)
+    # the reported loads are the mean of the window that met the tolerance (2 to 4 revolutions)
+    w = res.averaged_revolutions
+    assert 2 <= w <= 4 and f"averaged over the last {w}" in res.message
+    assert float(np.mean(res.rotor.CT_history[-w:])) == pytest.approx(0.004, rel=st.trim_tolerance)
+    assert res.CT == pytest.approx(float(np.mean(res.rotor.CT_history[-w:])), rel=2e-2)
 
 
 def test_unreachable_trim_is_reported_not_raised():

@@ -81,3 +81,46 @@ def test_the_staging_folder_of_a_killed_run_is_removed(tmp_path, monkeypatch):
     R.reproduce(out, include_extras=False)
     assert not left.exists() and mine.exists()
     assert "fig04.png" not in _listing(out)
+
+
+# stand-ins of the figure groups for the two-process run: module-level, so that the spawned
+# process imports them by name
+def _fake_fvm(out, quick=True):
+    (out / "fvm_fake.csv").write_text(f"pid\n{os.getpid()}\n")
+    return [dict(figure="Fig. F", title="fake free wake", caption="c", png=None, csv=out / "fvm_fake.csv")]
+
+
+def _fake_design(out, quick=True):
+    (out / "design_fake.csv").write_text(f"pid\n{os.getpid()}\n")
+    return [dict(figure="Fig. D", title="fake design", caption="c", png=None, csv=out / "design_fake.csv")]
+
+
+def _failing_fvm(out, quick=True):
+    raise ValueError("a broken free-wake study")
+
+
+def test_the_free_wake_group_runs_in_a_second_process_and_keeps_its_place(tmp_path, monkeypatch):
+    _stand_ins(monkeypatch)
+    monkeypatch.setattr(R, "STUDIES", ((R.SEPARATE_STUDY, _fake_fvm), ("optimum design", _fake_design)))
+    out = tmp_path / "rep"
+    lines = []
+    rep = R.reproduce(out, processes=2, progress=lines.append)
+    fvm_pid = int((out / "fvm_fake.csv").read_text().split()[1])
+    assert int((out / "design_fake.csv").read_text().split()[1]) == os.getpid()
+    assert fvm_pid != os.getpid()
+    # the index keeps the serial order: BEMT steps, then the groups in STUDIES order
+    assert [i.key for i in rep.items][-2:] == ["Fig. F", "Fig. D"]
+    assert any(line.startswith(f"{R.SEPARATE_STUDY}: done") and "second process" in line for line in lines)
+    serial = R.reproduce(tmp_path / "serial", processes=1)
+    assert [i.key for i in serial.items] == [i.key for i in rep.items]
+
+
+def test_a_failing_second_process_fails_the_run_and_leaves_the_previous_set(tmp_path, monkeypatch):
+    _stand_ins(monkeypatch)
+    out = tmp_path / "rep"
+    R.reproduce(out, include_extras=False)
+    before = _listing(out)
+    monkeypatch.setattr(R, "STUDIES", ((R.SEPARATE_STUDY, _failing_fvm), ("optimum design", _fake_design)))
+    with pytest.raises(RuntimeError, match="a broken free-wake study"):
+        R.reproduce(out, processes=2)
+    assert _listing(out) == before

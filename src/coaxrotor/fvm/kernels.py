@@ -34,7 +34,12 @@ step, which leaves a relative error of a few ulp (tested against ``1/np.sqrt``).
 quantity that could be 0 is offset by 1e-300, so points on a segment's end nodes or on its
 line get a finite (zero) contribution; a zero core radius is floored at 1e-8 of the segment
 length (see :func:`core_parameter`), which makes the singular kernel zero on the segment line
-instead of 0/0.
+instead of 0/0. The single-precision sums (the default ``FVMSettings.precision``) go further: their
+loops carry LLVM's "reciprocal-estimates" attribute, so each float32 ``1/sqrt(x)`` and division is
+the CPU's estimate instruction (x86 ``rsqrtps``/``rcpps``) and one Newton step, about a third of
+the instructions of the bit-shift route; an import-time probe checks that the estimate is in use
+and accurate to 2e-6 (:data:`RECIPROCAL_ESTIMATES`; otherwise :func:`rsqrt_single`). On the 2-core
+AVX2 development machine this took the float32 sum from 9.2e8 to 1.33e9 interactions/s.
 
 The loops are compiled with numba (``parallel=True`` over the points, ``fastmath`` on the inner
 sum: all inputs are finite, and re-association only changes round-off). On CPUs with AVX-512

@@ -183,6 +183,9 @@ class FVMSolution(RotorSystem):
         lambda_inf = V / (Omega R) [-] of the run.
     timings : dict, optional
         Wall-clock seconds by activity.
+    averaged_revolutions : int, optional
+        Revolutions the reported loads are averaged over: ``averaging_revolutions`` of the
+        settings for a plain solve; a trim's window of settled revolutions (A to 2 A).
     """
 
     converged: bool
@@ -202,6 +205,7 @@ class FVMSolution(RotorSystem):
     n_trim_updates: int = 0
     climb_ratio: float = 0.0
     timings: dict = field(default_factory=dict)
+    averaged_revolutions: int = 1
 
     @property
     def success(self) -> bool:

@@ -93,6 +93,7 @@ class FVMSettings:
         averages wander by 0.5 % in CT and 1.2 % in the torque imbalance, slowly (over 5-10
         revolutions), so one revolution's loads are a sample, not the answer (docs/fvm.md,
         "Periodicity": A = 4 with the tolerance below reproduces a run twice as long within 0.2 %).
+        A trim averages its settled revolutions over a window growing from A to 2 A.
     convergence_tolerance : a plain solve stops when every rotor's CT averaged over the last A
         revolutions differs by less than this fraction from its average over the A revolutions
         before (default 5e-3; so never before 2 A revolutions).
@@ -124,7 +125,8 @@ class FVMSettings:
         for a single rotor.
     backend : Biot-Savart backend name (``coaxrotor.fvm.backend``; "cpu").
     precision : arithmetic of the wake's Biot-Savart sums, "single" (default: float32 sums with the
-        Vatistas core, twice as fast; a sum's error is about 4e-6 of the largest velocity) or
+        Vatistas core on the CPU's reciprocal-square-root estimates, 3.6 times as fast on the
+        development machine; a sum's error is about 4e-6 of the largest velocity) or
         "double". The blade influence matrices stay in double precision, and the other cores run in
         double whatever this says. Chosen by comparison (docs/fvm.md, "Single precision"): on the
         default Harrington rotor 1 coaxial hover the system CP moves by 0.3 %, less than the

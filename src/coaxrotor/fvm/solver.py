@@ -75,10 +75,11 @@ Progress = Callable[[float, str], None]
 #: marks a diverged wake
 DIVERGED_CT = 1.0
 # a trim residual below this many trim tolerances may be the free wake's revolution-to-revolution
-# wander: measured over fewer revolutions than the averaging window, the trim averages more
-# revolutions before it updates the collectives on it, and on a full window it waits one window
-# more for the miss to persist (_trim_loop)
+# wander: the trim averages more revolutions before it updates the collectives on it (_trim_loop)
 TRIM_WANDER_FACTOR = 3.0
+# an averaged trim (averaging_revolutions A > 1) lets its window of settled revolutions grow to
+# this many times A before it acts on a small miss: the mean of a longer window wanders less
+TRIM_WINDOW_FACTOR = 2
 
 
 def _entries(system, collectives) -> tuple[list[RotorEntry], tuple[float, ...]]:
@@ -227,11 +228,13 @@ def window_change(histories: Sequence[np.ndarray], n_avg: int, end: int | None =
 
 
 def _solution(march: _March, converged, message, residual, target_CT=None, n_updates=0, t_start=None,
-              history_from=0):  # fmt: skip
+              history_from=0, window=None):  # fmt: skip
+    """The result of a march: loads averaged over the last ``window`` revolutions (default the
+    settings' ``averaging_revolutions``)."""
     p = march.problem
     s = march.settings
-    n_avg = p.steps_per_rev * s.averaging_revolutions
-    recs = march.records[-n_avg:]
+    window = int(window or s.averaging_revolutions)
+    recs = march.records[-p.steps_per_rev * window:]
     rotors = []
     for i, e in enumerate(p.entries):
         def avg(key):
@@ -267,6 +270,7 @@ def _solution(march: _March, converged, message, residual, target_CT=None, n_upd
         far_wake_contraction=p.tip_vortex_developed_radius(pos), contraction_plane_distance=h,
         wake=p.wake_geometry(march.state) if s.keep_wake else None, settings=s, target_CT=target_CT,
         n_trim_updates=n_updates, climb_ratio=p.climb_speed / p.tip_speed, timings=timings,
+        averaged_revolutions=min(window, len(march.revolution_totals)),
     )  # fmt: skip
 
 
@@ -381,15 +385,17 @@ def trim_fvm(rotor, operating: OperatingPoint, target_CT: float, settings: FVMSe
 
     After ``trim_start_revolution`` revolutions, and then at most every ``trim_settle_revolutions``,
     the residuals F = (CT - target, CQ_u - CQ_l) of the loads averaged over the revolutions flown
-    since the last update (at most ``averaging_revolutions``, A) update the collectives by a Newton
-    step theta <- theta - J^-1 F, limited to ``max_collective_step``; a residual within a few
-    tolerances over fewer than A revolutions waits for more (it may be the wake's wander). J is the
+    since the last update (at most ``averaging_revolutions``, A, until A have settled, then up to
+    ``TRIM_WINDOW_FACTOR`` x A settled ones) update the collectives by a Newton step
+    theta <- theta - J^-1 F, limited to ``max_collective_step``; a residual within a few
+    tolerances waits for the window to fill (it may be the wake's wander). J is the
     frozen-wake Jacobian (blade circulation re-solved with perturbed collectives, wake and filament
     strengths fixed), which over-estimates the slope (the inflow does not respond), so the steps are
     under-relaxed. Converged when both residuals are within ``trim_tolerance`` (relative to the
     target CT and to the mean rotor CQ, with the absolute floors ``trim_thrust_floor`` and
-    ``trim_torque_floor``) over A revolutions that all follow the last update by more than
-    ``trim_settle_revolutions``: the window the result reports. A target outside
+    ``trim_torque_floor``) over a window of at least A revolutions that all follow the last update
+    by more than ``trim_settle_revolutions``: the window the result reports
+    (``averaged_revolutions``). A target outside
     ``collective_limits``, a wake that diverges or ``max_revolutions`` give converged=False with
     the reason (and the loads of the last averaging window, never NaN unless the wake diverged before the
     first revolution).
@@ -484,7 +490,7 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
                 progress((n_target + fraction) / len(targets), text)
 
         try:
-            converged, message, residual, n_updates, jac = _trim_loop(
+            converged, message, residual, n_updates, jac, window = _trim_loop(
                 problem, march, target, settings, coax, report, first=(n_target == 0), jac=jac, moved=moved
             )
             march.finish()
@@ -496,7 +502,7 @@ def trim_sweep_fvm(rotor, operating: OperatingPoint, targets: Sequence[float], s
             progress((n_target + 1) / len(targets), message)
         out.append(
             _solution(march, converged, message, residual, target_CT=target, n_updates=n_updates,
-                      t_start=t_start if n_target == 0 else t0, history_from=rev0)
+                      t_start=t_start if n_target == 0 else t0, history_from=rev0, window=window)
         )  # fmt: skip
     return out
 
@@ -505,15 +511,16 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
     """March and update the collectives until the target is met; see :func:`trim_fvm`.
 
     The residual is taken from the loads averaged over the revolutions flown since the last
-    control update, at most ``averaging_revolutions`` of them (the window the result reports).
-    Converged when that average is within ``trim_tolerance`` over ``averaging_revolutions``
-    revolutions that all follow the last update by more than ``trim_settle_revolutions``. A
-    residual within ``TRIM_WANDER_FACTOR`` tolerances may be the wake's revolution-to-revolution
-    wander: measured over a shorter window, the march averages more revolutions before it acts on
-    it, and on a clean window of A > 1 revolutions it waits A more (sliding) windows, converging on any of them that
-    meets the tolerance, before it updates the collectives on a miss that persists; a larger
-    residual updates them at once. ``moved``: the collectives were just
-    changed (a sweep's extrapolation to this target), so the first revolutions are a transient.
+    control update, at most ``averaging_revolutions`` (A) of them until A revolutions have followed
+    the settling revolution(s) (``trim_settle_revolutions``); from then on over every settled
+    revolution, up to ``TRIM_WINDOW_FACTOR`` x A (the window the result reports). Converged when
+    that average is within ``trim_tolerance`` over at least A settled revolutions. A residual within
+    ``TRIM_WANDER_FACTOR`` tolerances may be the wake's revolution-to-revolution wander: the march
+    averages more revolutions before it acts on it (with A > 1 until the window is full, so that a
+    persistent miss is measured over the longest window); a larger residual updates the
+    collectives as soon as the settling revolution has passed. ``moved``: the collectives were
+    just changed (a sweep's extrapolation to this target), so the first revolutions are a
+    transient. Returns (converged, message, residual, control updates, Jacobian, window).
     """
     lo, hi = settings.collective_limits
     n_updates = 0
@@ -524,16 +531,21 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
     residual = float("inf")
     n_max = int(math.ceil(settings.max_revolutions))
     n_avg = settings.averaging_revolutions
+    n_long = TRIM_WINDOW_FACTOR * n_avg if n_avg > 1 else n_avg
     start_rev = int(math.ceil(settings.trim_start_revolution)) if first else 1
     # a trimmed result must be periodic too: the first target converges only once the starting
     # wake has been flushed (settings.effective_min_revolutions)
     n_min = int(math.ceil(settings.effective_min_revolutions)) if first else 1
     tol = settings.trim_tolerance
+    n_window = 1
     for rev in range(1, n_max + 1):
         tot = march.revolution()
         ct = sum(t[0] for t in tot)
         since_update = rev - last_update_rev  # revolutions flown at the current collectives
-        n_window = min(n_avg, since_update, rev)
+        settled = since_update - settle  # of them after the settling revolution(s)
+        # revolutions right after an update carry its transient; converge on a window of later ones
+        clean = settled >= n_avg
+        n_window = min(settled, n_long) if (clean and n_avg > 1) else min(n_avg, since_update, rev)
         window = march.window_totals(n_window)
         f = _trim_residual(window, target, coax)
         cq_ref = max(np.mean([abs(t[1]) for t in window]), 1e-8)
@@ -541,40 +553,38 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
         # wake wander by (a residual below its floor counts as met)
         ct_scale = max(target, settings.trim_thrust_floor / tol)
         cq_scale = max(cq_ref, settings.trim_torque_floor / tol)
-        scaled = np.array([f[0] / ct_scale] + ([f[1] / cq_scale] if coax else []))
+        scales = np.array([ct_scale, cq_scale] if coax else [ct_scale])
+        scaled = f / scales
         residual = float(np.max(np.abs(scaled)))
         report(rev / n_max, f"revolution {rev}: CT = {ct:.5f} (target {target:.5f}), residual {residual:.2e}"
                + (f" over {n_window} revolutions" if n_avg > 1 else ""))
-        # revolutions right after an update carry its transient; converge on a window of later ones
-        clean = since_update - settle >= n_avg
         if rev < start_rev:
             continue
         if residual < tol:
             if clean and rev >= n_min:
-                return True, f"trimmed to {residual:.1e} after {rev} revolutions and {n_updates} control updates", residual, n_updates, jac
+                return (True, f"trimmed to {residual:.1e} after {rev} revolutions and {n_updates} control updates"
+                        + (f" (loads averaged over the last {n_window})" if n_avg > 1 else ""),
+                        residual, n_updates, jac, n_window)  # fmt: skip
             continue
-        if n_avg > 1:  # a window of settled revolutions, then A more sliding windows of them
-            young = since_update - settle < (2 * n_avg if clean else n_avg)
+        if n_avg > 1:  # A settled revolutions, then a window growing to n_long of them
+            young = settled < n_long
         else:  # one revolution's loads: act on them once the settling revolution has passed
             young = since_update < n_avg
         if since_update < settle or (residual < TRIM_WANDER_FACTOR * tol and young):
-            # a small miss is acted on only once it persists: over a window shorter than A, or
-            # on a clean window of an averaged trim (A > 1) for A more (sliding) windows, it may
-            # be the wake's wander
             continue
         theta = march.collectives
         if jac is None or n_updates % 4 == 0:
             jac = _frozen_jacobian(problem, march, theta, settings.jacobian_step, coax)
         step = newton_step(f, jac, settings.max_collective_step)
         if step is None:
-            return False, "singular trim Jacobian (no thrust or torque control authority)", residual, n_updates, jac
+            return False, "singular trim Jacobian (no thrust or torque control authority)", residual, n_updates, jac, n_window
         new = theta + step
         if np.any(new < lo) or np.any(new > hi):
             return (
                 False,
                 f"trim target CT = {target:.5f} not reachable within collective limits "
                 f"[{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg (reached CT = {ct:.5f})",
-                residual, n_updates, jac,
+                residual, n_updates, jac, n_window,
             )  # fmt: skip
         march.set_collectives(new)
         n_updates += 1
@@ -584,7 +594,7 @@ def _trim_loop(problem, march, target, settings, coax, report, first=True, jac=N
                f"revolution(s) flown since the last control update had settled, where {n_avg} are averaged")
     else:
         why = f"residual {residual:.2e} above the tolerance {tol:g}"
-    return False, f"trim not converged after {n_max} revolutions ({why})", residual, n_updates, jac
+    return False, f"trim not converged after {n_max} revolutions ({why})", residual, n_updates, jac, n_window
 
 
 def _trim_residual(tot, target, coax):

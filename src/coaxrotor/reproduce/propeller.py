@@ -489,8 +489,8 @@ def _fig_contra(out: Path, physics, quick) -> dict:
                     {"color": c, "ls": "--", "marker": "s", "ms": 3}),
                    (x, [r["eta_contra_noswirl"] for r in rs], f"contra, same thrust, axial slipstream only",
                     {"color": c, "ls": ":", "marker": "^", "ms": 3})]
-    efficiency_comparison(curves, axes[0], title="NACA 658 blades: single vs contra-rotating pair (equal rpm, torque balance)",
-                          ylim=(0.5, 1.0))
+    efficiency_comparison(curves, axes[0], title="NACA 658 blades: single propeller against\na contra-rotating pair (equal rpm, torque balance)",
+                          ylim=(0.25, 1.0))  # room below the curves for the legend
     # swirl recovery: the efficiency gained by letting the front swirl reach the rear rotor
     for k, b in enumerate(betas):
         rb = [r for r in rows if r["beta075_deg"] == b]
@@ -502,6 +502,7 @@ def _fig_contra(out: Path, physics, quick) -> dict:
     axes[1].axhline(0, color="k", lw=0.5)
     axes[1].set_xlabel("Advance ratio J = V/(nD)")
     axes[1].set_ylabel("Efficiency difference [points]")
+    axes[1].set_title("Efficiency gained by the pair and by\nits swirl recovery", fontsize=10)
     axes[1].grid(True, alpha=0.3)
     lo, hi = axes[1].get_ylim()
     axes[1].set_ylim(lo, hi + 0.3 * (hi - lo))  # headroom: the legend sits above the curves
@@ -515,7 +516,7 @@ def _fig_contra(out: Path, physics, quick) -> dict:
     cs = physics.bemt_settings(**PAIR_OPTIONS)
     single = solve_rotor(rot, op, math.radians(b), cs)
     tr = trim_coaxial(pair, op, single.CT, "torque-balance", cs, PAIR_COLLECTIVES)
-    contra_swirl(tr, axes[2], title=f"Swirl, torque-balanced pair at the thrust of the single {b:g} deg propeller, J = {Jp}")
+    contra_swirl(tr, axes[2], title=f"Swirl of the torque-balanced pair at the thrust of\nthe single {b:g} deg propeller, J = {Jp}")
     png = out / "propeller_contra.png"
     csv = out / "propeller_contra.csv"
     save_figure(fig, png)
