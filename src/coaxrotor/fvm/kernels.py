@@ -256,22 +256,11 @@ def rsqrt_single(x):
 
 @njit(inline="always", fastmath=True)
 def rsqrt_estimated(x):
-    """1/sqrt(x) for a float32 x > 0 written as a fast-math division; inside a function marked with
-    :data:`_reciprocal_estimates_intrinsic` LLVM makes it the CPU's reciprocal-square-root estimate
-    and one Newton step (relative error below 2e-6, checked at import by
-    :func:`_probe_reciprocal_estimates`). Serves the single-precision Vatistas sums where
-    :data:`RECIPROCAL_ESTIMATES`.
-
-    Parameters
-    ----------
-    x : numpy.float32
-        Positive, finite argument.
-
-    Returns
-    -------
-    numpy.float32
-        1/sqrt(x).
-    """
+    """The float32 1/sqrt(x) of a positive, finite float32 ``x``, written as a fast-math division:
+    inside a function marked with :data:`_reciprocal_estimates_intrinsic` LLVM makes it the CPU's
+    reciprocal-square-root estimate and one Newton step (relative error below 2e-6, checked at
+    import by :func:`_probe_reciprocal_estimates`). Serves the single-precision Vatistas sums where
+    :data:`RECIPROCAL_ESTIMATES` (in place of :func:`rsqrt_single`)."""
     return _F32_ONE / math.sqrt(x)
 
 

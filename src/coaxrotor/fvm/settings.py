@@ -24,12 +24,15 @@ class FVMSettings:
     --------------
     azimuth_step : Delta psi = Delta zeta [rad]; rounded so that a revolution holds a whole number
         of steps. Default 10 deg (the issue's ceiling for the benchmark; 5 deg for finer work).
-    wake_revolutions : total wake length in rotor revolutions (free part plus far wake). Default 10.
+    wake_revolutions : total wake length in rotor revolutions (free part plus far wake). Default 10
+        (8 free + 2 far; trimmed, 2 more revolutions of far wake change CP by 0.8 %, docs/fvm.md).
     free_wake_revolutions : length of the free (force-free, Biot-Savart convected) part; older markers
         form the far wake, which keeps its helical shape and descends at the fully developed
         slipstream speed of momentum theory, V + 2 v_i for the system thrust (so the end of the free
         wake does not roll up into a starting vortex that would pollute the rotor inflow; see the
-        wake-length study in docs/fvm.md). Default 6.
+        wake-length study in docs/fvm.md). Default 8, chosen by the trimmed convergence study
+        (Harrington rotor 1 coaxial, CT = 0.004, torque balance): 6 free revolutions gave 1.7 %
+        less CP than 8, and 10 gave 0.4 % less than 8.
     far_wake_coarsening : the far wake enters the Biot-Savart sums with every n-th marker (a
         coarser helix; its own velocity is prescribed, so it is only a source). Default 3.
     n_panels : Weissinger-L panels per blade (default 16), ``panel_spacing`` "cosine" or "uniform".
@@ -136,7 +139,7 @@ class FVMSettings:
 
     azimuth_step: float = math.radians(10.0)
     wake_revolutions: float = 10.0
-    free_wake_revolutions: float = 6.0
+    free_wake_revolutions: float = 8.0
     far_wake_coarsening: int = 3
     n_panels: int = 16
     panel_spacing: str = "cosine"

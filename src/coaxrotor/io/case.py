@@ -140,7 +140,7 @@ trim = "torque-balance"      # coaxial trim: "torque-balance" or "equal-thrust" 
 # trailed_filaments = 4      # trailed vortices per blade (default 4; 1 lumps the sheet, not converged)
 # integrator = "pc2c"        # "pc2c" (default), "pc2b" (Bhagwat & Leishman, c = 1/8) or "euler"
 # marching_frame = "rotating" # differences in the blade frame (default) or "inertial" (as published)
-# precision = "single"       # Biot-Savart sums in float32 (default, twice as fast) or "double"
+# precision = "single"       # Biot-Savart sums in float32 (default, 3-4 times as fast) or "double"
 """
 TEMPLATE = TEMPLATE.replace("<PRESETS>", ", ".join(f'"{n}"' for n in PRESETS))  # the registry's names
 
