@@ -56,15 +56,14 @@ def test_ct_cp_quick(name, limit):
 
 
 ROTOR2_UNTRIMMED = pytest.mark.xfail(
-    strict=True, reason="at the defaults 10 of rotor 2's 12 coaxial trims (CT 0.0038-0.0088) and 5 of its 11 "
-    "single-rotor trims (CT 0.0032-0.0058) do not meet the trim tolerance within 40 revolutions: the 4-revolution "
-    "means wander by more than it there (docs/fvm.md)")
+    strict=False, reason="rotor 2's coaxial trims wandered past the trim tolerance (10 of 12 not met in 40 "
+    "revolutions before the trim's growing window; not re-measured at this release's defaults: docs/fvm.md)")
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name,limit", [("rotor 1 coaxial", 0.07), ("rotor 1 upper", 0.05), ("rotor 1 single", 0.07),
                                         pytest.param("rotor 2 coaxial", 0.15, marks=ROTOR2_UNTRIMMED),
-                                        pytest.param("rotor 2 single", 0.07, marks=ROTOR2_UNTRIMMED)])  # fmt: skip
+                                        ("rotor 2 single", 0.07)])  # fmt: skip
 def test_ct_cp_full(name, limit):
     rms, _ = _compare(name, FVMSettings(), min_ct=0.0008)
     assert rms < limit

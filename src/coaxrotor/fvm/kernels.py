@@ -260,7 +260,13 @@ def rsqrt_estimated(x):
     inside a function marked with :data:`_reciprocal_estimates_intrinsic` LLVM makes it the CPU's
     reciprocal-square-root estimate and one Newton step (relative error below 2e-6, checked at
     import by :func:`_probe_reciprocal_estimates`). Serves the single-precision Vatistas sums where
-    :data:`RECIPROCAL_ESTIMATES` (in place of :func:`rsqrt_single`)."""
+    :data:`RECIPROCAL_ESTIMATES` (in place of :func:`rsqrt_single`).
+
+    Returns
+    -------
+    numpy.float32
+        The estimated reciprocal square root of ``x``.
+    """
     return _F32_ONE / math.sqrt(x)
 
 

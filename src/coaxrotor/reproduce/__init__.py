@@ -62,7 +62,7 @@ def recording_warnings():
 
 
 def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | None = None,
-              include_extras: bool = True, processes: int | None = None) -> Report:
+              include_extras: bool = True, processes: int = 1) -> Report:
     """Run every study and write the outputs into ``out_dir``; returns the report (items and notes).
 
     ``quick`` runs the shorter grids of the expensive studies; ``progress`` receives one line per
@@ -87,10 +87,12 @@ def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | Non
         Also the free-wake, design and propeller studies (:data:`STUDIES`); False: only the BEMT
         studies.
     processes : int, optional
-        1: every study in this process, one after the other. 2: the free-wake figures
-        (:data:`SEPARATE_STUDY`) in a second process while this one runs the others (the outputs
-        are the same; the free wake's compiled sums use two threads, the rest of its work and the
-        other studies mostly one). None (default): 2 where the machine has two CPUs or more.
+        1 (default): every study in this process, one after the other. 2: the free-wake figures
+        (:data:`SEPARATE_STUDY`) in a second process while this one runs the others (the same
+        outputs). Measured on the 2-core development machine (2026-12-18): 2 processes took a
+        first reproduce on an empty numba cache from 212-223 s to 191 s (the compiling is split),
+        but a warm one from 121 s to 152 s (both processes' compiled sums want both cores, and
+        their idle OpenMP threads spin), so the default stays 1.
 
     Returns
     -------
@@ -103,8 +105,6 @@ def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | Non
     _remove_stale_staging(out)
     staging = Path(tempfile.mkdtemp(prefix=f".reproduce.{os.getpid()}-", suffix=".staging", dir=out))
     try:
-        if processes is None:
-            processes = 2 if (os.cpu_count() or 1) >= 2 else 1
         rep = _run_studies(staging, quick, progress, include_extras, int(processes) >= 2)
         with OutputSet(out, "reproduce", {"quick": quick, "include_extras": include_extras}) as outputs:
             for path in sorted(staging.iterdir()):
