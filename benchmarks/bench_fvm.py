@@ -9,7 +9,7 @@ CPU kernel, Vatistas core, in the default ``FVMSettings.precision``, median of r
 points x N segments; ``biot_savart_double_per_s`` and ``biot_savart_float32_per_s`` give both
 precisions), ``biot_savart_single_thread_per_s`` (one thread, the default precision), ``coaxial_hover_trim_s`` (wall time of ``trim_fvm`` for
 Harrington coaxial rotor 1 at system CT = 0.004 with torque balance at the default settings: 2 x 2
-blades, 4 trailed filaments each, 6 free + 4 far-wake revolutions, 10 deg steps; also under its
+blades, 4 trailed filaments each, 8 free + 2 far-wake revolutions, 10 deg steps; also under its
 earlier name ``coaxial_hover_trim_default_s``), ``coaxial_hover_trim_free10_s`` (the same with 10
 revolutions of free wake; before this release ``coaxial_hover_trim_s`` held this one), their
 convergence flags and revolution counts, ``cost_growth_exponent`` (k of a fit time ~ N^k of one wake sum with N points and N
@@ -141,7 +141,7 @@ def main(argv=None) -> int:
           f"{exponent:.2f} over N = {', '.join(f'{n:,}' for n in counts)} "
           f"({', '.join(f'{t:.3g} s' for t in times)}); no tree or multipole sum is built")
     print(f"Trimmed coaxial hover, Harrington rotor 1, CT = 0.004, torque balance "
-          f"({'quick settings' if args.quick else 'default settings: 6 free + 4 far-wake revolutions, 10 deg steps'}): "
+          f"({'quick settings' if args.quick else 'default settings: 8 free + 2 far-wake revolutions, 10 deg steps'}): "
           f"{t:.1f} s, {sol.n_iterations} revolutions, converged {sol.converged}, CP = {sol.CP:.4e}, "
           f"contraction {sol.wake_contraction:.3f}")
     if not args.quick:

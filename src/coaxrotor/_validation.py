@@ -250,3 +250,19 @@ def choice(field: str, value: Any, options: tuple[str, ...]) -> str:
     if value not in options:
         raise InputError(field, value, "one of " + ", ".join(repr(o) for o in options))
     return value
+
+
+def flag(field: str, value: Any) -> bool:
+    """Return ``value`` as a bool if it is True or False (a numpy bool included), else raise
+    InputError (a string such as "no" or a number is not taken for a switch).
+
+    Parameters
+    ----------
+    field : str
+        The field's name, for the message.
+    value : object
+        The value received.
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise InputError(field, value, "true or false")
+    return bool(value)

@@ -76,3 +76,12 @@ def test_averaging_study_matches_a_solve_with_that_window():
         sol = solve_fvm(system, op, coll, st.replace(averaging_revolutions=r["level"]))
         assert sol.converged and sol.n_iterations == r["stop"]
         assert np.mean(np.sum([x.CT_history[-r["level"]:] for x in sol.rotors], axis=0)) == pytest.approx(r["CT"], rel=1e-12)
+
+
+def test_command_line_values_are_parsed_as_switches_numbers_or_text():
+    from coaxrotor.fvm.convergence import conv_number
+
+    assert conv_number("false") is False and conv_number("True") is True
+    assert conv_number("4") == 4 and isinstance(conv_number("4"), int)
+    assert conv_number("7.5") == 7.5 and conv_number("vatistas") == "vatistas"
+    assert settings_for_level(FVMSettings(), "sector_symmetry", True).sector_symmetry is True

@@ -275,3 +275,47 @@ def test_a_run_shorter_than_two_windows_reports_a_finite_change():
                                                           max_revolutions=3.0))  # fmt: skip
     assert not res.converged and math.isfinite(res.residual)
     assert "8 revolutions are needed" in res.message, res.message
+
+
+def _coaxial(n_upper: int, n_lower: int) -> CoaxialRotor:
+    up = Rotor(dataclasses.replace(BLADE, n_blades=n_upper), "counterclockwise")
+    lo = Rotor(dataclasses.replace(BLADE, n_blades=n_lower), "clockwise")
+    return CoaxialRotor(up, lo, separation=0.2)
+
+
+@pytest.mark.parametrize("blades, sectors", [((2, 2), 2), ((4, 2), 2), ((3, 3), 3), ((3, 2), 1)])
+def test_sector_images_map_every_line_onto_its_rotated_counterpart(blades, sectors):
+    problem, _ = _build(_coaxial(*blades), OP, (THETA, THETA), FAST)
+    t = problem.topology
+    assert t.sector_count == sectors
+    start = problem.initial_positions()[0][:, 0]  # trailing-edge release points of the filaments
+    images = t.sector_images(0)
+    assert images.sectors == sectors
+    assert images.fundamental.size * sectors == t.n_fl
+    for line in range(t.n_fl):
+        angle = 2.0 * math.pi * images.rotation[line] / sectors
+        c, s = math.cos(angle), math.sin(angle)
+        x, y, z = start[images.fundamental[images.source[line]]]
+        assert np.allclose(start[line], (c * x - s * y, s * x + c * y, z), atol=1e-12)
+
+
+@pytest.mark.parametrize("blades", [(2, 2), (4, 2), (3, 2)])
+def test_sector_symmetry_gives_the_velocities_of_the_full_sum(blades):
+    co = _coaxial(*blades)
+    out = []
+    for symmetric in (False, True):
+        problem, _ = _build(co, OP, (THETA, THETA), FAST.replace(sector_symmetry=symmetric, precision="double"))
+        out.append(problem.derivative(problem.start_state(), accept=False).velocities[0])
+    scale = np.max(np.abs(out[0]))
+    assert np.max(np.abs(out[1] - out[0])) < 1e-10 * scale
+
+
+def test_sector_symmetry_keeps_a_coaxial_run_and_is_a_switch():
+    co = _coaxial(2, 2)
+    settings = FAST.replace(precision="double")
+    runs = [solve_fvm(co, OP, (THETA, THETA), settings.replace(sector_symmetry=s)) for s in (False, True)]
+    assert runs[1].CT == pytest.approx(runs[0].CT, rel=1e-9)
+    assert runs[1].CP == pytest.approx(runs[0].CP, rel=1e-9)
+    assert np.allclose(runs[1].wake.filaments, runs[0].wake.filaments, rtol=0, atol=1e-9)
+    with pytest.raises(InputError, match="sector_symmetry"):
+        FVMSettings(sector_symmetry="no")

@@ -23,7 +23,8 @@ Parameters (``levels`` defaults in :data:`DEFAULT_LEVELS`): any :class:`FVMSetti
 * ``far_wake_revolutions``: the far wake's length, the free wake kept;
 * ``core_model``: the core models in turn (a model comparison, not a refinement);
 * ``squire_coefficient``: the core growth (Squire's a1);
-* ``precision``: the Biot-Savart sums in double, then single precision (the default's check).
+* ``precision``: the Biot-Savart sums in double, then single precision (the default's check);
+* ``sector_symmetry``: every marker summed, then the first sector's only (a switch: ``false true``).
 
 Every level is run with ``min_revolutions`` left to the settings (by default the wake's
 flush-through time), so a longer wake is also marched longer. Cases (:data:`CASES`):
@@ -63,6 +64,7 @@ DEFAULT_LEVELS = {
     "squire_coefficient": (2.0e-5, 6.5e-5, 2.0e-4),
     "core_age_offset": (15.0, 30.0, 60.0),
     "n_panels": (8, 12, 16, 24),
+    "sector_symmetry": (False, True),
 }
 DEGREE_PARAMETERS = ("azimuth_step", "core_age_offset")
 MODES = ("fixed", "trim")
@@ -411,13 +413,16 @@ def format_table(parameter: str, rows: list[dict], mode: str = "fixed") -> list[
 
 
 def conv_number(text: str):
-    """Return ``text`` as an int, else a float, else the text itself (command-line levels and settings).
+    """Return ``text`` as a bool ("true"/"false", any case), else an int, else a float, else the text
+    itself (command-line levels and settings).
 
     Parameters
     ----------
     text : str
         A command-line value.
     """
+    if text.lower() in ("true", "false"):
+        return text.lower() == "true"
     for t in (int, float):
         try:
             return t(text)

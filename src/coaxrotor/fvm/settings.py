@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from .._validation import InputError, choice, finite_float, in_range, non_negative, positive, positive_int
+from .._validation import InputError, choice, finite_float, flag, in_range, non_negative, positive, positive_int
 from .backend import BACKENDS
 from .blades import PANEL_SPACINGS
 from .cores import check_core_model
@@ -67,6 +67,18 @@ class FVMSettings:
         the local trailer spacing.
     self_induction_correction : add the locally curved filament's self-induced velocity that
         straight segments miss (default True; ``coaxrotor.fvm.solver`` docstring).
+    sector_symmetry : sum the Biot-Savart velocities at the first sector's markers only (default
+        False). The free wake is axial (hover or climb) and every rotor's blades are equally spaced,
+        so rotating the whole system by 2 pi / g about the shaft (g the greatest common divisor of the
+        rotors' blade counts, 2 for two 2-bladed rotors) maps it onto itself: True sums at the
+        markers of the blades of the first sector and rotates those velocities to the others (g
+        times less of the wake's dominant work; 1.55 times as fast a revolution at the defaults on
+        Harrington rotor 1 coaxial) and keeps the wake exactly symmetric. The two agree to round-off
+        until a full sum's round-off has grown into a disturbance that breaks the symmetry (after
+        about 18 revolutions there); after it the full sum's loads settle while the symmetric wake's
+        lower rotor keeps wandering (its revolution CT by 4 % against 1.5 %), and the default trim at CT = 0.004 with True
+        did not meet its tolerance in 40 revolutions (docs/fvm.md, "Sector symmetry"). So the
+        default sums at every marker.
 
     Time marching and convergence
     -----------------------------
@@ -153,6 +165,7 @@ class FVMSettings:
     squire_coefficient: float = 6.5e-5
     blade_core_fraction: float = 0.25
     self_induction_correction: bool = True
+    sector_symmetry: bool = False
     integrator: str = "pc2c"
     pc2b_constant: float = DEFAULT_PC2B_CONSTANT
     marching_frame: str = "rotating"
@@ -227,6 +240,8 @@ class FVMSettings:
             positive("contraction_plane_distance", self.contraction_plane_distance)
         choice("backend", self.backend, tuple(BACKENDS))
         choice("precision", self.precision, PRECISIONS)
+        for name in ("self_induction_correction", "sector_symmetry", "keep_wake"):
+            object.__setattr__(self, name, flag(name, getattr(self, name)))
         for name in ("far_wake_coarsening", "n_panels", "trailed_filaments", "averaging_revolutions",
                      "circulation_iterations"):  # whole numbers given as 4.0 (case files) are stored as int
             object.__setattr__(self, name, int(getattr(self, name)))

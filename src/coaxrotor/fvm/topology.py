@@ -47,6 +47,29 @@ class RotorEntry:
     phase: float
 
 
+class SectorImages(NamedTuple):
+    """The lines of one family under the wake's g-fold rotational symmetry
+    (:meth:`WakeTopology.sector_images`).
+
+    Attributes
+    ----------
+    sectors : int
+        g (1: no symmetry to use).
+    fundamental : numpy.ndarray of int
+        The lines of the first sector, in line order.
+    source : numpy.ndarray of int
+        Per line, its first-sector line as a position in ``fundamental``.
+    rotation : numpy.ndarray of int
+        Per line, m of the rotation by 2 pi m / g about the shaft that takes its source line to it
+        (0 for the first sector's own lines).
+    """
+
+    sectors: int
+    fundamental: np.ndarray
+    source: np.ndarray
+    rotation: np.ndarray
+
+
 class AttachedElements(NamedTuple):
     """Segments whose strength is linear in the bound circulation Gamma (n_seg of them).
 
@@ -214,6 +237,43 @@ class WakeTopology:
         self.n_nwl = self.nw_blade.size
         blade_sign = np.array([self.entries[ei].sign for ei, _ in self.blades], dtype=float)
         self.rotation_senses = [self.fl_sign.copy(), blade_sign[self.nw_blade] if self.n_nwl else np.zeros(0)]
+
+    # ------------------------------------------------------------------ symmetry
+    @property
+    def sector_count(self) -> int:
+        """g, the order of the wake's rotational symmetry in axial flow: the greatest common divisor
+        of the rotors' blade counts (rotating the system by 2 pi / g about the shaft maps every rotor's
+        blades onto its own blades, whatever the rotation senses and the index angle)."""
+        return math.gcd(*(e.disc.n_blades for e in self.entries))
+
+    def sector_images(self, family: int) -> SectorImages:
+        """Returns the :class:`SectorImages` of the lines of ``family`` (0 filaments, 1 near-wake
+        trailers): the lines of the blades of the first sector (blade index b < N_b / g of every
+        rotor) and, for every line, the first-sector line and the rotation (multiple of 2 pi / g)
+        whose image it is. Blade b of a rotor of sense s sits at azimuth phase + s (psi + 2 pi b / N_b),
+        so a rotation by 2 pi m / g takes blade b0 to b0 + s m N_b / g (mod N_b); the blades of a rotor
+        share their line layout, so the k-th line of one blade is the image of the k-th of the other."""
+        g = self.sector_count
+        line_blade = self.fl_blade if family == 0 else self.nw_blade
+        rank = np.zeros(line_blade.size, dtype=np.int64)
+        first_of = {}
+        for i, gb in enumerate(line_blade):
+            first_of.setdefault(int(gb), i)
+            rank[i] = i - first_of[int(gb)]
+        gb_of = {blade: gb for gb, blade in enumerate(self.blades)}
+        source = np.empty(line_blade.size, dtype=np.int64)
+        rotation = np.empty(line_blade.size, dtype=np.int64)
+        for i, gb in enumerate(line_blade):
+            ei, b = self.blades[int(gb)]
+            e = self.entries[ei]
+            per_sector = e.disc.n_blades // g
+            q, b0 = divmod(b, per_sector)
+            rotation[i] = (e.sign * q) % g
+            source[i] = first_of[gb_of[(ei, b0)]] + rank[i]
+        fundamental = np.flatnonzero(source == np.arange(line_blade.size))
+        position = np.full(line_blade.size, -1, dtype=np.int64)
+        position[fundamental] = np.arange(fundamental.size)
+        return SectorImages(g, fundamental, position[source], rotation)
 
     # ------------------------------------------------------------------ strengths
     def _build_band_maps(self):

@@ -61,6 +61,7 @@ class RotorWakeProblem:
         self.timings = {"biot_savart": 0.0, "blade_solve": 0.0}
         self._pose_cache: dict = {}
         self._by_release: dict = {}
+        self._sector_rows: dict = {}
         self._use(WakeTopology(entries, settings))
 
     def _use(self, topology: WakeTopology):
@@ -304,7 +305,13 @@ class RotorWakeProblem:
         tgt = fil_pos[:, : Lf + 1].reshape(-1, 3)
         if free_nw:
             tgt = np.concatenate([tgt, nw_pos.reshape(-1, 3)])
-        v = ind.induced(tgt, src_s, src_e, src_g, src_c) + self.flow.free_stream
+        sector = self._sector_targets(free_nw)
+        if sector is None:
+            v = ind.induced(tgt, src_s, src_e, src_g, src_c) + self.flow.free_stream
+        else:  # sum at the first sector's markers, rotate to the others
+            rows, source, turns = sector
+            v_first = ind.induced(tgt[rows], src_s, src_e, src_g, src_c)
+            v = np.einsum("tij,tj->ti", turns, v_first[source]) + self.flow.free_stream
         n_f = t.n_fl * (Lf + 1)
         v_fil_free = v[:n_f].reshape(t.n_fl, Lf + 1, 3)
         if free_nw:
@@ -339,6 +346,38 @@ class RotorWakeProblem:
             raise WakeDiverged(f"marker speed {v_peak:.3g} m/s at step {k} exceeds "
                                f"{DIVERGED_SPEED_RATIO:g} tip speeds")
         return [v_fil, v_nw]
+
+    def _sector_targets(self, free_nw: bool):
+        """The symmetric evaluation of the marker velocities (``FVMSettings.sector_symmetry``): None
+        where it is off or the wake has no symmetry (g = 1), else (rows of the first sector's
+        markers in the target list of :meth:`_velocities`, per target row its source among those
+        rows, per target row the (3, 3) rotation about the shaft that takes the source's velocity to
+        it), from ``topology.WakeTopology.sector_images``; cached per topology."""
+        t = self.topology
+        if not self.settings.sector_symmetry or t.sector_count == 1:
+            return None
+        key = (t.root_release, free_nw)
+        got = self._sector_rows.get(key)
+        if got is None:
+            g = t.sector_count
+            families = [(0, t.n_fl, t.n_free + 1)] + ([(1, t.n_nwl, t.n_nw + 1)] if free_nw else [])
+            rows, source, rotation = [], [], []
+            full = first = 0
+            for family, n_lines, n_points in families:
+                images = t.sector_images(family)
+                ages = np.arange(n_points)
+                rows.append(full + (images.fundamental[:, None] * n_points + ages).ravel())
+                source.append(first + (images.source[:, None] * n_points + ages).ravel())
+                rotation.append(np.repeat(images.rotation, n_points))
+                full += n_lines * n_points
+                first += images.fundamental.size * n_points
+            angle = 2.0 * math.pi * np.arange(g) / g
+            c, s = np.cos(angle), np.sin(angle)
+            z, one = np.zeros(g), np.ones(g)
+            turn = np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, one], -1)], 1)
+            got = (np.concatenate(rows), np.concatenate(source), np.ascontiguousarray(turn[np.concatenate(rotation)]))
+            self._sector_rows[key] = got
+        return got
 
     def _prescribed_near_wake_velocity(self, blade: BladeSolution):
         """Near-wake trailers descend rigidly at the blade's local inflow U_P (interpolated from the
