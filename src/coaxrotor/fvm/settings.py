@@ -265,7 +265,10 @@ class FVMSettings:
         of wake (4 free), 12 panels, 2 trailed filaments per blade (the default 4; see the
         convergence tables in docs/fvm.md: 2 filaments give about 20 % less thrust at fixed pitch
         on Harrington rotor 2), at least 3 revolutions (not the wake's flush-through time), the loads of the last
-        revolution alone (not averaged).
+        revolution alone (not averaged), and the wake's sector symmetry (``sector_symmetry``: a quick
+        run is mostly over before a full sum's round-off breaks the symmetry; the MTR's 2 x 5-bladed
+        hover wake of Fig. 40 is periodic after 4 revolutions in 4.0 s instead of 12 in 15.6 s, CT
+        0.7 % apart; docs/fvm.md, "Sector symmetry").
 
         Parameters
         ----------
@@ -288,6 +291,7 @@ class FVMSettings:
             averaging_revolutions=1,
             convergence_tolerance=4e-3,
             trim_tolerance=5e-3,
+            sector_symmetry=True,
         )
         base.update(changes)
         return cls(**base)
