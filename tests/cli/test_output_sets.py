@@ -134,3 +134,23 @@ def test_sigint_in_a_real_process(tmp_path):
     assert proc.returncode == 130
     assert "Traceback" not in err and err.strip().splitlines()[-1].endswith("no output written for the unfinished set")
     assert not out.exists() or _leftovers(out) == []
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+def test_ctrl_c_of_reproduce_with_its_figure_helper_prints_one_line(tmp_path):
+    # Ctrl-C reaches the whole process group: reproduce and the helper that renders its figures
+    out = tmp_path / "rep"
+    code = "from coaxrotor.cli.main import entry_point; entry_point()"
+    proc = subprocess.Popen([sys.executable, "-c", code, "reproduce", "--out", str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    line = proc.stderr.readline()  # "Table 1: done": the helper has been forked, figures follow
+    assert "done" in line
+    proc.stderr.readline()  # a group of figures has been handed to the helper
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and len([ln for ln in err.splitlines() if "done in" not in ln]) == 1
+    assert not out.exists()
+    time.sleep(0.5)
+    with pytest.raises(ProcessLookupError):  # the helper has gone with its parent
+        os.killpg(proc.pid, 0)

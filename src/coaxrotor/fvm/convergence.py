@@ -49,7 +49,7 @@ from .solver import _collective_guess, solve_fvm, trim_fvm, window_change
 #: case name -> (Harrington rotor number, coaxial?, tip speed [ft/s], default system thrusts)
 CASES = {
     "harrington-1-coaxial": (1, True, 500.0, (0.004, 0.006)),
-    "harrington-1-single": (1, False, 500.0, (0.002, 0.004)),
+    "harrington-1-single": (1, False, 500.0, (0.002, 0.003)),  # measured up to 0.0035: 0.004 is past stall
     "harrington-2-coaxial": (2, True, 327.0, (0.002, 0.005)),
     "harrington-2-single": (2, False, 262.0, (0.002, 0.004)),
 }

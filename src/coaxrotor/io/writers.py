@@ -23,6 +23,7 @@ import hashlib
 import os
 import re
 import secrets
+import sys
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -493,6 +494,10 @@ def figure_png(fig) -> bytes:
 def save_figure(fig, path) -> Path:
     """Render a matplotlib figure to PNG bytes, then write them atomically.
 
+    Inside a :class:`BackgroundFigures` block the figure is handed (pickled) to its helper process,
+    which renders and writes it while the caller goes on; the file then exists once the block has
+    ended (a figure that cannot be pickled is rendered here, as outside a block).
+
     Parameters
     ----------
     fig : matplotlib.figure.Figure
@@ -503,6 +508,103 @@ def save_figure(fig, path) -> Path:
     Returns
     -------
     pathlib.Path
-        The path written.
+        The path written (or being written by the block's helper).
     """
+    if _BACKGROUND is not None and _BACKGROUND.submit(fig, path):
+        return Path(path)
     return atomic_write_bytes(path, figure_png(fig))
+
+
+def _render_figure_file(payload: bytes, path: str) -> str:
+    """Helper process of :class:`BackgroundFigures`: unpickle a figure, render it as
+    :func:`figure_png` does and write it atomically. Returns the path written."""
+    import pickle
+
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    fig = pickle.loads(payload)
+    atomic_write_bytes(path, figure_png(fig))
+    return path
+
+
+def _ignore_interrupts() -> None:
+    """Initializer of the helper process of :class:`BackgroundFigures`: Ctrl-C reaches the whole
+    process group, and only the parent answers it (one line, then the helper is shut down)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+_BACKGROUND: "BackgroundFigures | None" = None
+
+
+class BackgroundFigures:
+    """Render the figures saved inside the block in one helper process, beside the computation.
+
+    A figure's PNG (matplotlib's Agg renderer, text layout and the tight bounding box, about 0.4 s
+    a figure) is work that does not need the studies' results once the figure is built; a second
+    core can do it while the first computes the next study. :func:`save_figure` pickles the figure
+    (about 10 ms; the rendering is byte for byte the same as in the caller's process) and queues
+    it; leaving the block waits for every figure and raises the first failure (an exception inside
+    the block cancels the figures not yet rendered and removes nothing: the caller's staging
+    cleans up). The helper is forked when the block starts, before the studies start compiled
+    threads (a spawned one would re-import the caller's main script); where fork is not the
+    platform's safe default (macOS, Windows), on a machine with one CPU, or with
+    ``enabled=False``, the block renders inline.
+
+    Parameters
+    ----------
+    enabled : bool, optional
+        Use the helper process (default True where more than one CPU is available).
+    """
+
+    def __init__(self, enabled: bool | None = None):
+        if enabled is None:
+            try:
+                enabled = len(os.sched_getaffinity(0)) > 1
+            except AttributeError:  # not on Linux
+                enabled = False
+        self.enabled = bool(enabled) and sys.platform.startswith("linux")
+        self._pool = None
+        self._futures: list = []
+        self._previous = None
+
+    def __enter__(self) -> "BackgroundFigures":
+        global _BACKGROUND
+        if self.enabled:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            self._pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("fork"),
+                                             initializer=_ignore_interrupts)
+            self._pool.submit(int).result()  # fork the helper now, from this thread alone
+        self._previous, _BACKGROUND = _BACKGROUND, self
+        return self
+
+    def submit(self, fig, path) -> bool:
+        """Queue ``fig`` for ``path``; returns False (the caller renders) where there is no helper
+        or the figure cannot be pickled."""
+        if self._pool is None:
+            return False
+        import pickle
+
+        try:
+            payload = pickle.dumps(fig)
+        except Exception:  # e.g. a lambda in a formatter
+            return False
+        self._futures.append(self._pool.submit(_render_figure_file, payload, str(path)))
+        return True
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        global _BACKGROUND
+        _BACKGROUND = self._previous
+        if self._pool is None:
+            return
+        try:
+            if exc_type is None:
+                for future in self._futures:
+                    future.result()  # the first failure is raised here
+        finally:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None

@@ -22,7 +22,7 @@ from typing import Callable
 
 from ..bemt import BEMTSettings
 from ..bemt.kernels import ignore_inlined_scope_check
-from ..io.writers import OutputSet, _pid_running
+from ..io.writers import BackgroundFigures, OutputSet, _pid_running
 from . import design, fvm, propeller
 from .bemt import figs_4_5, figs_6_7_20_21_22, fig_8, stall_sweep, table_1, validation_table
 from .report import Item, Report, relative_name, write_index
@@ -64,8 +64,9 @@ def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | Non
 
     The outputs are one set (:class:`coaxrotor.io.writers.OutputSet`): the studies write into a
     hidden staging folder inside ``out_dir`` (``.reproduce.<pid>-<random>.staging``), and only when
-    every study has finished are the files moved into place together, the manifest ``run.json``
-    written last. An error or an interrupt (Ctrl-C, SIGTERM) leaves the previous set as it was; the
+    every study has finished (and the figures, which a helper process renders beside the studies
+    where the machine has a second CPU: :class:`coaxrotor.io.writers.BackgroundFigures`) are the
+    files moved into place together, the manifest ``run.json`` written last. An error or an interrupt (Ctrl-C, SIGTERM) leaves the previous set as it was; the
     staging folder of a killed run is removed by the next run into the folder.
 
     Parameters
@@ -91,7 +92,8 @@ def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | Non
     _remove_stale_staging(out)
     staging = Path(tempfile.mkdtemp(prefix=f".reproduce.{os.getpid()}-", suffix=".staging", dir=out))
     try:
-        rep = _run_studies(staging, quick, progress, include_extras)
+        with BackgroundFigures():  # the PNGs are rendered in a helper process beside the studies
+            rep = _run_studies(staging, quick, progress, include_extras)
         with OutputSet(out, "reproduce", {"quick": quick, "include_extras": include_extras}) as outputs:
             for path in sorted(staging.iterdir()):
                 if not path.is_file():
