@@ -583,8 +583,21 @@ class BackgroundFigures:
         return self
 
     def submit(self, fig, path) -> bool:
-        """Queue ``fig`` for ``path``; returns False (the caller renders) where there is no helper
-        or the figure cannot be pickled."""
+        """Queue ``fig`` for ``path``.
+
+        Parameters
+        ----------
+        fig : matplotlib.figure.Figure
+            The figure (pickled now: later changes to it do not reach the file).
+        path : str or os.PathLike
+            The PNG file.
+
+        Returns
+        -------
+        bool
+            True when queued; False (the caller renders it) where there is no helper or the figure
+            cannot be pickled.
+        """
         if self._pool is None:
             return False
         import pickle
