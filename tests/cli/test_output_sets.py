@@ -154,3 +154,21 @@ def test_ctrl_c_of_reproduce_with_its_figure_helper_prints_one_line(tmp_path):
     time.sleep(0.5)
     with pytest.raises(ProcessLookupError):  # the helper has gone with its parent
         os.killpg(proc.pid, 0)
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+def test_sigterm_of_reproduce_with_its_figure_helper_prints_one_line(tmp_path):
+    out = tmp_path / "rep"
+    code = "from coaxrotor.cli.main import entry_point; entry_point()"
+    proc = subprocess.Popen([sys.executable, "-c", code, "reproduce", "--out", str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    assert "done" in proc.stderr.readline()
+    proc.stderr.readline()
+    os.killpg(proc.pid, signal.SIGTERM)  # e.g. a job scheduler ending the group
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143, err
+    assert "Traceback" not in err and len([ln for ln in err.splitlines() if "done in" not in ln]) <= 1
+    assert not out.exists()
+    time.sleep(0.5)
+    with pytest.raises(ProcessLookupError):  # the helper has gone with its parent
+        os.killpg(proc.pid, 0)

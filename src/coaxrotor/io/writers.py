@@ -530,10 +530,12 @@ def _render_figure_file(payload: bytes, path: str) -> str:
 
 def _ignore_interrupts() -> None:
     """Initializer of the helper process of :class:`BackgroundFigures`: Ctrl-C reaches the whole
-    process group, and only the parent answers it (one line, then the helper is shut down)."""
+    process group, and only the parent answers it (one line, then the helper is shut down); a
+    SIGTERM ends the helper at once (not the parent's unwinding handler, which the fork copied)."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 _BACKGROUND: "BackgroundFigures | None" = None
