@@ -137,37 +137,20 @@ def test_sigint_in_a_real_process(tmp_path):
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
-def test_ctrl_c_of_reproduce_with_its_figure_helper_prints_one_line(tmp_path):
-    # Ctrl-C reaches the whole process group: reproduce and the helper that renders its figures
+@pytest.mark.parametrize("signum, status, lines", [(signal.SIGINT, 130, (1,)), (signal.SIGTERM, 143, (0, 1))])
+def test_a_signal_to_reproduce_and_its_figure_helper_ends_both_quietly(tmp_path, signum, status, lines):
+    # Ctrl-C reaches the whole process group (reproduce and the helper that renders its figures),
+    # as does a job scheduler's SIGTERM
     out = tmp_path / "rep"
     code = "from coaxrotor.cli.main import entry_point; entry_point()"
     proc = subprocess.Popen([sys.executable, "-c", code, "reproduce", "--out", str(out)], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
-    line = proc.stderr.readline()  # "Table 1: done": the helper has been forked, figures follow
-    assert "done" in line
+    assert "done" in proc.stderr.readline()  # "Table 1: done": the helper has been forked, figures follow
     proc.stderr.readline()  # a group of figures has been handed to the helper
-    os.killpg(proc.pid, signal.SIGINT)
+    os.killpg(proc.pid, signum)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
-    assert "Traceback" not in err and len([ln for ln in err.splitlines() if "done in" not in ln]) == 1
-    assert not out.exists()
-    time.sleep(0.5)
-    with pytest.raises(ProcessLookupError):  # the helper has gone with its parent
-        os.killpg(proc.pid, 0)
-
-
-@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
-def test_sigterm_of_reproduce_with_its_figure_helper_prints_one_line(tmp_path):
-    out = tmp_path / "rep"
-    code = "from coaxrotor.cli.main import entry_point; entry_point()"
-    proc = subprocess.Popen([sys.executable, "-c", code, "reproduce", "--out", str(out)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
-    assert "done" in proc.stderr.readline()
-    proc.stderr.readline()
-    os.killpg(proc.pid, signal.SIGTERM)  # e.g. a job scheduler ending the group
-    _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 143, err
-    assert "Traceback" not in err and len([ln for ln in err.splitlines() if "done in" not in ln]) <= 1
+    assert proc.returncode == status, err
+    assert "Traceback" not in err and len([ln for ln in err.splitlines() if "done in" not in ln]) in lines
     assert not out.exists()
     time.sleep(0.5)
     with pytest.raises(ProcessLookupError):  # the helper has gone with its parent

@@ -299,15 +299,18 @@ def test_sector_images_map_every_line_onto_its_rotated_counterpart(blades, secto
         assert np.allclose(start[line], (c * x - s * y, s * x + c * y, z), atol=1e-12)
 
 
+@pytest.mark.parametrize("near_wake", ["prescribed", "free"])
 @pytest.mark.parametrize("blades", [(2, 2), (4, 2), (3, 2)])
-def test_sector_symmetry_gives_the_velocities_of_the_full_sum(blades):
+def test_sector_symmetry_gives_the_velocities_of_the_full_sum(blades, near_wake):
     co = _coaxial(*blades)
     out = []
     for symmetric in (False, True):
-        problem, _ = _build(co, OP, (THETA, THETA), FAST.replace(sector_symmetry=symmetric, precision="double"))
-        out.append(problem.derivative(problem.start_state(), accept=False).velocities[0])
-    scale = np.max(np.abs(out[0]))
-    assert np.max(np.abs(out[1] - out[0])) < 1e-10 * scale
+        st = FAST.replace(sector_symmetry=symmetric, precision="double", near_wake=near_wake)
+        problem, _ = _build(co, OP, (THETA, THETA), st)
+        out.append(problem.derivative(problem.start_state(), accept=False).velocities)
+    for full, sector in zip(*out):  # filaments, near wake
+        scale = np.max(np.abs(full))
+        assert np.max(np.abs(sector - full)) < 1e-10 * scale
 
 
 def test_sector_symmetry_keeps_a_coaxial_run_and_is_a_switch():

@@ -356,7 +356,7 @@ class RotorWakeProblem:
         t = self.topology
         if not self.settings.sector_symmetry or t.sector_count == 1:
             return None
-        key = (t.root_release, free_nw)
+        key = t.root_release  # free_nw is the settings' near_wake, fixed for the problem
         got = self._sector_rows.get(key)
         if got is None:
             g = t.sector_count

@@ -562,12 +562,10 @@ class BackgroundFigures:
     """
 
     def __init__(self, enabled: bool | None = None):
+        on_linux = sys.platform.startswith("linux")
         if enabled is None:
-            try:
-                enabled = len(os.sched_getaffinity(0)) > 1
-            except AttributeError:  # not on Linux
-                enabled = False
-        self.enabled = bool(enabled) and sys.platform.startswith("linux")
+            enabled = on_linux and len(os.sched_getaffinity(0)) > 1
+        self.enabled = bool(enabled) and on_linux
         self._pool = None
         self._futures: list = []
         self._previous = None

@@ -66,8 +66,9 @@ def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | Non
     hidden staging folder inside ``out_dir`` (``.reproduce.<pid>-<random>.staging``), and only when
     every study has finished (and the figures, which a helper process renders beside the studies
     where the machine has a second CPU: :class:`coaxrotor.io.writers.BackgroundFigures`) are the
-    files moved into place together, the manifest ``run.json`` written last. An error or an interrupt (Ctrl-C, SIGTERM) leaves the previous set as it was; the
-    staging folder of a killed run is removed by the next run into the folder.
+    files moved into place together, the manifest ``run.json`` written last. An error or an
+    interrupt (Ctrl-C, SIGTERM) leaves the previous set as it was; the staging folder of a killed
+    run is removed by the next run into the folder.
 
     Parameters
     ----------
