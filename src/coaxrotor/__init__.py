@@ -14,11 +14,21 @@ the geometry (:class:`Blade`, :class:`Rotor`, :class:`CoaxialRotor`), the operat
 :class:`InputError`, raised for an invalid input. The trims are in :mod:`coaxrotor.trim`.
 """
 
-from ._validation import InputError
-from .airfoils import AnalyticSection
-from .bemt import BEMTSettings, bemt_preset, solve_coaxial, solve_rotor
-from .geometry import Blade, CoaxialRotor, Rotor
-from .operating import Atmosphere, OperatingPoint
+import os as _os
+
+# numba's OpenMP threads (the free wake's Biot-Savart sums) wait for the next parallel loop by
+# spinning, 300,000 turns by default: the free wake's Python half then keeps the second core busy
+# for nothing. 10,000 turns: the quick Figs. 10-11 of reproduce took 28.0 s wall and 36 s of CPU
+# instead of 28.4 s and 56 s, the default coaxial trim (bench_fvm) 54.3 s either way with 96 s of
+# CPU instead of 109 s (docs/fvm.md, "Kernels and speed"). Read by libgomp when numba first starts it; a value
+# the user has set is kept.
+_os.environ.setdefault("GOMP_SPINCOUNT", "10000")
+
+from ._validation import InputError  # noqa: E402
+from .airfoils import AnalyticSection  # noqa: E402
+from .bemt import BEMTSettings, bemt_preset, solve_coaxial, solve_rotor  # noqa: E402
+from .geometry import Blade, CoaxialRotor, Rotor  # noqa: E402
+from .operating import Atmosphere, OperatingPoint  # noqa: E402
 
 __version__ = "0.1.0"
 

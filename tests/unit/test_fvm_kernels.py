@@ -178,6 +178,26 @@ def test_vortex_ring_self_induced_speed_matches_saffman_with_its_core():
     assert bare < 0.7 * ring_speed(gamma, radius, 0.005, "vatistas")
 
 
+def test_curvature_self_induction_is_the_formula_on_batched_polylines():
+    """The compiled loop against the module's formula written out with numpy, over a batch of
+    random polylines (leading shape (2, 3)), including segments shorter than the core."""
+    from coaxrotor.fvm.cores import local_cutoff_length
+
+    rng = np.random.default_rng(3)
+    nodes = np.cumsum(rng.normal(size=(2, 3, 9, 3)), axis=-2)
+    gam = rng.normal(size=(2, 3, 8))
+    rc = rng.uniform(0.01, 2.0, size=(2, 3, 7))
+    e1, e2 = nodes[..., 1:-1, :] - nodes[..., :-2, :], nodes[..., 2:, :] - nodes[..., 1:-1, :]
+    l1, l2 = np.linalg.norm(e1, axis=-1), np.linalg.norm(e2, axis=-1)
+    kb = 2.0 * np.cross(e1, e2) / (l1 * l2 * np.linalg.norm(e1 + e2, axis=-1))[..., None]
+    log_term = np.maximum(np.log(np.sqrt(l1 * l2) / local_cutoff_length(rc, "vatistas")), 0.0)
+    expected = (0.5 * (gam[..., :-1] + gam[..., 1:]) * log_term / (4.0 * math.pi))[..., None] * kb
+    got = curvature_self_induction(nodes, gam, rc, "vatistas")
+    assert got.shape == (2, 3, 7, 3)
+    assert np.allclose(got, expected, rtol=1e-12, atol=1e-15)
+    assert (log_term == 0.0).any()  # some segments shorter than the core: no correction there
+
+
 def test_ring_speed_constants():
     assert RING_SPEED_CONSTANT["rankine"] == 0.25  # Kelvin
     assert RING_SPEED_CONSTANT["vatistas"] == 0.5

@@ -26,8 +26,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
-from .cores import local_cutoff_length
+from .cores import RING_SPEED_CONSTANT
 
 
 def curvature_self_induction(nodes: np.ndarray, circulation: np.ndarray, core_radius: np.ndarray, core_model: str) -> np.ndarray:
@@ -52,13 +53,45 @@ def curvature_self_induction(nodes: np.ndarray, circulation: np.ndarray, core_ra
     numpy.ndarray, shape (..., n-2, 3)
         Velocity [m/s] at nodes 1 .. n-2 (zero where the segments are shorter than the core).
     """
-    e1 = nodes[..., 1:-1, :] - nodes[..., :-2, :]
-    e2 = nodes[..., 2:, :] - nodes[..., 1:-1, :]
-    l1 = np.linalg.norm(e1, axis=-1)
-    l2 = np.linalg.norm(e2, axis=-1)
-    l12 = np.linalg.norm(e1 + e2, axis=-1)
-    kb = 2.0 * np.cross(e1, e2) / np.maximum(l1 * l2 * l12, 1e-300)[..., None]
-    g = 0.5 * (circulation[..., :-1] + circulation[..., 1:])
-    delta = local_cutoff_length(core_radius, core_model)
-    log_term = np.maximum(np.log(np.maximum(np.sqrt(l1 * l2), 1e-300) / delta), 0.0)
-    return (g * log_term / (4.0 * math.pi))[..., None] * kb
+    nodes = np.asarray(nodes, dtype=np.float64)
+    lead = nodes.shape[:-2]
+    n = nodes.shape[-2]
+    out = np.empty(lead + (max(n - 2, 0), 3))
+    if n < 3:
+        return out
+    cutoff_factor = math.exp(RING_SPEED_CONSTANT[core_model]) / 2.0  # cores.local_cutoff_length
+    _curvature_self_induction(
+        np.ascontiguousarray(nodes.reshape(-1, n, 3)),
+        np.ascontiguousarray(np.broadcast_to(circulation, lead + (n - 1,)).reshape(-1, n - 1), dtype=np.float64),
+        np.ascontiguousarray(np.broadcast_to(core_radius, lead + (n - 2,)).reshape(-1, n - 2), dtype=np.float64),
+        cutoff_factor, out.reshape(-1, n - 2, 3),
+    )  # fmt: skip
+    return out
+
+
+@njit(error_model="numpy", cache=True)
+def _curvature_self_induction(nodes, circulation, core_radius, cutoff_factor, out):
+    """Compiled loop of :func:`curvature_self_induction` (serves it alone): ``nodes`` (F, n, 3) [m],
+    ``circulation`` (F, n-1) [m^2/s], ``core_radius`` (F, n-2) [m], delta = ``cutoff_factor`` x rc;
+    writes the velocity at nodes 1 .. n-2 into ``out`` (F, n-2, 3) [m/s]."""
+    inv4pi = 1.0 / (4.0 * math.pi)
+    for f in range(nodes.shape[0]):
+        for i in range(nodes.shape[1] - 2):
+            e1x = nodes[f, i + 1, 0] - nodes[f, i, 0]
+            e1y = nodes[f, i + 1, 1] - nodes[f, i, 1]
+            e1z = nodes[f, i + 1, 2] - nodes[f, i, 2]
+            e2x = nodes[f, i + 2, 0] - nodes[f, i + 1, 0]
+            e2y = nodes[f, i + 2, 1] - nodes[f, i + 1, 1]
+            e2z = nodes[f, i + 2, 2] - nodes[f, i + 1, 2]
+            l1 = math.sqrt(e1x * e1x + e1y * e1y + e1z * e1z)
+            l2 = math.sqrt(e2x * e2x + e2y * e2y + e2z * e2z)
+            sx, sy, sz = e1x + e2x, e1y + e2y, e1z + e2z
+            l12 = math.sqrt(sx * sx + sy * sy + sz * sz)
+            scale = 2.0 / max(l1 * l2 * l12, 1e-300)
+            g = 0.5 * (circulation[f, i] + circulation[f, i + 1])
+            delta = core_radius[f, i] * cutoff_factor
+            log_term = max(math.log(max(math.sqrt(l1 * l2), 1e-300) / delta), 0.0)
+            c = g * log_term * inv4pi * scale
+            out[f, i, 0] = c * (e1y * e2z - e1z * e2y)
+            out[f, i, 1] = c * (e1z * e2x - e1x * e2z)
+            out[f, i, 2] = c * (e1x * e2y - e1y * e2x)

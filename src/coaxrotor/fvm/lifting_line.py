@@ -32,21 +32,24 @@ from .state import WakeDiverged
 from .topology import AttachedElements, WakeTopology
 
 
-def _contract(influence: np.ndarray, strength_map_T) -> np.ndarray:
-    """(n, S, 3) unit-strength velocities and the transpose (U, S) of a sparse (S, U) strength map
-    -> (n, U, 3).
+def _project(influence: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """(n, S, 3) unit-strength velocities at n points and a unit direction (n, 3) per point -> the
+    velocity components along them (n, S)."""
+    return np.einsum("isk,ik->is", influence, directions)
 
-    Sparse products, not dense matmul: these small products must not start BLAS threads, whose
+
+def _mapped(components: np.ndarray, strength_map_T) -> np.ndarray:
+    """(m, S) velocity components per unit segment strength and the transpose (U, S) of a sparse
+    (S, U) strength map -> (m, U) components per unit unknown.
+
+    A sparse product, not dense matmul: these small products must not start BLAS threads, whose
     busy-waiting would compete with the compiled Biot-Savart threads for the cores."""
-    n, S, _ = influence.shape
-    flat = influence.transpose(1, 0, 2).reshape(S, n * 3)
-    out = np.asarray(strength_map_T @ flat)  # (U, n*3)
-    return out.reshape(-1, n, 3).transpose(1, 0, 2)
+    return np.asarray(strength_map_T @ components.T).T
 
 
-def _apply(per_unit: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """(n, U, 3) velocities per unit value times values (U,) -> (n, 3)."""
-    return np.einsum("iuk,u->ik", per_unit, values)
+def _matvec(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """(m, U) @ (U,) without BLAS (see :func:`_mapped`)."""
+    return np.einsum("iu,u->i", matrix, vector)
 
 
 def pack_blade_sections(topology: WakeTopology):
@@ -150,15 +153,21 @@ class LiftingLine:
         targets = np.concatenate([cp, qc])
         att = topo.attached_elements(poses, positions)
         infl = ind.influence(targets, att.starts, att.ends, att.cores)  # (2n, n_seg, 3)
-        infl_cp_n = np.einsum("isk,ik->is", infl[:n_cp], normals)
-        a_mat = np.asarray((att.m_full_T @ infl_cp_n.T).T)
-        b_qc = _contract(infl[n_cp:], att.m_full_T)  # (n_qc, n_unknowns, 3)
-        b_nw = _contract(infl, att.m_nw_T)  # velocity per unit lumped circulation
-        b_nw_cp_n = np.einsum("iuk,ik->iu", b_nw[:n_cp], normals)
+        # velocity components the iteration needs: normal at the control points, tangential (e_t)
+        # and axial (e_z) at the quarter chords; (3n, n_seg)
+        comps = np.concatenate([_project(infl[:n_cp], normals), _project(infl[n_cp:], e_t), infl[n_cp:, :, 2]])
+        per_bound = _mapped(comps, att.m_full_T)  # per unit bound circulation (3n, n_unknowns)
+        per_lumped = _mapped(comps, att.m_nw_T)  # per unit lumped (near-wake) circulation
         # first filament segments (age 0 -> 1): strength = newest trailer strength
         f0c = ind.first_segment_cores(strength[:, 0])
         infl_f0 = ind.influence(targets, fil_pos[:, 0], fil_pos[:, 1], f0c)  # (2n, n_fl, 3)
-        infl_f0_cp_n = np.einsum("isk,ik->is", infl_f0[:n_cp], normals)
+        per_fresh = np.concatenate([_project(infl_f0[:n_cp], normals), _project(infl_f0[n_cp:], e_t),
+                                    infl_f0[n_cp:, :, 2]])  # fmt: skip
+        a_mat = per_bound[:n_cp]
+        # the trailers' part of the normal velocity, and the quarter-chord (e_t, e_z) velocities per
+        # unit [bound; fresh; lumped] (2n, n_unknowns + n_fl + n_unknowns)
+        trailers_cp = np.concatenate([per_fresh[:n_cp], -per_lumped[:n_cp]], axis=1)
+        qc_map = np.concatenate([per_bound[n_cp:], per_fresh[n_cp:], -per_lumped[n_cp:]], axis=1)
         # everything else is fixed during the iteration
         fs, fe, fg, fc = ind.filament_sources(fil_pos, strength, include_first=False)
         v_fixed = ind.induced(targets, fs, fe, fg, fc) + self.flow.free_stream
@@ -166,6 +175,8 @@ class LiftingLine:
         w_fixed_qc = v_fixed[n_cp:] - self.blade_motion(qc)
         ut_cp = -np.einsum("ik,ik->i", w_fixed_cp, e_t)
         w_n_fixed = np.einsum("ik,ik->i", w_fixed_cp, normals)
+        ut_fixed_qc = -np.einsum("ik,ik->i", w_fixed_qc, e_t)
+        up_fixed_qc = -w_fixed_qc[:, 2]
         if not np.all(np.isfinite(a_mat)):
             raise WakeDiverged("non-finite blade influence matrix")
         lu = lu_factor(a_mat, check_finite=False)
@@ -175,25 +186,22 @@ class LiftingLine:
         gamma = np.array(gamma0, dtype=float)
         fresh, lumped = topo.trailer_strengths(gamma)
         cd = alpha = ut = up = np.zeros(n_cp)
+        cl_sec = np.empty(n_cp)
         residual = np.inf
-        e_z = np.array([0.0, 0.0, 1.0])
         for it in range(s.circulation_iterations):
-            rhs = -(w_n_fixed + infl_f0_cp_n @ fresh - b_nw_cp_n @ lumped) - dth * ut_cp
+            trailers = np.concatenate([fresh, lumped])
+            rhs = -(w_n_fixed + _matvec(trailers_cp, trailers)) - dth * ut_cp
             gamma = lu_solve(lu, rhs, check_finite=False)
-            w_qc = (w_fixed_qc + _apply(b_qc, gamma) + _apply(infl_f0[n_cp:], fresh)
-                    - _apply(b_nw[n_cp:], lumped))  # fmt: skip
-            ut = -np.einsum("ik,ik->i", w_qc, e_t)
-            up = -(w_qc @ e_z)
+            v_qc = _matvec(qc_map, np.concatenate([gamma, trailers]))
+            ut = ut_fixed_qc - v_qc[:n_cp]
+            up = up_fixed_qc - v_qc[n_cp:]
             speed = np.hypot(ut, up)
-            phi = np.arctan2(up, ut)
-            alpha = pitch - phi
+            alpha = pitch - np.arctan2(up, ut)
             reynolds = flow.density * speed * mid_chord / flow.viscosity
             mach = speed / flow.speed_of_sound
-            cl_sec = np.empty(n_cp)
             cd = np.empty(n_cp)
             section_eval_many(self.section_kinds, self.section_params, self.section_blob, alpha, reynolds, mach, cl_sec, cd)
-            cl_circ = 2.0 * gamma / (np.maximum(speed, 1e-9) * mid_chord)
-            diff = cl_sec - cl_circ
+            diff = cl_sec - 2.0 * gamma / (np.maximum(speed, 1e-9) * mid_chord)
             residual = float(np.max(np.abs(diff)))
             fresh, lumped = topo.trailer_strengths(gamma)
             if residual < s.circulation_tolerance:

@@ -327,8 +327,8 @@ class RotorWakeProblem:
         te_pts = np.concatenate([fil_pos[:, 0], nw_pos[:, 0]])
         te_owner = np.concatenate([t.fl_blade, t.nw_blade])
         own = ind.influence(te_pts, att.starts[:n_att], att.ends[:n_att], att.cores[:n_att])
-        mask = te_owner[:, None] == att.owner[None, :n_att]
-        corr = np.einsum("isk,s->ik", own * mask[:, :, None], att_g[:n_att])
+        own_strength = np.where(te_owner[:, None] == att.owner[None, :n_att], att_g[None, :n_att], 0.0)
+        corr = np.einsum("isk,is->ik", own, own_strength)
         v_fil_free[:, 0] -= corr[: t.n_fl]
         if free_nw:
             v_nw[:, 0] -= corr[t.n_fl :]

@@ -14,6 +14,7 @@ import contextlib
 import os
 import re
 import shutil
+import sys
 import tempfile
 import time
 import warnings
@@ -121,37 +122,261 @@ def _remove_stale_staging(out: Path) -> None:
             shutil.rmtree(path, ignore_errors=True)
 
 
-def _run_studies(out: Path, quick: bool, progress, include_extras: bool) -> Report:
-    """Every study, writing into ``out``, then the index page; returns the report."""
-    rep = Report(out)
-    settings = BEMTSettings()
-    steps = [("Table 1", lambda: table_1(rep)), ("Figs. 4-5", lambda: figs_4_5(rep)),
-             ("Figs. 6-7, 20-22", lambda: figs_6_7_20_21_22(rep, settings)), ("Fig. 8", lambda: fig_8(rep, settings)),
-             ("stall sweep", lambda: stall_sweep(rep, settings)),
-             ("validation table", lambda: validation_table(rep, settings))]
-    for name, fn in steps:
+def _bemt_steps(rep: Report, settings: BEMTSettings) -> list:
+    """The BEMT studies as (name, callable) pairs, in index order (looked up when called, so that
+    a test may stand in for them)."""
+    return [("Table 1", lambda: table_1(rep)), ("Figs. 4-5", lambda: figs_4_5(rep)),
+            ("Figs. 6-7, 20-22", lambda: figs_6_7_20_21_22(rep, settings)), ("Fig. 8", lambda: fig_8(rep, settings)),
+            ("stall sweep", lambda: stall_sweep(rep, settings)),
+            ("validation table", lambda: validation_table(rep, settings))]  # fmt: skip
+
+
+def _run_bemt(rep: Report, progress) -> None:
+    """Run the BEMT studies into ``rep``."""
+    for name, fn in _bemt_steps(rep, BEMTSettings()):
         t0 = time.perf_counter()
         fn()
         if progress:
             progress(f"{name}: done in {time.perf_counter() - t0:.1f} s")
-    for name, fn in STUDIES if include_extras else ():
-        t0 = time.perf_counter()
-        with recording_warnings() as caught:
-            items = fn(out, quick=quick)
-        for d in items:
-            rep.add(Item(d.get("figure", name), d.get("title", name), d.get("caption", ""),
-                         png=relative_name(out, d.get("png")), csv=relative_name(out, d.get("csv"))))
-        if not items:
-            rep.notes.append(f"{name}: no figures written (the study found none of its input data; "
-                             "e.g. shared/validation/reference beside the repository)")
-        distinct = sorted({str(w.message) for w in caught})
-        for msg in distinct:
-            rep.notes.append(f"{name}: warning: {msg}")
-        if progress:
-            progress(f"{name}: done in {time.perf_counter() - t0:.1f} s"
-                     + (f" ({len(distinct)} warning(s), listed in the index)" if distinct else ""))
+
+
+def _run_study(rep: Report, name: str, fn: Callable, quick: bool, progress, label=None, options=None) -> None:
+    """Run one of :data:`STUDIES` into ``rep``: its entries, and a note for each distinct warning
+    it raised or when it wrote nothing. ``options`` are passed to the study (the free wake's
+    ``progress``, a callable that receives a line per part, not shown, and ``parts``); ``label``
+    names it in the progress line (default ``name``)."""
+    out = rep.out
+    t0 = time.perf_counter()
+    with recording_warnings() as caught:
+        items = fn(out, quick=quick, **(options or {}))
+    for d in items:
+        rep.add(Item(d.get("figure", name), d.get("title", name), d.get("caption", ""),
+                     png=relative_name(out, d.get("png")), csv=relative_name(out, d.get("csv"))))
+    if not items:
+        rep.notes.append(f"{name}: no figures written (the study found none of its input data; "
+                         "e.g. shared/validation/reference beside the repository)")
+    distinct = sorted({str(w.message) for w in caught})
+    for msg in distinct:
+        rep.notes.append(f"{name}: warning: {msg}")
+    if progress:
+        progress(f"{label or name}: done in {time.perf_counter() - t0:.1f} s"
+                 + (f" ({len(distinct)} warning(s), listed in the index)" if distinct else ""))
+
+
+#: what the forked process of :class:`_StudiesBeside` runs besides the BEMT studies: these parts of
+#: the free wake (``fvm.PARTS``) and these of :data:`STUDIES`, chosen to even the two processes'
+#: times (warm, 2-core machine: the BEMT studies 19 s, FVM-A 14 s, the design studies 17 s beside
+#: the free wake's other parts, 47 s, and the propellers, 6 s)
+FVM_PARTS_BESIDE = ("FVM-A",)
+STUDIES_BESIDE = ("optimum design",)
+
+
+def _tasks(beside: bool) -> list[tuple]:
+    """The groups one of the two processes runs, as (index in :data:`STUDIES` or -1 for the BEMT
+    studies, options of the study, label of its progress line)."""
+    name0 = STUDIES[0][0]
+    if beside:
+        fvm_parts = list(FVM_PARTS_BESIDE)
+        tasks = [(-1, None, None), (0, {"parts": fvm_parts}, f"{name0} ({', '.join(fvm_parts)})")]
+        return tasks + [(i, {}, None) for i, (name, _) in enumerate(STUDIES) if i and name in STUDIES_BESIDE]
+    here = [name for name, _ in fvm.PARTS if name not in FVM_PARTS_BESIDE]
+    return [(0, {"parts": here}, None)] + [(i, {}, None) for i, (name, _) in enumerate(STUDIES)
+                                           if i and name not in STUDIES_BESIDE]  # fmt: skip
+
+
+def _run_tasks(tasks, out: Path, quick: bool, progress, step=None) -> list[tuple[int, Report]]:
+    """Run ``tasks`` (:func:`_tasks`); returns (study index, report) per task. ``step`` is passed
+    to the free wake as its per-part callback."""
+    done = []
+    for index, options, label in tasks:
+        part = Report(out)
+        if index < 0:
+            _run_bemt(part, progress)
+        else:
+            name, fn = STUDIES[index]
+            opts = dict(options)
+            if index == 0 and step is not None:
+                opts["progress"] = step
+            _run_study(part, name, fn, quick, progress, label=label, options=opts)
+        done.append((index, part))
+    return done
+
+
+def _run_studies(out: Path, quick: bool, progress, include_extras: bool) -> Report:
+    """Every study, writing into ``out``, then the index page; returns the report.
+
+    With the extra studies on a machine with a second CPU, part of them runs in one forked process
+    beside this one (:class:`_StudiesBeside`, :func:`_tasks`); the entries are merged in index
+    order (the BEMT studies, then :data:`STUDIES` in order, this process's entries of a study
+    before those run beside it)."""
+    rep = Report(out)
+    beside = _StudiesBeside.start(out, quick, progress) if include_extras else None
+    if beside is None:
+        _run_bemt(rep, progress)
+        for name, fn in STUDIES if include_extras else ():
+            _run_study(rep, name, fn, quick, progress)
+    else:
+        import numba
+
+        threads = numba.get_num_threads()
+        # one core each while both run (threads that wait for each other on a shared core stall
+        # for whole time slices), both cores again once the process beside has finished
+        numba.set_num_threads(1)
+
+        def step(line):  # called by the free-wake study on this thread between its parts
+            if beside.finished():
+                numba.set_num_threads(threads)
+
+        try:
+            with beside:
+                here = _run_tasks(_tasks(False), out, quick, progress, step)
+                there = beside.result()
+        finally:
+            numba.set_num_threads(threads)
+        parts = sorted([(index, 0, part) for index, part in here] + [(index, 1, part) for index, part in there],
+                       key=lambda t: t[:2])
+        for _, _, part in parts:
+            rep.items.extend(part.items)
+            rep.notes.extend(part.notes)
     write_index(rep)
     return rep
+
+
+def _beside_possible() -> bool:
+    """Whether the studies may run in a forked process: Linux with more than one CPU, and this
+    process has not started numba's OpenMP threads (a fork would copy a pool the child cannot use)."""
+    if not sys.platform.startswith("linux") or len(os.sched_getaffinity(0)) < 2:
+        return False
+    try:
+        from numba.np.ufunc import parallel
+    except ImportError:  # pragma: no cover - numba is a dependency
+        return False
+    return not getattr(parallel, "_is_initialized", True)
+
+
+def _die_with_parent() -> None:
+    """Ask Linux to end this (forked) process with SIGTERM when its parent ends (prctl
+    PR_SET_PDEATHSIG), so that a killed reproduce leaves no process writing into its staging."""
+    import ctypes
+    import signal
+
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM), 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):  # pragma: no cover - not glibc
+        pass
+
+
+def _beside_main(conn, out: Path, quick: bool) -> None:
+    """The forked process of :class:`_StudiesBeside`: runs ``_tasks(True)``; sends ("progress", line)
+    per finished group, then ("done", [(study index, report), ...]) or ("error", exception or its
+    text)."""
+    import signal
+
+    from ..io import writers
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent answers Ctrl-C and ends this process
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _die_with_parent()
+    writers._BACKGROUND = None  # the parent's figure helper is not this process's: render here
+    import numba
+
+    numba.set_num_threads(1)  # its compiled loops on one thread: the parent's use both cores
+    try:
+        def say(line):
+            conn.send(("progress", line))
+
+        conn.send(("done", _run_tasks(_tasks(True), out, quick, say)))
+    except BaseException as exc:  # noqa: BLE001 - handed to the parent, which raises it
+        import traceback
+
+        try:
+            conn.send(("error", exc))
+        except Exception:  # not picklable: its text
+            conn.send(("error", RuntimeError("".join(traceback.format_exception(exc)))))
+    finally:
+        conn.close()
+        os._exit(0)  # no atexit handlers or buffers of the parent's
+
+
+class _StudiesBeside:
+    """One forked process that runs part of reproduce's studies (:func:`_tasks`: the BEMT studies,
+    the free wake's wake-length study and the design studies) while the caller runs the rest.
+
+    On the 2-core machine of the README the studies in one process kept about 1.5 cores busy (the
+    free wake's Python on one, its Biot-Savart sums on both, the figures in their helper): warm
+    74 s. With both processes on one thread each (threads that wait for each other on a shared
+    core stall for whole time slices: with the free wake on two threads beside this process it
+    took 62 s instead of 49 s), the caller back on every thread once this one has finished, they
+    took 58 s. The process is forked before the caller's studies start numba's threads
+    (:func:`_beside_possible`, else the studies run in the caller, one after the other); it
+    renders its own figures, writes into the same staging folder (the groups' file names are
+    distinct), ignores Ctrl-C (the caller ends it) and ends with its parent. Its progress lines
+    reach the caller's ``progress`` through a reader thread."""
+
+    def __init__(self, process, conn, progress):
+        self._process, self._conn, self._progress = process, conn, progress
+        self._message = None
+        import threading
+
+        self._reader = threading.Thread(target=self._read, name="reproduce-beside", daemon=True)
+        self._reader.start()
+
+    @classmethod
+    def start(cls, out: Path, quick: bool, progress) -> "_StudiesBeside | None":
+        """Fork the process, or return None where that is not possible (:func:`_beside_possible`)."""
+        if not _beside_possible():
+            return None
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("fork")
+        reader, writer = ctx.Pipe(duplex=False)
+        process = ctx.Process(target=_beside_main, args=(writer, out, quick), name="reproduce-beside", daemon=True)
+        process.start()
+        writer.close()
+        return cls(process, reader, progress)
+
+    def _read(self) -> None:
+        try:
+            while True:
+                message = self._conn.recv()
+                if message[0] == "progress":
+                    if self._progress:
+                        self._progress(message[1])
+                else:
+                    self._message = message
+                    return
+        except (EOFError, OSError):
+            return
+
+    def finished(self) -> bool:
+        """Whether the process has sent its result (or its error)."""
+        return self._message is not None
+
+    def result(self) -> list[tuple[int, Report]]:
+        """Wait for the process; returns its (study index, report) per group (:func:`_run_tasks`) or
+        raises what it raised."""
+        self._reader.join()
+        self._process.join()
+        if self._message is None:
+            code = self._process.exitcode
+            if code is not None and code < 0:
+                # ended by a signal: one sent to the whole process group (a job scheduler's
+                # SIGTERM) reaches this process too; give its handler the moment to unwind first
+                time.sleep(0.5)
+            raise RuntimeError(f"reproduce: the studies beside the free wake ended without a result "
+                               f"(exit status {code})")
+        if self._message[0] == "error":
+            raise self._message[1]
+        return self._message[1]
+
+    def __enter__(self) -> "_StudiesBeside":
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if self._process.is_alive():  # the caller failed or was interrupted: end the process
+            self._process.terminate()
+        self._process.join()
+        self._conn.close()
 
 
 __all__ = ["Item", "Report", "STUDIES", "fig_8", "figs_4_5", "figs_6_7_20_21_22", "reproduce", "stall_sweep",

@@ -488,10 +488,17 @@ def fvm_b_step_refinement(ctx: _Ctx):
             "a parasitic mode on the unit circle (docs/fvm.md).", png, csv)
 
 
-def reproduce_figures(out_dir: Path, quick: bool = True, progress: Callable[[str], None] | None = None) -> list[dict]:
+#: the parts of :func:`reproduce_figures`, in index order (FVM-A last: reproduce runs it beside the
+#: others, ``coaxrotor.reproduce.FVM_PARTS_BESIDE``, and its entries follow theirs)
+PARTS = (("Fig. 9", fig_9), ("Figs. 12-19", figs_12_19), ("Figs. 10-11", figs_10_11), ("Figs. 40-41", figs_40_41),
+         ("FVM-B", fvm_b_step_refinement), ("FVM-A", fvm_a_wake_length))  # fmt: skip
+
+
+def reproduce_figures(out_dir: Path, quick: bool = True, progress: Callable[[str], None] | None = None,
+                      parts=None) -> list[dict]:
     """Write the FVM figures (PNG + CSV, wake geometry also as VTK) into ``out_dir``; returns one dict
     per figure with keys figure, title, caption, png, csv (and vtk where written). ``quick`` uses
-    ``FVMSettings.quick()`` and fewer sweep points (about two minutes on a 2-core machine).
+    ``FVMSettings.quick()`` and fewer sweep points (about 50 s on a 2-core machine).
 
     Parameters
     ----------
@@ -500,18 +507,25 @@ def reproduce_figures(out_dir: Path, quick: bool = True, progress: Callable[[str
     quick : bool, optional
         Quick settings and fewer sweep points.
     progress : callable, optional
-        Receives one line (str) per finished study (None: silent).
+        Receives one line (str) per finished part (None: silent).
+    parts : sequence of str, optional
+        The names (:data:`PARTS`) of the parts to run (None: all).
 
     Returns
     -------
     list of dict
         One dict per figure: figure, title, caption, png, csv (and vtk where written).
     """
+    known = [name for name, _ in PARTS]
+    for name in parts or ():
+        if name not in known:
+            raise ValueError(f"parts: {name!r} is not one of {', '.join(known)}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     ctx = _Ctx(out, bool(quick), progress)
-    for name, fn in (("Fig. 9", fig_9), ("Figs. 12-19", figs_12_19), ("Figs. 10-11", figs_10_11),
-                     ("Figs. 40-41", figs_40_41), ("FVM-A", fvm_a_wake_length), ("FVM-B", fvm_b_step_refinement)):
+    for name, fn in PARTS:
+        if parts is not None and name not in parts:
+            continue
         t0 = time.perf_counter()
         fn(ctx)
         ctx.say(f"{name}: {time.perf_counter() - t0:.1f} s")
