@@ -81,3 +81,61 @@ def test_the_staging_folder_of_a_killed_run_is_removed(tmp_path, monkeypatch):
     R.reproduce(out, include_extras=False)
     assert not left.exists() and mine.exists()
     assert "fig04.png" not in _listing(out)
+
+
+def _group_stand_ins(monkeypatch, fail_in=None):
+    """Stand-ins for STUDIES: the free wake by parts (as reproduce runs it in two processes), the
+    others whole; each entry's caption records the process that wrote it."""
+    from coaxrotor.reproduce import fvm
+
+    parts_all = [name for name, _ in fvm.PARTS]
+
+    def entry(out, stem):
+        if stem == fail_in:
+            raise ValueError(f"{stem} failed")
+        (out / f"{stem}.png").write_bytes(b"png")
+        (out / f"{stem}.csv").write_text("x\n1\n")
+        return dict(figure=stem, title=stem, caption=str(os.getpid()), png=str(out / f"{stem}.png"),
+                    csv=str(out / f"{stem}.csv"))
+
+    def free_wake(out, quick=True, progress=None, parts=None):
+        chosen = [p for p in parts_all if parts is None or p in parts]
+        items = []
+        for p in chosen:
+            items.append(entry(out, "fvm " + p))
+            if progress:
+                progress(p)
+        return items
+
+    monkeypatch.setattr(R, "STUDIES", (("free-vortex wake", free_wake),
+                                       ("optimum design", lambda out, quick=True: [entry(out, "design")]),
+                                       ("propellers", lambda out, quick=True: [entry(out, "propellers")])))
+    monkeypatch.setattr(R, "_beside_possible", lambda: True)
+    return parts_all
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the studies run beside in a forked process on Linux")
+def test_studies_run_beside_the_free_wake_and_merge_in_index_order(tmp_path, monkeypatch):
+    _stand_ins(monkeypatch)
+    parts = _group_stand_ins(monkeypatch)
+    lines = []
+    rep = R.reproduce(tmp_path / "rep", include_extras=True, progress=lines.append)
+    keys = [it.key for it in rep.items]
+    fvm_keys = ["fvm " + p for p in parts]
+    assert keys == list(STEPS) + fvm_keys + ["design", "propellers"]  # the index order of one process
+    by_key = {it.key: it.caption for it in rep.items}
+    here = str(os.getpid())
+    beside = {k for k, pid in by_key.items() if pid not in ("caption", here)}
+    assert beside == {"fvm " + p for p in R.FVM_PARTS_BESIDE} | {"design"}  # written by the forked process
+    assert any(ln.startswith("optimum design: done") for ln in lines)  # its progress reached the caller
+    names = _listing(tmp_path / "rep")
+    assert "run.json" in names and all(f"{k}.png" in names for k in fvm_keys + ["design", "propellers"])
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the studies run beside in a forked process on Linux")
+def test_a_failure_beside_the_free_wake_is_raised_and_writes_nothing(tmp_path, monkeypatch):
+    _stand_ins(monkeypatch)
+    _group_stand_ins(monkeypatch, fail_in="design")
+    with pytest.raises(ValueError, match="design failed"):
+        R.reproduce(tmp_path / "rep", include_extras=True)
+    assert not (tmp_path / "rep").exists()
