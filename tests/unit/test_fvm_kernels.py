@@ -245,3 +245,24 @@ def test_backend_interface_and_errors():
     infl = be.influence(np.array([[0.0, 1.0, 0.0]]), np.array([[-1.0, 0, 0]]), np.array([[1.0, 0, 0]]), 0.01)
     summed = be.induced_velocity(np.array([[0.0, 1.0, 0.0]]), np.array([[-1.0, 0, 0]]), np.array([[1.0, 0, 0]]), 3.0, 0.01)
     assert np.allclose(3.0 * infl[0, 0], summed[0])
+
+
+@pytest.mark.parametrize("model", kernels.CORE_MODELS)
+def test_influence_along_directions_is_the_projected_influence(model):
+    """``influence(..., directions=d)`` (the blade solve's rows) equals the full (n, m, 3) influence
+    dotted with d, degenerate segments included (zero)."""
+    rng = np.random.default_rng(7)
+    pts = rng.normal(size=(9, 3))
+    a = rng.normal(size=(13, 3))
+    b = a + rng.normal(size=(13, 3))
+    b[4] = a[4]  # a zero-length segment induces nothing
+    rc = rng.uniform(0.01, 0.3, size=13)
+    d = rng.normal(size=(9, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    full = BACKEND.influence(pts, a, b, rc, model)
+    along = BACKEND.influence(pts, a, b, rc, model, directions=d)
+    assert along.shape == (9, 13)
+    assert np.allclose(along, np.einsum("isk,ik->is", full, d), rtol=1e-12, atol=1e-14)
+    assert np.all(along[:, 4] == 0.0)
+    with pytest.raises(InputError, match="directions"):
+        BACKEND.influence(pts, a, b, rc, model, directions=d[:3])

@@ -64,7 +64,7 @@ class BiotSavartBackend(Protocol):
         """
         ...
 
-    def influence(self, points, seg_start, seg_end, core_radius, core_model="vatistas"):
+    def influence(self, points, seg_start, seg_end, core_radius, core_model="vatistas", directions=None):
         """Velocity of each segment with unit circulation at each point (no sum): the blade influence matrices.
 
         Parameters
@@ -79,10 +79,12 @@ class BiotSavartBackend(Protocol):
             Viscous core radius rc [m].
         core_model : str, optional
             Core model (default ``"vatistas"``).
+        directions : array_like, shape (n, 3), optional
+            A unit vector per point: return only the velocity components along them.
 
         Returns
         -------
-        numpy.ndarray, shape (n, m, 3)
+        numpy.ndarray, shape (n, m, 3), or (n, m) with ``directions``
             Velocity per unit circulation [1/m] (times Gamma [m^2/s] gives m/s).
         """
         ...
@@ -221,7 +223,7 @@ class CPUBackend:
         )  # fmt: skip
         return out
 
-    def influence(self, points, seg_start, seg_end, core_radius, core_model="vatistas"):
+    def influence(self, points, seg_start, seg_end, core_radius, core_model="vatistas", directions=None):
         """Velocity of each segment with unit circulation at each point (no sum): the blade influence matrices.
 
         Parameters
@@ -236,10 +238,12 @@ class CPUBackend:
             Viscous core radius rc [m].
         core_model : str, optional
             Core model (default ``"vatistas"``).
+        directions : array_like, shape (n, 3), optional
+            A unit vector per point: return only the velocity components along them.
 
         Returns
         -------
-        numpy.ndarray, shape (n, m, 3)
+        numpy.ndarray, shape (n, m, 3), or (n, m) with ``directions``
             Velocity per unit circulation [1/m] (times Gamma [m^2/s] gives m/s).
         """
         check_core_model(core_model)
@@ -247,19 +251,27 @@ class CPUBackend:
         a = np.ascontiguousarray(_as_points("seg_start", seg_start).T)
         b = np.ascontiguousarray(_as_points("seg_end", seg_end).T)
         m = a.shape[1]
-        out = np.zeros((p.shape[1], m, 3))
+        along = directions is not None
+        if along:
+            d = np.ascontiguousarray(_as_points("directions", directions).T)
+            if d.shape != p.shape:
+                raise InputError("directions", d.T.shape, f"one per point, {p.T.shape}")
+        out = np.zeros((p.shape[1], m) if along else (p.shape[1], m, 3))
         if m == 0 or p.shape[1] == 0:
             return out
         rc = np.broadcast_to(np.asarray(core_radius, dtype=np.float64), (m,))
         l2 = np.sum((b - a) ** 2, axis=0)
         par = kernels.core_parameter(core_model, l2, rc)
-        kernels.pair_influence(
-            kernels.CORE_MODELS.index(core_model), p[0], p[1], p[2], a[0], a[1], a[2], b[0], b[1], b[2], par, out
-        )
+        code = kernels.CORE_MODELS.index(core_model)
+        if along:
+            kernels.pair_influence_along(code, p[0], p[1], p[2], d[0], d[1], d[2], a[0], a[1], a[2], b[0], b[1], b[2],
+                                         par, out)  # fmt: skip
+        else:
+            kernels.pair_influence(code, p[0], p[1], p[2], a[0], a[1], a[2], b[0], b[1], b[2], par, out)
         out *= 1.0 / (4.0 * math.pi)
         degenerate = _degenerate(a, b, l2, p)
         if degenerate.any():
-            out[:, degenerate, :] = 0.0
+            out[:, degenerate] = 0.0
         return out
 
 

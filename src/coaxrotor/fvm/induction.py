@@ -125,7 +125,8 @@ class WakeInduction:
         self.timings["biot_savart"] += time.perf_counter() - t0
         return out
 
-    def influence(self, points, starts, ends, cores) -> np.ndarray:
+    def influence(self, points, starts, ends, cores, directions=None) -> np.ndarray:
         """Returns the velocity [m/s] per unit circulation (n_points, n_segments, 3) of every segment
-        ``starts`` -> ``ends`` [m] with core radii ``cores`` [m] at every one of ``points`` [m]."""
-        return self.backend.influence(points, starts, ends, cores, self.settings.core_model)
+        ``starts`` -> ``ends`` [m] with core radii ``cores`` [m] at every one of ``points`` [m]; with
+        ``directions`` (a unit vector per point) its components along them (n_points, n_segments)."""
+        return self.backend.influence(points, starts, ends, cores, self.settings.core_model, directions)

@@ -876,6 +876,41 @@ def pair_influence(code, px, py, pz, ax, ay, az, bx, by, bz, p, out):
             out[i, j, 2] = f * cz
 
 
+
+@njit(fastmath=True, error_model="numpy", cache=True)
+def pair_influence_along(code, px, py, pz, dx, dy, dz, ax, ay, az, bx, by, bz, p, out):
+    """:func:`pair_influence` projected on one unit direction per point: ``out[i, j]`` is the
+    velocity component along (dx[i], dy[i], dz[i]) at point i of segment j with Gamma/(4 pi) = 1
+    [1/m]. Serves ``CPUBackend.influence`` with ``directions`` (the blade solve's normal,
+    tangential and axial influence rows, without the (n, m, 3) array); serial, as
+    :func:`pair_influence`.
+
+    Parameters
+    ----------
+    code : int
+        Index of the core model in :data:`CORE_MODELS`.
+    px, py, pz : numpy.ndarray, shape (n,)
+        Target points [m].
+    dx, dy, dz : numpy.ndarray, shape (n,)
+        The direction of each point's component (unit vectors).
+    ax, ay, az, bx, by, bz : numpy.ndarray, shape (m,)
+        Segment start and end points [m].
+    p : numpy.ndarray, shape (m,)
+        Core parameter of :func:`core_parameter`.
+    out : numpy.ndarray, shape (n, m)
+        Output [1/m].
+    """
+    for i in range(px.size):
+        x = px[i]
+        y = py[i]
+        z = pz[i]
+        ex = dx[i]
+        ey = dy[i]
+        ez = dz[i]
+        for j in range(ax.size):
+            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
+            out[i, j] = w * omc * _core_by_code(code, c2, p[j]) * (cx * ex + cy * ey + cz * ez)
+
 SUM_KERNELS = {
     "vatistas": _sum_vatistas,
     "scully": _sum_scully,

@@ -22,20 +22,19 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
+from numba import njit
+from scipy.linalg import lu_factor
 
 from ..airfoils import pack_sections
 from ..airfoils.kernels import section_eval_many
 from .induction import FlowConditions, WakeInduction
+from .kernels import lumped_trailer_strengths
 from .settings import FVMSettings
 from .state import WakeDiverged
 from .topology import AttachedElements, WakeTopology
 
 
-def _project(influence: np.ndarray, directions: np.ndarray) -> np.ndarray:
-    """(n, S, 3) unit-strength velocities at n points and a unit direction (n, 3) per point -> the
-    velocity components along them (n, S)."""
-    return np.einsum("isk,ik->is", influence, directions)
+_E_Z = np.array([0.0, 0.0, 1.0])
 
 
 def _mapped(components: np.ndarray, strength_map_T) -> np.ndarray:
@@ -45,11 +44,6 @@ def _mapped(components: np.ndarray, strength_map_T) -> np.ndarray:
     A sparse product, not dense matmul: these small products must not start BLAS threads, whose
     busy-waiting would compete with the compiled Biot-Savart threads for the cores."""
     return np.asarray(strength_map_T @ components.T).T
-
-
-def _matvec(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:
-    """(m, U) @ (U,) without BLAS (see :func:`_mapped`)."""
-    return np.einsum("iu,u->i", matrix, vector)
 
 
 def pack_blade_sections(topology: WakeTopology):
@@ -152,17 +146,16 @@ class LiftingLine:
         n_cp = cp.shape[0]
         targets = np.concatenate([cp, qc])
         att = topo.attached_elements(poses, positions)
-        infl = ind.influence(targets, att.starts, att.ends, att.cores)  # (2n, n_seg, 3)
-        # velocity components the iteration needs: normal at the control points, tangential (e_t)
-        # and axial (e_z) at the quarter chords; (3n, n_seg)
-        comps = np.concatenate([_project(infl[:n_cp], normals), _project(infl[n_cp:], e_t), infl[n_cp:, :, 2]])
+        # the velocity components the iteration needs: normal at the control points, tangential
+        # (e_t) and axial (e_z) at the quarter chords; rows (3n,) per unit segment strength
+        rows_at = np.concatenate([cp, qc, qc])
+        rows_along = np.concatenate([normals, e_t, np.broadcast_to(_E_Z, qc.shape)])
+        comps = ind.influence(rows_at, att.starts, att.ends, att.cores, rows_along)  # (3n, n_seg)
         per_bound = _mapped(comps, att.m_full_T)  # per unit bound circulation (3n, n_unknowns)
         per_lumped = _mapped(comps, att.m_nw_T)  # per unit lumped (near-wake) circulation
         # first filament segments (age 0 -> 1): strength = newest trailer strength
         f0c = ind.first_segment_cores(strength[:, 0])
-        infl_f0 = ind.influence(targets, fil_pos[:, 0], fil_pos[:, 1], f0c)  # (2n, n_fl, 3)
-        per_fresh = np.concatenate([_project(infl_f0[:n_cp], normals), _project(infl_f0[n_cp:], e_t),
-                                    infl_f0[n_cp:, :, 2]])  # fmt: skip
+        per_fresh = ind.influence(rows_at, fil_pos[:, 0], fil_pos[:, 1], f0c, rows_along)  # (3n, n_fl)
         a_mat = per_bound[:n_cp]
         # the trailers' part of the normal velocity, and the quarter-chord (e_t, e_z) velocities per
         # unit [bound; fresh; lumped] (2n, n_unknowns + n_fl + n_unknowns)
@@ -179,34 +172,20 @@ class LiftingLine:
         up_fixed_qc = -w_fixed_qc[:, 2]
         if not np.all(np.isfinite(a_mat)):
             raise WakeDiverged("non-finite blade influence matrix")
-        lu = lu_factor(a_mat, check_finite=False)
-        mid_chord = self.mid_chord
+        lu, piv = lu_factor(a_mat, check_finite=False)
         flow = self.flow
         dth = np.array(dtheta0, dtype=float)
         gamma = np.array(gamma0, dtype=float)
-        fresh, lumped = topo.trailer_strengths(gamma)
-        cd = alpha = ut = up = np.zeros(n_cp)
-        cl_sec = np.empty(n_cp)
-        residual = np.inf
-        for it in range(s.circulation_iterations):
-            trailers = np.concatenate([fresh, lumped])
-            rhs = -(w_n_fixed + _matvec(trailers_cp, trailers)) - dth * ut_cp
-            gamma = lu_solve(lu, rhs, check_finite=False)
-            v_qc = _matvec(qc_map, np.concatenate([gamma, trailers]))
-            ut = ut_fixed_qc - v_qc[:n_cp]
-            up = up_fixed_qc - v_qc[n_cp:]
-            speed = np.hypot(ut, up)
-            alpha = pitch - np.arctan2(up, ut)
-            reynolds = flow.density * speed * mid_chord / flow.viscosity
-            mach = speed / flow.speed_of_sound
-            cd = np.empty(n_cp)
-            section_eval_many(self.section_kinds, self.section_params, self.section_blob, alpha, reynolds, mach, cl_sec, cd)
-            diff = cl_sec - 2.0 * gamma / (np.maximum(speed, 1e-9) * mid_chord)
-            residual = float(np.max(np.abs(diff)))
-            fresh, lumped = topo.trailer_strengths(gamma)
-            if residual < s.circulation_tolerance:
-                break
-            dth = dth + s.circulation_relaxation * diff / (2.0 * math.pi)
+        fresh, lumped = np.empty(topo.n_fl), np.empty(topo.n_unknowns)
+        ut, up, alpha, cd = (np.zeros(n_cp) for _ in range(4))
+        n_iterations, residual = _decambering(
+            lu, piv.astype(np.int64), trailers_cp, qc_map, w_n_fixed, ut_cp, ut_fixed_qc, up_fixed_qc, pitch,
+            self.mid_chord, flow.density, flow.viscosity, flow.speed_of_sound, self.section_kinds,
+            self.section_params, self.section_blob, *topo.band_maps, s.circulation_iterations,
+            s.circulation_tolerance, s.circulation_relaxation, gamma, dth, fresh, lumped, ut, up, alpha, cd,
+        )  # fmt: skip
+        mid_chord = self.mid_chord
+        it = n_iterations - 1
         speed = np.hypot(ut, up)
         cl_circ = 2.0 * gamma / (np.maximum(speed, 1e-9) * mid_chord)
         if not (np.all(np.isfinite(gamma)) and np.all(np.isfinite(dth))):
@@ -255,3 +234,88 @@ class LiftingLine:
                 )
             )
         return out
+
+
+@njit(error_model="numpy", cache=True)
+def _decambering(lu, piv, trailers_cp, qc_map, w_n_fixed, ut_cp, ut_fixed_qc, up_fixed_qc, pitch, mid_chord, density,
+                 viscosity, speed_of_sound, kinds, params, blob, width, band_lo, band_hi, band_tip, panel_band,
+                 fl_below, fl_above, fl_sign, iterations, tolerance, relaxation, gamma, dtheta, fresh, lumped, ut, up,
+                 alpha, cd):  # fmt: skip
+    """The decambering iteration of :meth:`LiftingLine.solve` (serves it alone; module docstring):
+    per iteration the tangency condition with the pitch correction, solved with the LU factors
+    (``scipy.linalg.lu_factor``: ``lu``, 0-based ``piv``) of the normal-influence matrix, the
+    trailers' strengths of the previous iterate (``kernels.lumped_trailer_strengths``), the
+    quarter-chord velocities (``qc_map`` rows: tangential, then axial, per unit [bound; fresh;
+    lumped] circulation), the section data (``airfoils.kernels.section_eval_many``) and the
+    correction dtheta += relaxation (cl_section - cl_circ) / (2 pi), until max |cl_section -
+    cl_circ| < ``tolerance`` or ``iterations``. ``gamma`` and ``dtheta`` hold the warm start and
+    are overwritten with the result, as are ``fresh``, ``lumped``, ``ut``, ``up``, ``alpha`` and
+    ``cd``. Returns (iterations done, last residual)."""
+    n = gamma.size
+    n_fl = fresh.size
+    m = n_fl + n
+    trailers = np.empty(m)
+    rhs = np.empty(n)
+    cl_sec = np.empty(n)
+    reynolds = np.empty(n)
+    mach = np.empty(n)
+    speed = np.empty(n)
+    diff = np.empty(n)
+    lumped_trailer_strengths(gamma, width, band_lo, band_hi, band_tip, panel_band, fl_below, fl_above, fl_sign,
+                             fresh, lumped)  # fmt: skip
+    residual = np.inf
+    done = 0
+    for it in range(iterations):
+        done = it + 1
+        trailers[:n_fl] = fresh
+        trailers[n_fl:] = lumped
+        for i in range(n):
+            acc = 0.0
+            for j in range(m):
+                acc += trailers_cp[i, j] * trailers[j]
+            rhs[i] = -(w_n_fixed[i] + acc) - dtheta[i] * ut_cp[i]
+        # LU solve: row interchanges, unit lower, upper triangle
+        for i in range(n):
+            k = piv[i]
+            if k != i:
+                t = rhs[i]
+                rhs[i] = rhs[k]
+                rhs[k] = t
+        for i in range(n):
+            acc = rhs[i]
+            for j in range(i):
+                acc -= lu[i, j] * rhs[j]
+            rhs[i] = acc
+        for i in range(n - 1, -1, -1):
+            acc = rhs[i]
+            for j in range(i + 1, n):
+                acc -= lu[i, j] * rhs[j]
+            rhs[i] = acc / lu[i, i]
+        gamma[:] = rhs
+        for i in range(n):
+            at = 0.0
+            az = 0.0
+            for j in range(n):
+                at += qc_map[i, j] * gamma[j]
+                az += qc_map[n + i, j] * gamma[j]
+            for j in range(m):
+                at += qc_map[i, n + j] * trailers[j]
+                az += qc_map[n + i, n + j] * trailers[j]
+            ut[i] = ut_fixed_qc[i] - at
+            up[i] = up_fixed_qc[i] - az
+            speed[i] = math.hypot(ut[i], up[i])
+            alpha[i] = pitch[i] - math.atan2(up[i], ut[i])
+            reynolds[i] = density * speed[i] * mid_chord[i] / viscosity
+            mach[i] = speed[i] / speed_of_sound
+        section_eval_many(kinds, params, blob, alpha, reynolds, mach, cl_sec, cd)
+        residual = 0.0
+        for i in range(n):
+            diff[i] = cl_sec[i] - 2.0 * gamma[i] / (max(speed[i], 1e-9) * mid_chord[i])
+            residual = max(residual, abs(diff[i]))
+        lumped_trailer_strengths(gamma, width, band_lo, band_hi, band_tip, panel_band, fl_below, fl_above, fl_sign,
+                                 fresh, lumped)  # fmt: skip
+        if residual < tolerance:
+            break
+        for i in range(n):
+            dtheta[i] += relaxation * diff[i] / (2.0 * math.pi)
+    return done, residual

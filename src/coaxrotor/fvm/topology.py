@@ -276,6 +276,12 @@ class WakeTopology:
         return SectorImages(g, fundamental, position[source], rotation)
 
     # ------------------------------------------------------------------ strengths
+    @property
+    def band_maps(self) -> tuple:
+        """The flat band arrays of ``kernels.lumped_trailer_strengths`` (width, band_lo, band_hi,
+        band_tip, panel_band, fl_below, fl_above, fl_sign), built once."""
+        return self._band_maps
+
     def _build_band_maps(self):
         """The flat band arrays of ``kernels.lumped_trailer_strengths``: panel widths, per band its
         panel range and tip flag, per panel its band, per filament the bands beside its edge and its
