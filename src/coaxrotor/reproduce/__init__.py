@@ -93,9 +93,17 @@ def reproduce(out_dir, quick: bool = True, progress: Callable[[str], None] | Non
     out.mkdir(parents=True, exist_ok=True)
     _remove_stale_staging(out)
     staging = Path(tempfile.mkdtemp(prefix=f".reproduce.{os.getpid()}-", suffix=".staging", dir=out))
+    # both helper processes are forked while this process has one thread: the studies beside
+    # the free wake first (they render their own figures), then the figure helper
+    beside = _StudiesBeside.start(staging, quick, progress) if include_extras else None
     try:
-        with BackgroundFigures():  # the PNGs are rendered in a helper process beside the studies
-            rep = _run_studies(staging, quick, progress, include_extras)
+        with contextlib.ExitStack() as stack:
+            if beside is not None:
+                stack.enter_context(beside)  # ended on any way out
+            with BackgroundFigures():  # the PNGs are rendered in a helper process beside the studies
+                if beside is not None:
+                    beside.listen()
+                rep = _run_studies(staging, quick, progress, include_extras, beside)
         with OutputSet(out, "reproduce", {"quick": quick, "include_extras": include_extras}) as outputs:
             for path in sorted(staging.iterdir()):
                 if not path.is_file():
@@ -202,15 +210,14 @@ def _run_tasks(tasks, out: Path, quick: bool, progress, step=None) -> list[tuple
     return done
 
 
-def _run_studies(out: Path, quick: bool, progress, include_extras: bool) -> Report:
+def _run_studies(out: Path, quick: bool, progress, include_extras: bool, beside=None) -> Report:
     """Every study, writing into ``out``, then the index page; returns the report.
 
-    With the extra studies on a machine with a second CPU, part of them runs in one forked process
-    beside this one (:class:`_StudiesBeside`, :func:`_tasks`); the entries are merged in index
-    order (the BEMT studies, then :data:`STUDIES` in order, this process's entries of a study
-    before those run beside it)."""
+    With ``beside`` (a started :class:`_StudiesBeside`, which the caller ends) part of the extra
+    studies runs in that forked process (:func:`_tasks`); the entries are merged in index order
+    (the BEMT studies, then :data:`STUDIES` in order, this process's entries of a study before
+    those run beside it)."""
     rep = Report(out)
-    beside = _StudiesBeside.start(out, quick, progress) if include_extras else None
     if beside is None:
         _run_bemt(rep, progress)
         for name, fn in STUDIES if include_extras else ():
@@ -228,9 +235,8 @@ def _run_studies(out: Path, quick: bool, progress, include_extras: bool) -> Repo
                 numba.set_num_threads(threads)
 
         try:
-            with beside:
-                here = _run_tasks(_tasks(False), out, quick, progress, step)
-                there = beside.result()
+            here = _run_tasks(_tasks(False), out, quick, progress, step)
+            there = beside.result()
         finally:
             numba.set_num_threads(threads)
         parts = sorted([(index, 0, part) for index, part in here] + [(index, 1, part) for index, part in there],
@@ -243,9 +249,12 @@ def _run_studies(out: Path, quick: bool, progress, include_extras: bool) -> Repo
 
 
 def _beside_possible() -> bool:
-    """Whether the studies may run in a forked process: Linux with more than one CPU, and this
-    process has not started numba's OpenMP threads (a fork would copy a pool the child cannot use)."""
-    if not sys.platform.startswith("linux") or len(os.sched_getaffinity(0)) < 2:
+    """Whether the studies may run in a forked process: Linux with more than one CPU, this process
+    has one thread (a fork copies the others' locks, not the threads) and has not started numba's
+    OpenMP threads (a fork would copy a pool the child cannot use)."""
+    import threading
+
+    if not sys.platform.startswith("linux") or len(os.sched_getaffinity(0)) < 2 or threading.active_count() > 1:
         return False
     try:
         from numba.np.ufunc import parallel
@@ -277,7 +286,7 @@ def _beside_main(conn, out: Path, quick: bool) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent answers Ctrl-C and ends this process
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     _die_with_parent()
-    writers._BACKGROUND = None  # the parent's figure helper is not this process's: render here
+    writers._BACKGROUND = None  # forked before the parent's figure helper: render here
     import numba
 
     numba.set_num_threads(1)  # its compiled loops on one thread: the parent's use both cores
@@ -316,6 +325,11 @@ class _StudiesBeside:
     def __init__(self, process, conn, progress):
         self._process, self._conn, self._progress = process, conn, progress
         self._message = None
+        self._reader = None
+
+    def listen(self) -> None:
+        """Start the thread that relays the process's messages (after any other fork of the
+        caller's: a process with threads is not forked safely)."""
         import threading
 
         self._reader = threading.Thread(target=self._read, name="reproduce-beside", daemon=True)
@@ -355,6 +369,8 @@ class _StudiesBeside:
     def result(self) -> list[tuple[int, Report]]:
         """Wait for the process; returns its (study index, report) per group (:func:`_run_tasks`) or
         raises what it raised."""
+        if self._reader is None:
+            self.listen()
         self._reader.join()
         self._process.join()
         if self._message is None:
