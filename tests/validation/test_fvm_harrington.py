@@ -56,8 +56,8 @@ def test_ct_cp_quick(name, limit):
 
 
 ROTOR2_UNTRIMMED = pytest.mark.xfail(
-    strict=False, reason="rotor 2's coaxial trims wandered past the trim tolerance (10 of 12 not met in 40 "
-    "revolutions before the trim's growing window; not re-measured at this release's defaults: docs/fvm.md)")
+    strict=False, reason="rotor 2's coaxial trims wander past the trim tolerance: at this release's defaults 8 of "
+    "12 not met in 40 revolutions (RMS CP error 7.7 %, 2026-12-18; docs/fvm.md)")
 
 
 @pytest.mark.slow

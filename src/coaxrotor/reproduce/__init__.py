@@ -316,7 +316,8 @@ class _StudiesBeside:
     74 s. With both processes on one thread each (threads that wait for each other on a shared
     core stall for whole time slices: with the free wake on two threads beside this process it
     took 62 s instead of 49 s), the caller back on every thread once this one has finished, they
-    took 58 s. The process is forked before the caller's studies start numba's threads
+    took 58 s against 70 s in one process (the same hour); with the compiled blade-solve loop 54-59 s
+    against the session's first release's 75-80 s. The process is forked before the caller's studies start numba's threads
     (:func:`_beside_possible`, else the studies run in the caller, one after the other); it
     renders its own figures, writes into the same staging folder (the groups' file names are
     distinct), ignores Ctrl-C (the caller ends it) and ends with its parent. Its progress lines
