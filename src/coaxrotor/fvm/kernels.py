@@ -837,6 +837,15 @@ def _core_by_code(code, c2, p):
     return _core_lamb_oseen(c2, p)
 
 
+@njit(inline="always", fastmath=True)
+def _unit_segment_velocity(code, x, y, z, ax, ay, az, bx, by, bz, p):
+    """Velocity at (x, y, z) of the segment A -> B with Gamma/(4 pi) = 1 and core parameter ``p``
+    of the model ``code``; helper of :func:`pair_influence` and :func:`pair_influence_along`."""
+    cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax, ay, az, bx, by, bz)
+    f = w * omc * _core_by_code(code, c2, p)
+    return f * cx, f * cy, f * cz
+
+
 @njit(fastmath=True, error_model="numpy", cache=True)
 def pair_influence(code, px, py, pz, ax, ay, az, bx, by, bz, p, out):
     """Velocity at each point of each segment with Gamma/(4 pi) = 1 (no summation).
@@ -862,19 +871,10 @@ def pair_influence(code, px, py, pz, ax, ay, az, bx, by, bz, p, out):
         Output: ``out[i, j, :]`` is the velocity at point i of segment j [1/m] (times
         Gamma/(4 pi) [m^2/s] gives m/s).
     """
-    n = px.size
-    m = ax.size
-    for i in range(n):
-        x = px[i]
-        y = py[i]
-        z = pz[i]
-        for j in range(m):
-            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
-            f = w * omc * _core_by_code(code, c2, p[j])
-            out[i, j, 0] = f * cx
-            out[i, j, 1] = f * cy
-            out[i, j, 2] = f * cz
-
+    for i in range(px.size):
+        for j in range(ax.size):
+            out[i, j, 0], out[i, j, 1], out[i, j, 2] = _unit_segment_velocity(
+                code, px[i], py[i], pz[i], ax[j], ay[j], az[j], bx[j], by[j], bz[j], p[j])
 
 
 @njit(fastmath=True, error_model="numpy", cache=True)
@@ -887,29 +887,18 @@ def pair_influence_along(code, px, py, pz, dx, dy, dz, ax, ay, az, bx, by, bz, p
 
     Parameters
     ----------
-    code : int
-        Index of the core model in :data:`CORE_MODELS`.
-    px, py, pz : numpy.ndarray, shape (n,)
-        Target points [m].
+    code, px, py, pz, ax, ay, az, bx, by, bz, p
+        As in :func:`pair_influence`.
     dx, dy, dz : numpy.ndarray, shape (n,)
-        The direction of each point's component (unit vectors).
-    ax, ay, az, bx, by, bz : numpy.ndarray, shape (m,)
-        Segment start and end points [m].
-    p : numpy.ndarray, shape (m,)
-        Core parameter of :func:`core_parameter`.
+        The unit direction of each point's component.
     out : numpy.ndarray, shape (n, m)
         Output [1/m].
     """
     for i in range(px.size):
-        x = px[i]
-        y = py[i]
-        z = pz[i]
-        ex = dx[i]
-        ey = dy[i]
-        ez = dz[i]
         for j in range(ax.size):
-            cx, cy, cz, c2, w, omc = _segment_geometry(x, y, z, ax[j], ay[j], az[j], bx[j], by[j], bz[j])
-            out[i, j] = w * omc * _core_by_code(code, c2, p[j]) * (cx * ex + cy * ey + cz * ez)
+            vx, vy, vz = _unit_segment_velocity(code, px[i], py[i], pz[i], ax[j], ay[j], az[j], bx[j], by[j], bz[j], p[j])
+            out[i, j] = vx * dx[i] + vy * dy[i] + vz * dz[i]
+
 
 SUM_KERNELS = {
     "vatistas": _sum_vatistas,
