@@ -877,13 +877,15 @@ def pair_influence(code, px, py, pz, ax, ay, az, bx, by, bz, p, out):
                 code, px[i], py[i], pz[i], ax[j], ay[j], az[j], bx[j], by[j], bz[j], p[j])
 
 
-@njit(fastmath=True, error_model="numpy", cache=True)
+@njit(parallel=True, fastmath=True, error_model="numpy", cache=True)
 def pair_influence_along(code, px, py, pz, dx, dy, dz, ax, ay, az, bx, by, bz, p, out):
     """:func:`pair_influence` projected on one unit direction per point: ``out[i, j]`` is the
     velocity component along (dx[i], dy[i], dz[i]) at point i of segment j with Gamma/(4 pi) = 1
     [1/m]. Serves ``CPUBackend.influence`` with ``directions`` (the blade solve's normal,
-    tangential and axial influence rows, without the (n, m, 3) array); serial, as
-    :func:`pair_influence`.
+    tangential and axial influence rows, without the (n, m, 3) array). Parallel over the points:
+    a coaxial blade solve's rows hold about 1e5 pairs (a quick two-point trim sweep of Harrington
+    rotor 1 coaxial took 2.39-2.44 s against 2.68-2.71 s serial; one thread where numba is set
+    to one).
 
     Parameters
     ----------
@@ -894,7 +896,7 @@ def pair_influence_along(code, px, py, pz, dx, dy, dz, ax, ay, az, bx, by, bz, p
     out : numpy.ndarray, shape (n, m)
         Output [1/m].
     """
-    for i in range(px.size):
+    for i in prange(px.size):
         for j in range(ax.size):
             vx, vy, vz = _unit_segment_velocity(code, px[i], py[i], pz[i], ax[j], ay[j], az[j], bx[j], by[j], bz[j], p[j])
             out[i, j] = vx * dx[i] + vy * dy[i] + vz * dz[i]
