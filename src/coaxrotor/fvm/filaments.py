@@ -28,7 +28,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .cores import RING_SPEED_CONSTANT
+from .cores import local_cutoff_length
 
 
 def curvature_self_induction(nodes: np.ndarray, circulation: np.ndarray, core_radius: np.ndarray, core_model: str) -> np.ndarray:
@@ -59,7 +59,7 @@ def curvature_self_induction(nodes: np.ndarray, circulation: np.ndarray, core_ra
     out = np.empty(lead + (max(n - 2, 0), 3))
     if n < 3:
         return out
-    cutoff_factor = math.exp(RING_SPEED_CONSTANT[core_model]) / 2.0  # cores.local_cutoff_length
+    cutoff_factor = float(local_cutoff_length(1.0, core_model))  # delta per unit core radius
     _curvature_self_induction(
         np.ascontiguousarray(nodes.reshape(-1, n, 3)),
         np.ascontiguousarray(np.broadcast_to(circulation, lead + (n - 1,)).reshape(-1, n - 1), dtype=np.float64),

@@ -989,8 +989,8 @@ def reference_velocity(px, py, pz, ax, ay, az, bx, by, bz, gamma, rc, model_code
 def lumped_trailer_strengths(gamma, width, band_lo, band_hi, band_tip, panel_band, fl_below, fl_above, fl_sign,
                              fresh, lumped):
     """The lumped trailed filaments' newest strengths and the lumped circulation per panel, from
-    the bound circulation; serves ``topology.WakeTopology.trailer_strengths`` (the inner loop of
-    every circulation iteration of the blade solve).
+    the bound circulation; serves ``lifting_line._decambering`` (every circulation iteration of
+    the blade solve) on the arrays of ``topology.WakeTopology.band_maps``.
 
     Parameters
     ----------

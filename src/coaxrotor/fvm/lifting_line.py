@@ -185,14 +185,13 @@ class LiftingLine:
             s.circulation_tolerance, s.circulation_relaxation, gamma, dth, fresh, lumped, ut, up, alpha, cd,
         )  # fmt: skip
         mid_chord = self.mid_chord
-        it = n_iterations - 1
         speed = np.hypot(ut, up)
         cl_circ = 2.0 * gamma / (np.maximum(speed, 1e-9) * mid_chord)
         if not (np.all(np.isfinite(gamma)) and np.all(np.isfinite(dth))):
             raise WakeDiverged("non-finite bound circulation")
         self.timings["blade_solve"] += time.perf_counter() - t0
         return BladeSolution(
-            gamma=gamma, fresh=fresh, lumped=lumped, dtheta=dth, residual=residual, n_iterations=it + 1,
+            gamma=gamma, fresh=fresh, lumped=lumped, dtheta=dth, residual=residual, n_iterations=n_iterations,
             ut=ut, up=up, alpha=alpha, cl=cl_circ, cd=cd, poses=poses, attached=att,
         )  # fmt: skip
 

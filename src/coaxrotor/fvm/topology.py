@@ -27,7 +27,6 @@ from scipy import sparse
 
 from ..geometry import Rotor
 from .blades import BladeDiscretization, with_root_release
-from .kernels import lumped_trailer_strengths
 from .settings import FVMSettings
 
 
@@ -197,7 +196,7 @@ class WakeTopology:
         self.fl_edge_index = np.array(fl_band_lo)
         self.fl_sign = np.array([self.entries[ei].sign for ei in fl_rotor], dtype=float)
         self.n_fl = self.fl_blade.size
-        self._band_maps = self._build_band_maps()
+        self.band_maps = self._build_band_maps()  # kernels.lumped_trailer_strengths' arrays
         # Inboard filaments stand for a spread trailed sheet, not a rolled-up vortex: their core is
         # at least half the radial extent of the vorticity they lump (between the neighbouring band
         # centres; for the root filament of K = 1, between the root and the peak circulation).
@@ -276,16 +275,14 @@ class WakeTopology:
         return SectorImages(g, fundamental, position[source], rotation)
 
     # ------------------------------------------------------------------ strengths
-    @property
-    def band_maps(self) -> tuple:
-        """The flat band arrays of ``kernels.lumped_trailer_strengths`` (width, band_lo, band_hi,
-        band_tip, panel_band, fl_below, fl_above, fl_sign), built once."""
-        return self._band_maps
-
     def _build_band_maps(self):
-        """The flat band arrays of ``kernels.lumped_trailer_strengths``: panel widths, per band its
-        panel range and tip flag, per panel its band, per filament the bands beside its edge and its
-        rotation sense (all blades in global order)."""
+        """The flat band arrays of ``kernels.lumped_trailer_strengths`` (``band_maps``): panel
+        widths, per band its panel range and tip flag, per panel its band, per filament the bands
+        beside its edge and its rotation sense (all blades in global order). From them the kernel
+        gives, for a bound circulation, the lumped filaments' newest strengths (the jump in lumped
+        band circulation at their edge, times the rotation sense) and the lumped distribution per
+        panel: a band's circulation is the width-weighted mean over its panels, the peak for the
+        outermost (tip) band; panels inboard of the first band edge carry none."""
         width = np.empty(self.n_unknowns)
         panel_band = np.full(self.n_unknowns, -1, dtype=np.int64)
         band_lo, band_hi, band_tip, first_band = [], [], [], []
@@ -314,18 +311,6 @@ class WakeTopology:
         return (width, np.array(band_lo, dtype=np.int64), np.array(band_hi, dtype=np.int64),
                 np.array(band_tip, dtype=np.bool_), panel_band, fl_below, fl_above,
                 np.ascontiguousarray(self.fl_sign, dtype=np.float64))
-
-    def trailer_strengths(self, gamma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Returns, from the bound circulation ``gamma`` (n_unknowns,) [m^2/s], the newest-segment strengths
-        (n_fl,) [m^2/s] of the lumped filaments (the jump in lumped band circulation at their edge,
-        times the rotation sense) and the lumped distribution per panel (n_unknowns,) [m^2/s]
-        (compiled: ``kernels.lumped_trailer_strengths``: a band's circulation is the width-weighted
-        mean over its panels, the peak for the outermost (tip) band; panels inboard of the first band
-        edge carry none)."""
-        fresh = np.empty(self.n_fl)
-        lumped_panel = np.empty(self.n_unknowns)
-        lumped_trailer_strengths(np.ascontiguousarray(gamma, dtype=np.float64), *self._band_maps, fresh, lumped_panel)
-        return fresh, lumped_panel
 
     def strength_for_level(self, strength: np.ndarray, strength_level: int, k: int) -> np.ndarray:
         """Returns the filament segment strengths (n_fl, L) [m^2/s] to use at level ``k`` from the

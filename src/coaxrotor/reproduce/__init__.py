@@ -130,18 +130,15 @@ def _remove_stale_staging(out: Path) -> None:
             shutil.rmtree(path, ignore_errors=True)
 
 
-def _bemt_steps(rep: Report, settings: BEMTSettings) -> list:
-    """The BEMT studies as (name, callable) pairs, in index order (looked up when called, so that
-    a test may stand in for them)."""
-    return [("Table 1", lambda: table_1(rep)), ("Figs. 4-5", lambda: figs_4_5(rep)),
-            ("Figs. 6-7, 20-22", lambda: figs_6_7_20_21_22(rep, settings)), ("Fig. 8", lambda: fig_8(rep, settings)),
-            ("stall sweep", lambda: stall_sweep(rep, settings)),
-            ("validation table", lambda: validation_table(rep, settings))]  # fmt: skip
-
-
 def _run_bemt(rep: Report, progress) -> None:
-    """Run the BEMT studies into ``rep``."""
-    for name, fn in _bemt_steps(rep, BEMTSettings()):
+    """Run the BEMT studies into ``rep``, in index order (each looked up when called, so that a test
+    may stand in for it)."""
+    settings = BEMTSettings()
+    steps = [("Table 1", lambda: table_1(rep)), ("Figs. 4-5", lambda: figs_4_5(rep)),
+             ("Figs. 6-7, 20-22", lambda: figs_6_7_20_21_22(rep, settings)), ("Fig. 8", lambda: fig_8(rep, settings)),
+             ("stall sweep", lambda: stall_sweep(rep, settings)),
+             ("validation table", lambda: validation_table(rep, settings))]  # fmt: skip
+    for name, fn in steps:
         t0 = time.perf_counter()
         fn()
         if progress:
@@ -312,16 +309,16 @@ class _StudiesBeside:
     the free wake's wake-length study and the design studies) while the caller runs the rest.
 
     On the 2-core machine of the README the studies in one process kept about 1.5 cores busy (the
-    free wake's Python on one, its Biot-Savart sums on both, the figures in their helper): warm
-    74 s. With both processes on one thread each (threads that wait for each other on a shared
-    core stall for whole time slices: with the free wake on two threads beside this process it
-    took 62 s instead of 49 s), the caller back on every thread once this one has finished, they
-    took 58 s against 70 s in one process (the same hour); with the compiled blade-solve loop 54-59 s
-    against the session's first release's 75-80 s. The process is forked before the caller's studies start numba's threads
-    (:func:`_beside_possible`, else the studies run in the caller, one after the other); it
-    renders its own figures, writes into the same staging folder (the groups' file names are
-    distinct), ignores Ctrl-C (the caller ends it) and ends with its parent. Its progress lines
-    reach the caller's ``progress`` through a reader thread."""
+    free wake's Python on one, its Biot-Savart sums on both, the figures in their helper). Both
+    processes run numba on one thread each while both run: threads that wait for each other on a
+    shared core stall for whole time slices (the free wake on two threads beside this process took
+    62 s instead of 49 s); the caller goes back to every thread once this one has finished. Warm,
+    measured in one hour: 58 s against 70 s in one process (docs/fvm.md, README). The process is
+    forked before the caller's studies start numba's threads (:func:`_beside_possible`, else the
+    studies run in the caller, one after the other); it renders its own figures, writes into the
+    same staging folder (the groups' file names are distinct), ignores Ctrl-C (the caller ends it)
+    and ends with its parent. Its progress lines reach the caller's ``progress`` through a reader
+    thread."""
 
     def __init__(self, process, conn, progress):
         self._process, self._conn, self._progress = process, conn, progress
